@@ -21,6 +21,7 @@ import sys
 import textwrap
 import threading
 import time
+import warnings
 from typing import List, Optional
 
 import numpy as np
@@ -32,6 +33,7 @@ from pigeonlcm import cli
 from pigeonlcm.launch_cli import default_scenario_path, load_launch_scenario
 from pigeonlcm.launcher import (BIN_DIR_VARIABLE, EXECUTABLES, LaunchError, describe_exit, find_executable,
                                 find_executables)
+from pigeonlcm.machine_stalls import describe_machine_stalls
 from pigeonlcm.netns import NetworkNamespace, namespace_unavailable_reason
 from pigeonlcm.runtime_config import RUNTIME_CONFIG_FIELDS, plain, resized_scenario, runtime_config
 from pigeonlcm.scenario import Scenario, ScenarioError
@@ -630,21 +632,67 @@ def _launch_real(namespace, out, arguments, timeout):
     return run, code
 
 
+# The host of this project's VM now and then stops both CPUs for 80-165 ms (docs/runtime.md, Machine
+# stalls); no process meets a deadline through that, and a vehicle rightly enters the failsafe
+# after it. A flight in which the stall witness (SCHED_FIFO 99 on every CPU) saw the machine stop
+# for 20 ms or more is flown again, up to this many flights in all; the budgets are then asserted,
+# unchanged, on the first flight the machine did not disturb, or on the last one, which fails.
+FLIGHTS_BEFORE_GIVING_UP = 3
+
+
+def _machine_stalls(summary: Optional[dict]) -> Optional[dict]:
+    return summary.get("machine_stalls") if summary else None
+
+
+def fly_on_an_undisturbed_machine(fly):
+    """fly(attempt) -> (result, summary or None). Returns (the result of the first flight the
+    machine did not disturb, else of the last, and the witness's line for every flight)."""
+    reports = []
+    for attempt in range(FLIGHTS_BEFORE_GIVING_UP):
+        result, summary = fly(attempt)
+        stalls = _machine_stalls(summary)
+        reports.append(describe_machine_stalls(stalls))
+        if not (stalls and stalls.get("disturbed")):
+            break
+        warnings.warn(f"flight {attempt + 1} of {FLIGHTS_BEFORE_GIVING_UP} flown again: {reports[-1]}")
+    return result, reports
+
+
+def assert_the_machine_did_not_stop(summary: dict, reports: List[str]) -> None:
+    stalls = _machine_stalls(summary)
+    assert stalls is not None, "no stall witness ran (pigeon-stall-witness beside the executables, --realtime)"
+    assert "error" not in stalls, stalls
+    assert not stalls["disturbed"], \
+        f"the machine itself stopped in each of {len(reports)} flights: " + " | ".join(reports)
+
+
 @pytest.fixture(scope="module")
 def four_vehicle_flight(tmp_path_factory):
-    """Four vehicles, the paper's square, 30 s, flown once for the tests that read it."""
+    """Four vehicles, the paper's square, 30 s, flown once (again only if the machine stopped) for
+    the tests that read it: (launcher run, exit code, summary, the witness's line per flight)."""
     if RUNTIME_REASON or UNAVAILABLE or MESSAGES_REASON:
         pytest.skip(UNAVAILABLE or RUNTIME_REASON or MESSAGES_REASON)
-    out = tmp_path_factory.mktemp("four-vehicles")
-    with NetworkNamespace() as created:
-        run, code = _launch_real(created, out, ["--vehicles", "4", "--duration", "30", "--no-plots", *REALTIME],
-                                 timeout=180)
-    return run, code, _summary(out)
+
+    def fly(attempt):
+        out = tmp_path_factory.mktemp(f"four-vehicles-{attempt}")
+        with NetworkNamespace() as created:
+            run, code = _launch_real(created, out, ["--vehicles", "4", "--duration", "30", "--no-plots", *REALTIME],
+                                     timeout=180)
+        summary = _summary(out)
+        return (run, code, summary), summary
+
+    (run, code, summary), reports = fly_on_an_undisturbed_machine(fly)
+    return run, code, summary, reports
+
+
+@needs_runtime
+def test_four_vehicles_flew_while_the_machine_kept_running(four_vehicle_flight):
+    assert_the_machine_did_not_stop(four_vehicle_flight[2], four_vehicle_flight[3])
 
 
 @needs_runtime
 def test_four_vehicles_for_30_s_end_cleanly(four_vehicle_flight):
-    run, code, summary = four_vehicle_flight
+    run, code, summary, _ = four_vehicle_flight
     assert code == 0, run.stderr
     assert summary["completed"] and summary["flown_seconds"] >= 29.9
     assert all(p["exit_status"] == 0 for p in summary["processes"]), summary["processes"]
@@ -657,10 +705,15 @@ def test_four_vehicles_keep_apart_without_collisions(four_vehicle_flight):
     assert metrics["min_inter_vehicle_distance_m"] >= 0.5
 
 
-# Deselected by default (run with -m slow): on this project's 2-core VM the issue's budget of < 1 % of
-# 250 Hz periods overrun held in isolated runs (0.1 % in `make demo`) but one of two CI runs of the
-# final tree measured 1.4 % for one vehicle, so it cannot yet gate CI. Issue 3 stays open for it.
-@pytest.mark.slow
+@needs_runtime
+def test_four_vehicles_run_with_the_realtime_settings(four_vehicle_flight):
+    summary = four_vehicle_flight[2]
+    expected = {"sched_fifo_priority": 80, "memory_locked": True, "cpu": -1, "cpu_dma_latency_us": 0}
+    assert summary["plant"]["realtime"] == expected
+    for vehicle, data in summary["vehicles"].items():
+        assert data["realtime"] == expected, vehicle
+
+
 @needs_runtime
 def test_four_vehicles_meet_the_timing_budgets(four_vehicle_flight):
     summary = four_vehicle_flight[2]
@@ -688,18 +741,24 @@ def test_four_vehicles_log_every_channel(four_vehicle_flight):
 
 @needs_runtime
 def test_a_vehicle_killed_mid_flight_is_reported_and_the_others_do_not_collide(namespace, tmp_path):
-    out = tmp_path / "out"
-    run = LauncherRun(namespace, ["--vehicles", "4", "--duration", "20", "--no-plots", *REALTIME, "--out", str(out)])
-    run.wait_for("every process is up: start", timeout=60)
-    time.sleep(12.0)  # the formation is moving along -y by now (it starts at t = 10 s)
-    pid = _process_id(namespace, EXECUTABLES["vehicle"], 2)
-    os.kill(pid, signal.SIGKILL)
-    killed = time.monotonic()
-    reported = run.wait_for(rf"vehicle 2 \(pid {pid}\) killed by SIGKILL", timeout=10)
-    assert reported - killed < 2.0
-    code = run.finish(timeout=120)
+    def fly(attempt):
+        out = tmp_path / f"out-{attempt}"
+        run = LauncherRun(namespace, ["--vehicles", "4", "--duration", "20", "--no-plots", *REALTIME,
+                                      "--out", str(out)])
+        run.wait_for("every process is up: start", timeout=60)
+        time.sleep(12.0)  # the formation is moving along -y by now (it starts at t = 10 s)
+        pid = _process_id(namespace, EXECUTABLES["vehicle"], 2)
+        os.kill(pid, signal.SIGKILL)
+        killed = time.monotonic()
+        reported = run.wait_for(rf"vehicle 2 \(pid {pid}\) killed by SIGKILL", timeout=10)
+        code = run.finish(timeout=120)
+        summary = _summary(out)
+        return (out, reported - killed, code, summary), summary
+
+    (out, report_delay, code, summary), reports = fly_on_an_undisturbed_machine(fly)
+    assert_the_machine_did_not_stop(summary, reports)
+    assert report_delay < 2.0
     assert code == 1
-    summary = _summary(out)
     assert summary["failed_vehicles"] == [2] and summary["completed"]
     assert summary["surviving_metrics"]["collisions"] == {"vehicle_vehicle": 0, "vehicle_obstacle": 0}
     others = [p for p in summary["processes"] if p["name"] != "vehicle 2"]
@@ -737,17 +796,25 @@ INJECTOR = textwrap.dedent("""
 def test_forged_neighbour_messages_change_nothing_but_a_counter(namespace, tmp_path):
     from pigeonlcm.launcher import DEFAULT_LCM_URL
 
-    out = tmp_path / "out"
     repeats = 40
-    run = LauncherRun(namespace, ["--vehicles", "4", "--duration", "15", "--no-plots", *REALTIME, "--out", str(out)])
-    run.wait_for("every process is up: start", timeout=60)
-    time.sleep(3.0)
-    injector = namespace.run([sys.executable, "-c", INJECTOR, DEFAULT_LCM_URL, str(repeats)],
-                             capture_output=True, text=True, timeout=60,
-                             env=dict(os.environ, PYTHONPATH=_python_path()))
+
+    def fly(attempt):
+        out = tmp_path / f"out-{attempt}"
+        run = LauncherRun(namespace, ["--vehicles", "4", "--duration", "15", "--no-plots", *REALTIME,
+                                      "--out", str(out)])
+        run.wait_for("every process is up: start", timeout=60)
+        time.sleep(3.0)
+        injector = namespace.run([sys.executable, "-c", INJECTOR, DEFAULT_LCM_URL, str(repeats)],
+                                 capture_output=True, text=True, timeout=60,
+                                 env=dict(os.environ, PYTHONPATH=_python_path()))
+        code = run.finish(timeout=120)
+        summary = _summary(out)
+        return (run, injector, code, summary), summary
+
+    (run, injector, code, summary), reports = fly_on_an_undisturbed_machine(fly)
     assert injector.stdout.strip() == "sent", injector.stderr
-    assert run.finish(timeout=120) == 0, run.stderr
-    summary = _summary(out)
+    assert_the_machine_did_not_stop(summary, reports)
+    assert code == 0, run.stderr
     assert summary["metrics"]["collisions"] == {"vehicle_vehicle": 0, "vehicle_obstacle": 0}
     for vehicle, data in summary["vehicles"].items():
         counters = data["counters"]
@@ -766,10 +833,16 @@ def test_forged_neighbour_messages_change_nothing_but_a_counter(namespace, tmp_p
 def test_launch_and_simulate_agree_on_the_papers_square(namespace, tmp_path):
     from pigeonlcm.simulation import simulate
 
-    out = tmp_path / "out"
-    run = LauncherRun(namespace, ["--vehicles", "4", *REALTIME, "--out", str(out)])
-    assert run.finish(timeout=240) == 0, run.stderr
-    summary = _summary(out)
+    def fly(attempt):
+        out = tmp_path / f"out-{attempt}"
+        run = LauncherRun(namespace, ["--vehicles", "4", *REALTIME, "--out", str(out)])
+        code = run.finish(timeout=240)
+        summary = _summary(out)
+        return (out, run, code, summary), summary
+
+    (out, run, code, summary), reports = fly_on_an_undisturbed_machine(fly)
+    assert_the_machine_did_not_stop(summary, reports)
+    assert code == 0, run.stderr
     modes = {vehicle: data["modes"] for vehicle, data in summary["vehicles"].items()}
     assert all(set(flown_modes) <= {"waiting", "formation"} for flown_modes in modes.values()), \
         f"a vehicle left the formation (sensor silence > 100 ms: failsafe): {modes}"

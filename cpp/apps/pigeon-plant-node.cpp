@@ -18,7 +18,7 @@ namespace {
 
 const char* kUsage =
     "usage: pigeon-plant-node --config FILE.json [--lcm-url URL] [--vehicle-url-template T] [--autostart]\n"
-    "                         [--realtime] [--sched-fifo PRIO] [--mlockall] [--cpu N]\n";
+    "                         [--realtime] [--sched-fifo PRIO] [--mlockall] [--cpu N] [--cpu-dma-latency US]\n";
 
 struct MotorSubscription {
   pigeon::PlantRuntime* runtime;
@@ -48,7 +48,7 @@ int main(int argc, char** argv) {
   std::string shared_url, url_template;
   bool autostart = false;
   try {
-    const CommandLine command_line(argc, argv, {"config", "lcm-url", "vehicle-url-template", "sched-fifo", "cpu"},
+    const CommandLine command_line(argc, argv, {"config", "lcm-url", "vehicle-url-template", "sched-fifo", "cpu", "cpu-dma-latency"},
                                    {"autostart", "realtime", "mlockall", "help"});
     if (command_line.has("help")) {
       std::fputs(kUsage, stdout);

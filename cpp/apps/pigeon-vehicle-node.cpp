@@ -15,7 +15,7 @@ namespace {
 
 const char* kUsage =
     "usage: pigeon-vehicle-node --id I --config FILE.json [--lcm-url URL] [--vehicle-url-template T]\n"
-    "                           [--realtime] [--sched-fifo PRIO] [--mlockall] [--cpu N]\n";
+    "                           [--realtime] [--sched-fifo PRIO] [--mlockall] [--cpu N] [--cpu-dma-latency US]\n";
 
 struct Subscription {
   pigeon::VehicleRuntime* runtime;
@@ -60,7 +60,7 @@ int main(int argc, char** argv) {
   RealtimeOptions realtime_options;
   std::string shared_url, vehicle_url_value;
   try {
-    const CommandLine command_line(argc, argv, {"id", "config", "lcm-url", "vehicle-url-template", "sched-fifo", "cpu"},
+    const CommandLine command_line(argc, argv, {"id", "config", "lcm-url", "vehicle-url-template", "sched-fifo", "cpu", "cpu-dma-latency"},
                                    {"realtime", "mlockall", "help"});
     if (command_line.has("help")) {
       std::fputs(kUsage, stdout);

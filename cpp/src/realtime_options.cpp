@@ -1,4 +1,4 @@
-// SCHED_FIFO, mlockall and CPU pinning for the runtime's loop threads, when permitted.
+// SCHED_FIFO, mlockall, CPU pinning and the CPU latency request for the runtime's loop threads, when permitted.
 #include "pigeon/realtime_options.hpp"
 
 #include <pthread.h>
@@ -6,7 +6,10 @@
 #include <sys/mman.h>
 #include <unistd.h>
 
+#include <fcntl.h>
+
 #include <cerrno>
+#include <cstdint>
 #include <cstring>
 
 namespace pigeon {
@@ -43,6 +46,24 @@ bool set_fifo_priority(int priority, const char* what, RealtimeStatus* status) {
   return true;
 }
 
+// The kernel keeps the request while this descriptor is open: to the end of the process.
+bool hold_cpu_dma_latency(int latency_us, RealtimeStatus* status) {
+  static int held_descriptor = -1;
+  if (held_descriptor < 0) held_descriptor = open("/dev/cpu_dma_latency", O_WRONLY | O_CLOEXEC);
+  if (held_descriptor < 0) {
+    status->problems.push_back("CPU latency request " + std::to_string(latency_us) +
+                               " us not applied: /dev/cpu_dma_latency: " + error_text(errno));
+    return false;
+  }
+  const std::int32_t request = latency_us;
+  if (write(held_descriptor, &request, sizeof(request)) != static_cast<ssize_t>(sizeof(request))) {
+    status->problems.push_back("CPU latency request " + std::to_string(latency_us) + " us not applied: " +
+                               error_text(errno));
+    return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 std::string RealtimeStatus::summary() const {
@@ -51,6 +72,7 @@ std::string RealtimeStatus::summary() const {
   if (receive_sched_priority > 0) text += ", receive threads SCHED_FIFO " + std::to_string(receive_sched_priority);
   text += memory_locked ? ", memory locked" : ", memory not locked";
   text += cpu >= 0 ? ", loop pinned to CPU " + std::to_string(cpu) : std::string(", not pinned");
+  if (cpu_dma_latency_us >= 0) text += ", CPU latency request " + std::to_string(cpu_dma_latency_us) + " us";
   for (const std::string& problem : problems) text += "; " + problem;
   return text;
 }
@@ -64,6 +86,9 @@ RealtimeStatus prepare_process_for_realtime(const RealtimeOptions& options) {
     } else {
       status.problems.push_back("mlockall not applied: " + error_text(errno));
     }
+  }
+  if (options.cpu_dma_latency_us >= 0 && hold_cpu_dma_latency(options.cpu_dma_latency_us, &status)) {
+    status.cpu_dma_latency_us = options.cpu_dma_latency_us;
   }
   if (options.sched_fifo_priority > 1 &&
       set_fifo_priority(options.sched_fifo_priority - 1, "receive threads", &status)) {

@@ -35,6 +35,7 @@ void fill_realtime_status(const RealtimeStatus& realtime, pigeon_msgs::heartbeat
   heartbeat->sched_priority = realtime.sched_priority;
   heartbeat->memory_locked = realtime.memory_locked;
   heartbeat->cpu = realtime.cpu;
+  heartbeat->cpu_dma_latency_us = realtime.cpu_dma_latency_us;
 }
 
 }  // namespace pigeon

@@ -101,6 +101,7 @@ RealtimeOptions realtime_options_from(const CommandLine& command_line) {
   options.sched_fifo_priority = command_line.integer("sched-fifo", realtime ? kDefaultRealtimePriority : 0, 1, 99);
   options.lock_memory = realtime || command_line.has("mlockall");
   options.cpu = command_line.integer("cpu", -1, 0, 1023);
+  options.cpu_dma_latency_us = command_line.integer("cpu-dma-latency", realtime ? 0 : -1, 0, 1000000);
   return options;
 }
 

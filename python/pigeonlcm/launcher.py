@@ -30,6 +30,7 @@ from typing import Any, Dict, List, Optional, Sequence, TextIO
 
 import numpy as np
 
+from pigeonlcm.machine_stalls import STALL_THRESHOLD_MS, WITNESS_FILE_NAME, describe_machine_stalls
 from pigeonlcm.metrics import pairwise_distances
 from pigeonlcm.runtime_config import CONFIG_FILE_NAME, write_runtime_config
 from pigeonlcm.scenario import Scenario
@@ -41,6 +42,10 @@ DEFAULT_VEHICLE_URL_TEMPLATE = "udpm://239.255.76.67:{port}?ttl=0"
 VEHICLE_PORT_BASE = 7700
 BIN_DIR_VARIABLE = "PIGEONLCM_BIN_DIR"
 EXECUTABLES = {"plant": "pigeon-plant-node", "vehicle": "pigeon-vehicle-node", "logger": "pigeon-logger"}
+# Beside them, run with --realtime when present: it measures the machine's own stalls.
+WITNESS_EXECUTABLE = "pigeon-stall-witness"
+# Children that watch the flight rather than fly it: started first, no heartbeat, stopped last.
+OBSERVER_ROLES = ("logger", "witness")
 
 EXIT_OK = 0
 EXIT_FAILURE = 1
@@ -441,6 +446,13 @@ class Launcher:
         for url in urls:
             logger += ["--url", url]
         self.children.append(Child("logger", "logger", logger, os.path.join(logs, "logger.log")))
+        witness = os.path.join(os.path.dirname(executables["plant"]), WITNESS_EXECUTABLE)
+        if options.realtime and os.access(witness, os.X_OK):
+            self.children.append(Child("stall witness", "witness",
+                                       [witness, "--output", os.path.join(self.directory, WITNESS_FILE_NAME),
+                                        "--sched-fifo", "99", "--mlockall", "--threshold-ms",
+                                        str(STALL_THRESHOLD_MS)],
+                                       os.path.join(logs, "stall-witness.log")))
         self.children.append(Child("plant", "plant", [executables["plant"], *common, *realtime,
                                                       *options.plant_arguments],
                                    os.path.join(logs, "plant.log")))
@@ -477,7 +489,7 @@ class Launcher:
 
     def _stop_children(self, command_already_sent: bool) -> None:
         """Vehicles and plant first (COMMAND "stop", then SIGTERM, then SIGKILL), the logger last."""
-        flyers = [child for child in self.children if child.role != "logger"]
+        flyers = [child for child in self.children if child.role not in OBSERVER_ROLES]
         if not command_already_sent:
             self._bus.publish_command(COMMAND_STOP)
         for child in flyers:
@@ -493,7 +505,7 @@ class Launcher:
                 child.signal(number)
             self._wait_for(remaining, self.options.stop_grace)
         for child in self.children:
-            if child.role == "logger" and child.poll() is None:
+            if child.role in OBSERVER_ROLES and child.poll() is None:
                 time.sleep(0.2)  # the last messages in flight reach the log
                 child.stopped_by = "SIGTERM"
                 child.signal(signal.SIGTERM)
@@ -582,7 +594,7 @@ class Launcher:
         options = self.options
         state = self._bus.state
         # Heartbeats count by process id: a process of another run on this network is not ours.
-        expected = {child.pid: child.name for child in self.children if child.role != "logger"}
+        expected = {child.pid: child.name for child in self.children if child.role not in OBSERVER_ROLES}
         start_timeout = options.start_timeout
         if start_timeout is None:
             start_timeout = 20.0 + 0.5 * self.scenario.vehicle_count
@@ -678,3 +690,4 @@ def print_summary(summary: Dict[str, Any], stream: TextIO) -> None:
                      f"p99 {latency['p99']:.3f} ms\n")
     lost = {name: data["lost"] for name, data in summary.get("channels", {}).items() if data.get("lost")}
     stream.write("messages lost: " + (", ".join(f"{name} {count}" for name, count in lost.items()) or "none") + "\n")
+    stream.write(describe_machine_stalls(summary.get("machine_stalls")) + "\n")

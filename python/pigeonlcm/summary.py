@@ -24,6 +24,7 @@ from typing import Any, Dict, List, Optional, Tuple
 import numpy as np
 
 from pigeonlcm.lcm_log import read_log
+from pigeonlcm.machine_stalls import read_machine_stalls
 from pigeonlcm.metrics import compute_metrics
 from pigeonlcm.scenario import Scenario
 
@@ -171,6 +172,7 @@ class FlightLog:
     neighbour_latencies: np.ndarray         # s, NEIGHBOUR_STATE's arrival at the logger minus its utime
     commands: List[Tuple[int, int, str]]    # (log timestamp us, sender id, command)
     heartbeats: Dict[Tuple[str, int], int]  # (process name, sender id) -> count
+    realtime: Dict[int, Dict[str, Any]]     # sender id (-1 the plant) -> real-time settings by its last heartbeat
 
     @property
     def vehicle_count(self) -> int:
@@ -189,6 +191,7 @@ def read_flight_log(path: str, vehicle_count: Optional[int] = None) -> FlightLog
     latencies: List[float] = []
     commands: List[Tuple[int, int, str]] = []
     heartbeats: Dict[Tuple[str, int], int] = defaultdict(int)
+    realtime: Dict[int, Dict[str, Any]] = {}
 
     for event in read_log(path):  # complete events; a torn last one (an unclean stop) is left out
         counter = channels[event.channel]
@@ -223,13 +226,20 @@ def read_flight_log(path: str, vehicle_count: Optional[int] = None) -> FlightLog
                              COMMAND_NAMES.get(int(message.command), str(message.command))))
         elif kind == "heartbeat_t":
             heartbeats[(str(message.process_name), int(message.sender_id))] += 1
+            realtime[int(message.sender_id)] = realtime_settings(message)
 
     arrays = _ground_truth_arrays(truth, vehicle_count)
     obstacle_times, obstacle_centres = _obstacle_arrays(obstacles)
     return FlightLog(*arrays, obstacle_times=obstacle_times, obstacle_centres=obstacle_centres,
                      last_truth=truth[-1] if truth else None, telemetry=dict(telemetry), loop_timing=loop_timing,
                      channels=dict(channels), neighbour_latencies=np.asarray(latencies, dtype=float),
-                     commands=commands, heartbeats=dict(heartbeats))
+                     commands=commands, heartbeats=dict(heartbeats), realtime=realtime)
+
+
+def realtime_settings(heartbeat: Any) -> Dict[str, Any]:
+    """What of --realtime took effect in the process that sent this heartbeat_t."""
+    return {"sched_fifo_priority": int(heartbeat.sched_priority), "memory_locked": bool(heartbeat.memory_locked),
+            "cpu": int(heartbeat.cpu), "cpu_dma_latency_us": int(heartbeat.cpu_dma_latency_us)}
 
 
 def _flight_samples(messages: List[Any]) -> List[Any]:
@@ -427,7 +437,8 @@ def summarise(log_path: str, scenario: Scenario, directory: str, seed: Optional[
         "failed_vehicles": failed,
         "surviving_metrics": None,
         "vehicles": {},
-        "plant": {"loops": loop_statistics(plant_timing) if plant_timing is not None else None},
+        "plant": {"loops": loop_statistics(plant_timing) if plant_timing is not None else None,
+                  "realtime": flight.realtime.get(-1)},
         "channels": {name: counter.statistics() for name, counter in sorted(flight.channels.items())},
         "missing_channels": sorted(set(expected_channels(scenario.vehicle_count, vehicle_urls_logged))
                                    - set(flight.channels)),
@@ -435,11 +446,13 @@ def summarise(log_path: str, scenario: Scenario, directory: str, seed: Optional[
         "commands": [{"log_utime": utime, "sender_id": sender, "command": name}
                      for utime, sender, name in flight.commands],
         "processes": processes,
+        "machine_stalls": read_machine_stalls(directory),
     }
     truth = flight.last_truth
     for vehicle in range(scenario.vehicle_count):
         timing = flight.loop_timing.get(vehicle)
         entry = {"loops": loop_statistics(timing) if timing is not None else None,
+                 "realtime": flight.realtime.get(vehicle),
                  **telemetry_statistics(flight.telemetry.get(vehicle, []), vehicle)}
         if truth is not None and vehicle < int(truth.vehicle_count):
             entry["plant"] = {"stale_motor_episodes": int(truth.stale_motor_episodes[vehicle]),

@@ -30,8 +30,8 @@ class CommandLine {
   std::vector<std::pair<std::string, std::string>> options_;
 };
 
-// --realtime, --sched-fifo PRIO, --mlockall, --cpu N into options: --realtime alone means
-// SCHED_FIFO kDefaultRealtimePriority and mlockall.
+// --realtime, --sched-fifo PRIO, --mlockall, --cpu N, --cpu-dma-latency US into options: --realtime
+// alone means SCHED_FIFO kDefaultRealtimePriority, mlockall and a CPU latency request of 0 us.
 RealtimeOptions realtime_options_from(const CommandLine& command_line);
 
 // Sets *stop on SIGTERM and SIGINT (async-signal-safe: a lock-free atomic store).

@@ -1,0 +1,60 @@
+"""The machine's own stalls during a run, as pigeon-stall-witness measured them: one SCHED_FIFO 99
+thread pinned to each CPU, waking every millisecond. Such a thread late by tens of milliseconds
+means the machine stopped that CPU (on a virtual machine, its host), and every deadline missed then
+is the machine's, not the runtime's. The launcher runs the witness with --realtime; summary.json
+carries what it saw under `machine_stalls`."""
+
+from __future__ import annotations
+
+import json
+import os
+from typing import Any, Dict, Optional
+
+WITNESS_FILE_NAME = "stall-witness.json"
+STALL_THRESHOLD_MS = 10
+# A stall this long alone misses five 250 Hz deadlines in a row; the machine disturbed the run.
+DISTURBING_STALL_MS = 20.0
+
+
+def read_machine_stalls(directory: str) -> Optional[Dict[str, Any]]:
+    """The witness's report in directory, condensed; None when no witness ran. Stall times are in s
+    after the witness started."""
+    path = os.path.join(directory, WITNESS_FILE_NAME)
+    try:
+        with open(path, encoding="utf-8") as stream:
+            report = json.load(stream)
+        start = float(report["monotonic_start_s"])
+        stalls = sorted(({"cpu": int(cpu["cpu"]), "seconds_after_start": round(float(stall["monotonic_s"]) - start, 3),
+                          "late_ms": round(float(stall["late_ms"]), 3)}
+                         for cpu in report["cpus"] for stall in cpu["stalls"]),
+                        key=lambda stall: stall["seconds_after_start"])
+        largest = float(report["largest_late_ms"])
+        return {"witness": f"SCHED_FIFO {int(report['sched_fifo_priority'])} thread pinned to each of "
+                           f"{len(report['cpus'])} CPUs, every {float(report['period_us']):g} us",
+                "problems": list(report["problems"]),
+                "threshold_ms": float(report["threshold_ms"]),
+                "stall_count": int(report["stall_count"]),
+                "largest_ms": largest,
+                "disturbed": largest >= DISTURBING_STALL_MS,
+                "wakeup_latency_us": {str(cpu["cpu"]): cpu["wakeup_latency_us"] for cpu in report["cpus"]},
+                "stalls": stalls}
+    except FileNotFoundError:
+        return None
+    except (OSError, ValueError, KeyError, TypeError) as error:
+        return {"error": f"{path}: {type(error).__name__}: {error}"}
+
+
+def describe_machine_stalls(stalls: Optional[Dict[str, Any]]) -> str:
+    """One line for the launcher's report."""
+    if stalls is None:
+        return "machine stalls: not measured (no stall witness; it runs with --realtime)"
+    if "error" in stalls:
+        return f"machine stalls: the witness's report is unreadable ({stalls['error']})"
+    line = (f"machine stalls (the witness, {stalls['witness']}): {stalls['stall_count']} of "
+            f"{stalls['threshold_ms']:g} ms or more, largest {stalls['largest_ms']:.1f} ms")
+    if stalls["disturbed"]:
+        line += (f" - the machine itself stopped for {DISTURBING_STALL_MS:g} ms or more: deadlines missed "
+                 "then are not the runtime's")
+    if stalls["problems"]:
+        line += "; " + "; ".join(stalls["problems"])
+    return line
