@@ -1,8 +1,9 @@
 """Stand-ins for the runtime's C++ executables, for testing the launcher's supervision on its own:
 they speak the same command line and the same messages (pigeon_msgs) but fly nothing real. The
 plant moves every vehicle from its start towards its formation slot along a first-order lag and
-publishes GROUND_TRUTH and OBSTACLES; a vehicle publishes HEARTBEAT, NEIGHBOUR_STATE, TELEMETRY_<I>
-and LOOP_TIMING_<I>; the logger writes every channel of every URL to one LCM event log.
+publishes GROUND_TRUTH (monitor URL) and OBSTACLES (shared URL); a vehicle publishes NEIGHBOUR_STATE
+(shared), HEARTBEAT, TELEMETRY_<I> and LOOP_TIMING_<I> (monitor) and learns the flight time from
+GROUND_TRUTH; the logger writes every channel of every URL to one LCM event log.
 
     python launch_standins.py plant|vehicle|logger ARGS...
 
@@ -46,10 +47,11 @@ def heartbeat(bus, name, sender, sequence, state, flight_time, mode=0):
     bus.publish("HEARTBEAT", message.encode())
 
 
-def handle(bus, seconds):
-    readable, _, _ = select.select([bus.fileno()], [], [], seconds)
-    if readable:
-        bus.handle()
+def handle(buses, seconds):
+    readable, _, _ = select.select([bus.fileno() for bus in buses], [], [], seconds)
+    for bus in buses:
+        if bus.fileno() in readable:
+            bus.handle()
 
 
 def reference(config, vehicle, time_s):
@@ -65,6 +67,7 @@ def reference(config, vehicle, time_s):
 def plant(arguments):
     config = json.load(open(arguments.config))
     bus = lcm.LCM(arguments.lcm_url)
+    monitor = lcm.LCM(arguments.monitor_url)
     count = config["vehicle_count"]
     state = {"started": None}
 
@@ -82,7 +85,7 @@ def plant(arguments):
         now = time.monotonic()
         flight_time = 0.0 if state["started"] is None else now - state["started"]
         if now >= next_heartbeat:
-            heartbeat(bus, "pigeon-plant-node", -1, sequence, 0 if state["started"] is None else 1, flight_time)
+            heartbeat(monitor, "pigeon-plant-node", -1, sequence, 0 if state["started"] is None else 1, flight_time)
             next_heartbeat += 1.0
         truth = pigeon_msgs.ground_truth_t()
         truth.utime = int(time.time() * 1e6)
@@ -97,7 +100,7 @@ def plant(arguments):
             truth.position[vehicle] = [slot[axis] + (start[axis] - slot[axis]) * lag for axis in range(3)]
             truth.reference_position[vehicle] = slot
             truth.obstacle_clearance[vehicle] = 1e9
-        bus.publish("GROUND_TRUTH", truth.encode())
+        monitor.publish("GROUND_TRUTH", truth.encode())
         if sequence % 3 == 0:
             obstacles = pigeon_msgs.obstacle_list_t()
             obstacles.utime, obstacles.sequence, obstacles.flight_time = truth.utime, sequence // 3, truth.flight_time
@@ -108,7 +111,7 @@ def plant(arguments):
             command.utime, command.sender_id, command.command, command.target_id = truth.utime, -2, 3, -1
             bus.publish("COMMAND", command.encode())
             return 0
-        handle(bus, 0.02)
+        handle([bus], 0.02)
     return 0
 
 
@@ -116,6 +119,7 @@ def vehicle(arguments):
     config = json.load(open(arguments.config))
     identifier = arguments.id
     bus = lcm.LCM(arguments.lcm_url)
+    monitor = lcm.LCM(arguments.monitor_url)
     motors = lcm.LCM(arguments.vehicle_url_template.format(port=7700 + identifier))
     exit_plan = os.environ.get("STANDIN_VEHICLE_EXIT", "")
     exit_at = None
@@ -137,7 +141,7 @@ def vehicle(arguments):
         if pigeon_msgs.command_t.decode(data).command == 3 and not stubborn:
             _stop()
 
-    bus.subscribe("GROUND_TRUTH", on_truth)
+    monitor.subscribe("GROUND_TRUTH", on_truth)
     bus.subscribe("COMMAND", on_command)
     sequence = 0
     next_heartbeat = time.monotonic()
@@ -150,7 +154,7 @@ def vehicle(arguments):
         if failsafe_at is not None and state["flight_time"] >= failsafe_at:
             mode = 2 if state["flight_time"] < failsafe_at + 1.0 else 3  # MODE_FAILSAFE_HOLD, then _DESCEND
         if now >= next_heartbeat:
-            heartbeat(bus, "pigeon-vehicle-node", identifier, sequence, 1, state["flight_time"], mode)
+            heartbeat(monitor, "pigeon-vehicle-node", identifier, sequence, 1, state["flight_time"], mode)
             timing = pigeon_msgs.loop_timing_t()
             timing.utime, timing.sender_id, timing.sequence = int(time.time() * 1e6), identifier, sequence
             timing.loop_count = 3
@@ -160,7 +164,7 @@ def vehicle(arguments):
                 loop.periods = int((now - started) * 1e6 / period)
                 loop.wake_latency_p50_us, loop.wake_latency_p99_us, loop.wake_latency_max_us = 60.0, 400.0, 900.0
                 loop.compute_p50_us, loop.compute_p99_us, loop.compute_max_us = 5.0, 20.0, 50.0
-            bus.publish(f"LOOP_TIMING_{identifier}", timing.encode())
+            monitor.publish(f"LOOP_TIMING_{identifier}", timing.encode())
             next_heartbeat += 1.0
         neighbour = pigeon_msgs.neighbour_state_t()
         neighbour.utime, neighbour.sender_id, neighbour.sequence = int(time.time() * 1e6), identifier, sequence
@@ -172,12 +176,12 @@ def vehicle(arguments):
         telemetry.flight_time, telemetry.mode = state["flight_time"], mode
         telemetry.vehicle_count = config["vehicle_count"]
         telemetry.neighbour_age = [0.025] * 64
-        bus.publish(f"TELEMETRY_{identifier}", telemetry.encode())
+        monitor.publish(f"TELEMETRY_{identifier}", telemetry.encode())
         command = pigeon_msgs.motor_command_t()
         command.utime, command.vehicle_id, command.sequence = neighbour.utime, identifier, sequence
         motors.publish(f"MOTORS_{identifier}", command.encode())
         sequence += 1
-        handle(bus, 0.05)
+        handle([bus, monitor], 0.05)
     return 0
 
 
@@ -207,6 +211,7 @@ def main() -> int:
     parser.add_argument("--config")
     parser.add_argument("--id", type=int)
     parser.add_argument("--lcm-url")
+    parser.add_argument("--monitor-url")
     parser.add_argument("--vehicle-url-template")
     parser.add_argument("--realtime", action="store_true")
     parser.add_argument("--output")

@@ -804,15 +804,24 @@ def test_forged_neighbour_messages_change_nothing_but_a_counter(namespace, tmp_p
                                       "--out", str(out)])
         run.wait_for("every process is up: start", timeout=60)
         time.sleep(3.0)
+        sockets = namespace.run(["ss", "--udp", "--all", "--numeric", "--processes"], capture_output=True,
+                                text=True, timeout=10).stdout
         injector = namespace.run([sys.executable, "-c", INJECTOR, DEFAULT_LCM_URL, str(repeats)],
                                  capture_output=True, text=True, timeout=60,
                                  env=dict(os.environ, PYTHONPATH=_python_path()))
         code = run.finish(timeout=120)
         summary = _summary(out)
-        return (run, injector, code, summary), summary
+        return (run, injector, sockets, code, summary), summary
 
-    (run, injector, code, summary), reports = fly_on_an_undisturbed_machine(fly)
+    (run, injector, sockets, code, summary), reports = fly_on_an_undisturbed_machine(fly)
     assert injector.stdout.strip() == "sent", injector.stderr
+    # Who listens where (ss, from the kernel): only the launcher and the logger join the monitor
+    # group; every vehicle and the plant join the shared one.
+    listeners = {port: {name[:13] for line in sockets.splitlines() if f":{port} " in line
+                        for name in re.findall(r'\("([^"]+)",pid=', line)} for port in ("7667", "7668")}
+    assert "pigeon-logger" in listeners["7668"], sockets
+    assert all(name == "pigeon-logger" or name.startswith("python") for name in listeners["7668"]), sockets
+    assert {"pigeon-vehicl", "pigeon-plant-"} <= listeners["7667"], sockets
     assert_the_machine_did_not_stop(summary, reports)
     assert code == 0, run.stderr
     assert summary["metrics"]["collisions"] == {"vehicle_vehicle": 0, "vehicle_obstacle": 0}

@@ -455,8 +455,10 @@ def test_spy_is_a_command_and_its_options_are_checked(capsys):
     assert "spy_cli" in cli.COMMAND_MODULES
     arguments = cli.build_parser().parse_args(["spy", "--once", "--json", "--duration", "3", "--vehicles", "2"])
     assert arguments.func is spy_cli.run and arguments.duration == 3.0 and arguments.vehicles == 2
-    assert spy_cli.watched_urls(arguments) == ["udpm://239.255.76.67:7667?ttl=0", "udpm://239.255.76.67:7700?ttl=0",
-                                               "udpm://239.255.76.67:7701?ttl=0"]
+    assert spy_cli.watched_urls(arguments) == ["udpm://239.255.76.67:7667?ttl=0", "udpm://239.255.76.67:7668?ttl=0",
+                                               "udpm://239.255.76.67:7700?ttl=0", "udpm://239.255.76.67:7701?ttl=0"]
+    same = cli.build_parser().parse_args(["spy", "--lcm-url", "memq://", "--monitor-url", "memq://"])
+    assert spy_cli.watched_urls(same) == ["memq://"]
     for bad, fragment in ((["spy", "--json"], "--json: only with --once"),
                           (["spy", "--once", "--vehicle-url-template", "udpm://x:{port}"], "needs --vehicles"),
                           (["spy", "--once", "--vehicles", "1", "--vehicle-url-template", "udpm://{nope}"],
@@ -691,7 +693,7 @@ def test_spy_once_json_reports_every_shared_channel_at_its_true_rate(live_launch
     assert snapshot["plant"]["smallest_separation_m"] > 1.0
 
     per_vehicle = {entry["channel"]: entry for entry in with_vehicles["channels"]}
-    assert len(with_vehicles["urls"]) == 5
+    assert len(with_vehicles["urls"]) == 6  # shared, monitor and the four vehicles' own
     for vehicle in range(4):
         for name in (f"SENSORS_{vehicle}", f"MOTORS_{vehicle}"):
             assert per_vehicle[name]["type"] == _expected_type(name)

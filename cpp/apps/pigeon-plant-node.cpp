@@ -17,7 +17,8 @@
 namespace {
 
 const char* kUsage =
-    "usage: pigeon-plant-node --config FILE.json [--lcm-url URL] [--vehicle-url-template T] [--autostart]\n"
+    "usage: pigeon-plant-node --config FILE.json [--lcm-url URL] [--monitor-url URL] [--vehicle-url-template T]\n"
+    "                         [--autostart]"
     "                         [--realtime] [--sched-fifo PRIO] [--mlockall] [--cpu N] [--cpu-dma-latency US]\n";
 
 struct MotorSubscription {
@@ -45,10 +46,10 @@ int main(int argc, char** argv) {
   using namespace pigeon;
   SimulationConfig config;
   RealtimeOptions realtime_options;
-  std::string shared_url, url_template;
+  std::string shared_url, monitor_url, url_template;
   bool autostart = false;
   try {
-    const CommandLine command_line(argc, argv, {"config", "lcm-url", "vehicle-url-template", "sched-fifo", "cpu", "cpu-dma-latency"},
+    const CommandLine command_line(argc, argv, {"config", "lcm-url", "monitor-url", "vehicle-url-template", "sched-fifo", "cpu", "cpu-dma-latency"},
                                    {"autostart", "realtime", "mlockall", "help"});
     if (command_line.has("help")) {
       std::fputs(kUsage, stdout);
@@ -57,6 +58,7 @@ int main(int argc, char** argv) {
     config = load_simulation_config_file(command_line.require("config"));
     realtime_options = realtime_options_from(command_line);
     shared_url = command_line.value("lcm-url", kDefaultSharedUrl);
+    monitor_url = command_line.value("monitor-url", kDefaultMonitorUrl);
     url_template = command_line.value("vehicle-url-template", kDefaultVehicleUrlTemplate);
     autostart = command_line.has("autostart");
   } catch (const std::exception& error) {
@@ -73,6 +75,7 @@ int main(int argc, char** argv) {
     const int count = config.vehicle_count;
     std::vector<std::unique_ptr<LcmEndpoint>> owned;
     owned.emplace_back(new LcmEndpoint(shared_url));
+    owned.emplace_back(new LcmEndpoint(monitor_url));  // published to only: never joined
     for (int i = 0; i < count; ++i) owned.emplace_back(new LcmEndpoint(vehicle_url(url_template, i)));
     std::vector<LcmEndpoint*> endpoints;  // index PlantRuntime::vehicle_endpoint(i) is vehicle i's URL
     for (const auto& endpoint : owned) endpoints.push_back(endpoint.get());
@@ -94,9 +97,9 @@ int main(int argc, char** argv) {
     ReceiveThread receive_thread(receivers);
 
     apply_loop_thread_options(realtime_options, &realtime);
-    std::fprintf(stderr, "pigeon-plant-node: %d vehicles, %d obstacles, %d Hz physics, %.1f s; shared %s, vehicles %s; %s\n",
+    std::fprintf(stderr, "pigeon-plant-node: %d vehicles, %d obstacles, %d Hz physics, %.1f s; shared %s, monitor %s, vehicles %s; %s\n",
                  count, static_cast<int>(config.obstacles.size()), config.physics_rate_hz, config.duration,
-                 shared_url.c_str(), url_template.c_str(), realtime.summary().c_str());
+                 shared_url.c_str(), monitor_url.c_str(), url_template.c_str(), realtime.summary().c_str());
 
     enum { kPhysics, kStatus };
     PeriodicLoop loops[] = {PeriodicLoop("physics", config.physics_rate_hz, MissedDeadlinePolicy::CatchUp),

@@ -14,7 +14,7 @@
 namespace {
 
 const char* kUsage =
-    "usage: pigeon-vehicle-node --id I --config FILE.json [--lcm-url URL] [--vehicle-url-template T]\n"
+    "usage: pigeon-vehicle-node --id I --config FILE.json [--lcm-url URL] [--monitor-url URL] [--vehicle-url-template T]\n"
     "                           [--realtime] [--sched-fifo PRIO] [--mlockall] [--cpu N] [--cpu-dma-latency US]\n";
 
 struct Subscription {
@@ -58,9 +58,9 @@ int main(int argc, char** argv) {
   int id = 0;
   SimulationConfig config;
   RealtimeOptions realtime_options;
-  std::string shared_url, vehicle_url_value;
+  std::string shared_url, monitor_url, vehicle_url_value;
   try {
-    const CommandLine command_line(argc, argv, {"id", "config", "lcm-url", "vehicle-url-template", "sched-fifo", "cpu", "cpu-dma-latency"},
+    const CommandLine command_line(argc, argv, {"id", "config", "lcm-url", "monitor-url", "vehicle-url-template", "sched-fifo", "cpu", "cpu-dma-latency"},
                                    {"realtime", "mlockall", "help"});
     if (command_line.has("help")) {
       std::fputs(kUsage, stdout);
@@ -71,6 +71,7 @@ int main(int argc, char** argv) {
     if (!command_line.has("id")) throw std::invalid_argument("--id: required");
     realtime_options = realtime_options_from(command_line);
     shared_url = command_line.value("lcm-url", kDefaultSharedUrl);
+    monitor_url = command_line.value("monitor-url", kDefaultMonitorUrl);
     vehicle_url_value = vehicle_url(command_line.value("vehicle-url-template", kDefaultVehicleUrlTemplate), id);
   } catch (const std::exception& error) {
     std::fprintf(stderr, "pigeon-vehicle-node: %s\n%s", error.what(), kUsage);
@@ -85,7 +86,8 @@ int main(int argc, char** argv) {
     VehicleRuntime runtime(config, id);
     LcmEndpoint shared(shared_url);
     LcmEndpoint own(vehicle_url_value);
-    LcmEndpoint* endpoints[] = {&shared, &own};  // VehicleRuntime::kSharedEndpoint, kVehicleEndpoint
+    LcmEndpoint monitor(monitor_url);  // published to only: never joined, so never woken by it
+    LcmEndpoint* endpoints[] = {&shared, &own, &monitor};  // VehicleRuntime::k*Endpoint
 
     Subscription sensors{&runtime, kSensors}, neighbours{&runtime, kNeighbours}, obstacles{&runtime, kObstacles},
         commands{&runtime, kCommands};
@@ -99,8 +101,8 @@ int main(int argc, char** argv) {
     ReceiveThread receive_thread(receivers);
 
     apply_loop_thread_options(realtime_options, &realtime);
-    std::fprintf(stderr, "pigeon-vehicle-node %d: shared %s, own %s; %s\n", id, shared_url.c_str(),
-                 vehicle_url_value.c_str(), realtime.summary().c_str());
+    std::fprintf(stderr, "pigeon-vehicle-node %d: shared %s, own %s, monitor %s; %s\n", id, shared_url.c_str(),
+                 vehicle_url_value.c_str(), monitor_url.c_str(), realtime.summary().c_str());
 
     enum { kLaw, kAttitude, kRate, kStatus };
     PeriodicLoop loops[] = {PeriodicLoop("law", kLawLoopHz), PeriodicLoop("attitude", kAttitudeLoopHz),
@@ -129,9 +131,9 @@ int main(int argc, char** argv) {
           }
           return !runtime.stop_requested() && !receive_thread.failed();
         },
-        [&](int) { publish_all(*produced, endpoints, 2); });
+        [&](int) { publish_all(*produced, endpoints, VehicleRuntime::kEndpointCount); });
 
-    publish_all(runtime.status_step(time_now(), timings, 3, realtime, true), endpoints, 2);
+    publish_all(runtime.status_step(time_now(), timings, 3, realtime, true), endpoints, VehicleRuntime::kEndpointCount);
     stop.store(true);
     for (int loop = kLaw; loop <= kRate; ++loop) print_timing(id, loops[loop].timing());
     const NeighbourCounters counters = runtime.neighbours().counters();

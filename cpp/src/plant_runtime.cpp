@@ -213,7 +213,7 @@ struct PlantRuntime::Implementation {
       g.motor_commands_received[i] = static_cast<std::int64_t>(motor_commands_received[i].load(std::memory_order_relaxed));
       g.motor_commands_rejected[i] = static_cast<std::int64_t>(motor_commands_rejected[i].load(std::memory_order_relaxed));
     }
-    if (ground_truth_buffer.encode(g)) ground_truth_buffer.add_to(&physics_out, kSharedEndpoint, kGroundTruthChannel);
+    if (ground_truth_buffer.encode(g)) ground_truth_buffer.add_to(&physics_out, kMonitorEndpoint, kGroundTruthChannel);
   }
 
   void add_obstacles(const RuntimeTime& now) noexcept {
@@ -362,7 +362,7 @@ const OutgoingMessages& PlantRuntime::status_step(const RuntimeTime& now, const 
   timing.utime = now.utime;
   timing.sequence = s.loop_timing_sequence++;
   fill_loop_statistics(physics, &timing.loops[0]);
-  if (s.loop_timing_buffer.encode(timing)) s.loop_timing_buffer.add_to(&s.status_out, kSharedEndpoint, kPlantLoopTimingChannel);
+  if (s.loop_timing_buffer.encode(timing)) s.loop_timing_buffer.add_to(&s.status_out, kMonitorEndpoint, kPlantLoopTimingChannel);
   pigeon_msgs::heartbeat_t& heartbeat = s.heartbeat_message;
   heartbeat.utime = now.utime;
   heartbeat.sequence = s.heartbeat_sequence++;
@@ -373,7 +373,7 @@ const OutgoingMessages& PlantRuntime::status_step(const RuntimeTime& now, const 
   heartbeat.mode = static_cast<std::int8_t>(s.state);
   heartbeat.flight_time = s.flight_time();
   fill_realtime_status(realtime, &heartbeat);
-  if (s.heartbeat_buffer.encode(heartbeat)) s.heartbeat_buffer.add_to(&s.status_out, kSharedEndpoint, kHeartbeatChannel);
+  if (s.heartbeat_buffer.encode(heartbeat)) s.heartbeat_buffer.add_to(&s.status_out, kMonitorEndpoint, kHeartbeatChannel);
   return s.status_out;
 }
 

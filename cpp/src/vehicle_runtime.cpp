@@ -502,7 +502,7 @@ const OutgoingMessages& VehicleRuntime::law_step(const RuntimeTime& now) noexcep
   }
   s.fill_telemetry(now, sensors, fresh, reference, obstacle_count, sample);
   if (s.telemetry_buffer.encode(s.telemetry_message)) {
-    s.telemetry_buffer.add_to(&s.law_out, kSharedEndpoint, s.telemetry_channel_name.c_str());
+    s.telemetry_buffer.add_to(&s.law_out, kMonitorEndpoint, s.telemetry_channel_name.c_str());
   }
   return s.law_out;
 }
@@ -563,7 +563,7 @@ const OutgoingMessages& VehicleRuntime::status_step(const RuntimeTime& now, cons
   const int count = std::min(loop_count, 3);
   for (int k = 0; k < count; ++k) fill_loop_statistics(*loops[k], &timing.loops[k]);
   if (s.loop_timing_buffer.encode(timing)) {
-    s.loop_timing_buffer.add_to(&s.status_out, kSharedEndpoint, s.loop_timing_channel_name.c_str());
+    s.loop_timing_buffer.add_to(&s.status_out, kMonitorEndpoint, s.loop_timing_channel_name.c_str());
   }
   pigeon_msgs::heartbeat_t& heartbeat = s.heartbeat_message;
   heartbeat.utime = now.utime;
@@ -575,7 +575,7 @@ const OutgoingMessages& VehicleRuntime::status_step(const RuntimeTime& now, cons
   heartbeat.mode = static_cast<std::int8_t>(s.mode);
   heartbeat.flight_time = s.flight_time;
   fill_realtime_status(realtime, &heartbeat);
-  if (s.heartbeat_buffer.encode(heartbeat)) s.heartbeat_buffer.add_to(&s.status_out, kSharedEndpoint, kHeartbeatChannel);
+  if (s.heartbeat_buffer.encode(heartbeat)) s.heartbeat_buffer.add_to(&s.status_out, kMonitorEndpoint, kHeartbeatChannel);
   return s.status_out;
 }
 

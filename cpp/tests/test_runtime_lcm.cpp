@@ -154,7 +154,7 @@ void every_message_type_round_trips(lcm_t* lcm, Inbox* inbox) {
 void runtime_output_reaches_another_runtime() {
   const SimulationConfig config = pigeon_test::four_square_config();
   LcmEndpoint endpoint("memq://");
-  LcmEndpoint* endpoints[] = {&endpoint, &endpoint};
+  LcmEndpoint* endpoints[] = {&endpoint, &endpoint, &endpoint};
   VehicleRuntime sender(config, 1);
   VehicleRuntime receiver(config, 0);
   lcm_subscribe(
@@ -177,8 +177,8 @@ void runtime_output_reaches_another_runtime() {
   encode_message(sample, bytes.data(), static_cast<int>(bytes.size()));
   sender.receive_sensors(bytes.data(), static_cast<int>(bytes.size()), 10.0);
 
-  publish_all(sender.law_step(pigeon_test::at(10.001)), endpoints, 2);
-  publish_all(sender.rate_step(pigeon_test::at(10.002)), endpoints, 2);
+  publish_all(sender.law_step(pigeon_test::at(10.001)), endpoints, 3);
+  publish_all(sender.rate_step(pigeon_test::at(10.002)), endpoints, 3);
   handle_all(endpoint.receiver());
   CHECK(inbox.counts["NEIGHBOUR_STATE"] == 1);
   CHECK(inbox.counts["TELEMETRY_1"] == 1);
@@ -204,6 +204,63 @@ void runtime_output_reaches_another_runtime() {
   CHECK(receiver.neighbours().latest(1, &heard) && heard.sequence == 0);
 }
 
+// Where each channel goes: the vehicles' WLAN carries only what vehicles read (DESIGN: a process
+// wakes for every packet of a group it joins); monitoring goes to the monitor URL.
+void collect_endpoints(const OutgoingMessages& messages, std::map<std::string, std::vector<int>>* seen) {
+  for (int k = 0; k < messages.count(); ++k) {
+    std::string channel = messages[k].channel;
+    if (channel.rfind("TELEMETRY_", 0) == 0) channel = "TELEMETRY_<i>";
+    if (channel.rfind("LOOP_TIMING_", 0) == 0 && channel != kPlantLoopTimingChannel) channel = "LOOP_TIMING_<i>";
+    if (channel.rfind("SENSORS_", 0) == 0) channel = "SENSORS_" + std::to_string(messages[k].endpoint - 2);
+    (*seen)[channel].push_back(messages[k].endpoint);
+  }
+}
+
+void every_channel_goes_to_its_url() {
+  const SimulationConfig config = pigeon_test::four_square_config(0.05);  // ends (COMMAND stop) at 50 ms
+  PlantRuntime plant(config, true);
+  VehicleRuntime vehicle(config, 1);
+  const LoopTiming physics("physics", 1000000);
+  const LoopTiming vehicle_loops[] = {LoopTiming("law", 50000000), LoopTiming("attitude", 20000000),
+                                      LoopTiming("rate", 4000000)};
+  const LoopTiming* loops[] = {&vehicle_loops[0], &vehicle_loops[1], &vehicle_loops[2]};
+  const RealtimeStatus realtime;
+  std::map<std::string, std::vector<int>> plant_sent, vehicle_sent;
+  for (int tick = 0; tick < 200; ++tick) {
+    const OutgoingMessages& out = plant.physics_step(pigeon_test::at(tick * 0.001));
+    collect_endpoints(out, &plant_sent);
+    for (int k = 0; k < out.count(); ++k) {
+      if (std::strcmp(out[k].channel, "SENSORS_1") == 0) vehicle.receive_sensors(out[k].data, out[k].size, tick * 0.001);
+    }
+  }
+  collect_endpoints(plant.status_step(pigeon_test::at(0.1), physics, realtime), &plant_sent);
+  collect_endpoints(plant.status_step(pigeon_test::at(0.2), physics, realtime, true), &plant_sent);
+  collect_endpoints(vehicle.law_step(pigeon_test::at(0.2)), &vehicle_sent);
+  collect_endpoints(vehicle.attitude_step(pigeon_test::at(0.2)), &vehicle_sent);
+  collect_endpoints(vehicle.rate_step(pigeon_test::at(0.2)), &vehicle_sent);
+  collect_endpoints(vehicle.status_step(pigeon_test::at(0.2), loops, 3, realtime), &vehicle_sent);
+  const auto all_to = [](const std::vector<int>& endpoints, int expected) {
+    if (endpoints.empty()) return false;
+    for (int endpoint : endpoints) {
+      if (endpoint != expected) return false;
+    }
+    return true;
+  };
+  CHECK(all_to(plant_sent[kGroundTruthChannel], PlantRuntime::kMonitorEndpoint));
+  CHECK(all_to(plant_sent[kHeartbeatChannel], PlantRuntime::kMonitorEndpoint));
+  CHECK(all_to(plant_sent[kPlantLoopTimingChannel], PlantRuntime::kMonitorEndpoint));
+  CHECK(all_to(plant_sent[kObstaclesChannel], PlantRuntime::kSharedEndpoint));
+  CHECK(all_to(plant_sent[kCommandChannel], PlantRuntime::kSharedEndpoint));  // the stop at the end
+  for (int i = 0; i < config.vehicle_count; ++i) {
+    CHECK(all_to(plant_sent["SENSORS_" + std::to_string(i)], PlantRuntime::vehicle_endpoint(i)));
+  }
+  CHECK(all_to(vehicle_sent[kNeighbourStateChannel], VehicleRuntime::kSharedEndpoint));
+  CHECK(all_to(vehicle_sent["MOTORS_1"], VehicleRuntime::kVehicleEndpoint));
+  CHECK(all_to(vehicle_sent["TELEMETRY_<i>"], VehicleRuntime::kMonitorEndpoint));
+  CHECK(all_to(vehicle_sent["LOOP_TIMING_<i>"], VehicleRuntime::kMonitorEndpoint));
+  CHECK(all_to(vehicle_sent[kHeartbeatChannel], VehicleRuntime::kMonitorEndpoint));
+}
+
 }  // namespace
 
 int main() {
@@ -214,6 +271,8 @@ int main() {
   every_message_type_round_trips(lcm, &inbox);
   lcm_destroy(lcm);
   runtime_output_reaches_another_runtime();
+  every_channel_goes_to_its_url();
+  CHECK(std::string(kDefaultMonitorUrl) != kDefaultSharedUrl);
   CHECK(vehicle_url(kDefaultVehicleUrlTemplate, 3) == "udpm://239.255.76.67:7703?ttl=0");
   CHECK(vehicle_url("udpm://239.255.76.{id}:7667?ttl=0", 12) == "udpm://239.255.76.12:7667?ttl=0");
   CHECK(std::string(kDefaultSharedUrl).find("ttl=0") != std::string::npos);

@@ -1,5 +1,5 @@
-"""`pigeon-swarm launch --vehicles N [--scenario FILE] [--duration S] [--lcm-url URL] [--out DIR]
-[--realtime]`: flies a scenario with the distributed real-time runtime (one plant process, one
+"""`pigeon-swarm launch --vehicles N [--scenario FILE] [--duration S] [--lcm-url URL] [--monitor-url URL]
+[--out DIR] [--realtime]`: flies a scenario with the distributed real-time runtime (one plant process, one
 process per vehicle, a logger; launcher.py), then prints the metrics and the loop health and
 writes summary.json, metrics.json, trajectories.npz, the plots and the LCM log into --out (default
 ./out/launch-SCENARIO_NAME). Without --scenario it flies the paper's four-vehicle square through
@@ -43,7 +43,7 @@ def _positive_seconds(text: str) -> float:
 
 
 def register(subparsers) -> None:
-    from pigeonlcm.launcher import DEFAULT_LCM_URL, DEFAULT_VEHICLE_URL_TEMPLATE
+    from pigeonlcm.launcher import DEFAULT_LCM_URL, DEFAULT_MONITOR_URL, DEFAULT_VEHICLE_URL_TEMPLATE
 
     parser = subparsers.add_parser(
         "launch", help="fly a scenario with one process per vehicle over LCM, in real time",
@@ -56,7 +56,11 @@ def register(subparsers) -> None:
     parser.add_argument("--duration", type=_positive_seconds, default=None, metavar="S",
                         help="flight time in seconds (default: the scenario's)")
     parser.add_argument("--lcm-url", default=DEFAULT_LCM_URL, metavar="URL",
-                        help=f"shared LCM URL: neighbour state, telemetry, commands (default {DEFAULT_LCM_URL})")
+                        help=f"shared LCM URL, the vehicles' WLAN: neighbour state, obstacles, commands "
+                             f"(default {DEFAULT_LCM_URL})")
+    parser.add_argument("--monitor-url", default=DEFAULT_MONITOR_URL, metavar="URL",
+                        help="LCM URL of what no vehicle reads: ground truth, telemetry, loop timing, heartbeats "
+                             f"(default {DEFAULT_MONITOR_URL})")
     parser.add_argument("--vehicle-url-template", default=DEFAULT_VEHICLE_URL_TEMPLATE, metavar="T",
                         help="per-vehicle LCM URL for sensors and motors; {port} is 7700 + id "
                              f"(default {DEFAULT_VEHICLE_URL_TEMPLATE})")
@@ -66,8 +70,8 @@ def register(subparsers) -> None:
     parser.add_argument("--seed", type=seed_argument, default=None, help="override the scenario's seed")
     parser.add_argument("--no-plots", action="store_true", help="write no PNG plots")
     parser.add_argument("--log", choices=("all", "shared"), default="all",
-                        help="log every URL (default) or only the shared one, without the 250 Hz SENSORS_<I> and "
-                             "MOTORS_<I> of each vehicle (for large swarms)")
+                        help="log every URL (default) or only the shared and monitor ones, without the 250 Hz "
+                             "SENSORS_<I> and MOTORS_<I> of each vehicle (for large swarms)")
     parser.add_argument("--stop-grace", type=_positive_seconds, default=5.0, metavar="S",
                         help="seconds a process gets to exit on COMMAND stop, and again on SIGTERM, before it is "
                              "killed (default 5)")
@@ -102,7 +106,8 @@ def run(args: argparse.Namespace) -> int:
     scenario = load_launch_scenario(args.scenario, args.vehicles, args.duration)
     directory = args.out if args.out is not None else os.path.join("out", f"launch-{scenario.name}")
     check_output_directory(directory)
-    options = LaunchOptions(lcm_url=args.lcm_url, vehicle_url_template=args.vehicle_url_template,
+    options = LaunchOptions(lcm_url=args.lcm_url, monitor_url=args.monitor_url,
+                            vehicle_url_template=args.vehicle_url_template,
                             realtime=args.realtime, seed=args.seed, plots=not args.no_plots,
                             stop_grace=args.stop_grace, log_vehicle_urls=args.log == "all")
     try:

@@ -38,6 +38,9 @@ from pigeonlcm.summary import (COMMAND_START, COMMAND_STOP, FAILSAFE_MODES, FLIG
                                LOG_FILE_NAME, MODE_FORMATION, Decoder, format_runtime_table, mode_names, summarise)
 
 DEFAULT_LCM_URL = "udpm://239.255.76.67:7667?ttl=0"
+# GROUND_TRUTH, HEARTBEAT, TELEMETRY_<I>, LOOP_TIMING_*: read by the launcher, logger and spy, by no
+# vehicle, so kept off the group that every vehicle joins (and wakes for).
+DEFAULT_MONITOR_URL = "udpm://239.255.76.67:7668?ttl=0"
 DEFAULT_VEHICLE_URL_TEMPLATE = "udpm://239.255.76.67:{port}?ttl=0"
 VEHICLE_PORT_BASE = 7700
 BIN_DIR_VARIABLE = "PIGEONLCM_BIN_DIR"
@@ -235,20 +238,23 @@ class LiveState:
 
 
 class SharedBus:
-    """The launcher's LCM on the shared URL: it decodes GROUND_TRUTH, LOOP_TIMING_<I>, HEARTBEAT and
-    COMMAND into a LiveState and publishes commands."""
+    """The launcher's LCM: COMMAND on the shared URL (it publishes commands and hears the plant's
+    stop), GROUND_TRUTH, LOOP_TIMING_<I> and HEARTBEAT on the monitor URL, decoded into a LiveState."""
 
-    def __init__(self, url: str, vehicle_count: int) -> None:
+    def __init__(self, url: str, vehicle_count: int, monitor_url: Optional[str] = None) -> None:
         import lcm
 
         self.lcm = lcm.LCM(url)
+        self.monitor = self.lcm if monitor_url in (None, url) else lcm.LCM(monitor_url)
         self.vehicle_count = vehicle_count
         self.state = LiveState()
         self.decoder = Decoder()
         self.sequence = 0
         self._next_truth = 0.0
-        for channel in ("GROUND_TRUTH", "LOOP_TIMING_.*", "HEARTBEAT", "COMMAND"):
-            self.lcm.subscribe(channel, self._on_message)
+        self.lcm.subscribe("COMMAND", self._on_message)
+        for channel in ("GROUND_TRUTH", "LOOP_TIMING_.*", "HEARTBEAT"):
+            self.monitor.subscribe(channel, self._on_message)
+        self._instances = {instance.fileno(): instance for instance in (self.lcm, self.monitor)}
 
     def _on_message(self, channel: str, data: bytes) -> None:
         if channel == "GROUND_TRUTH":
@@ -289,10 +295,11 @@ class SharedBus:
         deadline = time.monotonic() + max(timeout_seconds, 0.0)
         while True:
             remaining = deadline - time.monotonic()
-            readable, _, _ = select.select([self.lcm.fileno()], [], [], max(remaining, 0.0))
+            readable, _, _ = select.select(list(self._instances), [], [], max(remaining, 0.0))
             if not readable:
                 return
-            self.lcm.handle()
+            for descriptor in readable:
+                self._instances[descriptor].handle()
             if time.monotonic() >= deadline:
                 return
 
@@ -316,6 +323,7 @@ class SharedBus:
 @dataclass
 class LaunchOptions:
     lcm_url: str = DEFAULT_LCM_URL
+    monitor_url: str = DEFAULT_MONITOR_URL
     vehicle_url_template: str = DEFAULT_VEHICLE_URL_TEMPLATE
     realtime: bool = False
     seed: Optional[int] = None
@@ -437,9 +445,10 @@ class Launcher:
         shared = options.lcm_url
         template = options.vehicle_url_template
         count = self.scenario.vehicle_count
-        common = ["--config", config_path, "--lcm-url", shared, "--vehicle-url-template", template]
+        common = ["--config", config_path, "--lcm-url", shared, "--monitor-url", options.monitor_url,
+                  "--vehicle-url-template", template]
         realtime = ["--realtime"] if options.realtime else []
-        urls = [shared]
+        urls = [shared] + ([options.monitor_url] if options.monitor_url != shared else [])
         if options.log_vehicle_urls:
             urls += [vehicle_url(template, vehicle) for vehicle in range(count)]
         logger = [executables["logger"], "--output", log_path]
@@ -538,9 +547,10 @@ class Launcher:
         log_path = os.path.join(self.directory, LOG_FILE_NAME)
         self._plan(config_path, log_path)  # finds the executables before anything is written
         try:
-            self._bus = SharedBus(self.options.lcm_url, self.scenario.vehicle_count)
+            self._bus = SharedBus(self.options.lcm_url, self.scenario.vehicle_count, self.options.monitor_url)
         except RuntimeError as error:  # LCM has printed why on stderr (usually: no multicast route)
-            raise LaunchError(f"--lcm-url {self.options.lcm_url}: LCM cannot open it ({error}); UDP multicast "
+            raise LaunchError(f"--lcm-url {self.options.lcm_url} / --monitor-url {self.options.monitor_url}: "
+                              f"LCM cannot open it ({error}); UDP multicast "
                               "needs a route, e.g. `sudo ip route add 224.0.0.0/4 dev lo` for this host only "
                               "(docs/launch.md)") from None
         os.makedirs(os.path.join(self.directory, "processes"), exist_ok=True)

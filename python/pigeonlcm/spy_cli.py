@@ -1,4 +1,4 @@
-"""`pigeon-swarm spy [--lcm-url URL] [--vehicles N [--vehicle-url-template T]] [--once [--json]]
+"""`pigeon-swarm spy [--lcm-url URL] [--monitor-url URL] [--vehicles N [--vehicle-url-template T]] [--once [--json]]
 [--duration S] [--window S]`: a live terminal view of the LCM traffic, like lcm-spy (spy.py,
 spy_view.py). `--once` listens for --duration seconds and prints one snapshot (--json: one JSON
 object for scripts) and exits 0. See docs/spy.md."""
@@ -19,7 +19,7 @@ DEFAULT_ONCE_SECONDS = 2.0
 
 
 def register(subparsers) -> None:
-    from pigeonlcm.launcher import DEFAULT_LCM_URL, DEFAULT_VEHICLE_URL_TEMPLATE
+    from pigeonlcm.launcher import DEFAULT_LCM_URL, DEFAULT_MONITOR_URL, DEFAULT_VEHICLE_URL_TEMPLATE
     from pigeonlcm.spy import DEFAULT_WINDOW_SECONDS
 
     parser = subparsers.add_parser(
@@ -30,6 +30,9 @@ def register(subparsers) -> None:
                     "See docs/spy.md.")
     parser.add_argument("--lcm-url", default=DEFAULT_LCM_URL, metavar="URL",
                         help=f"the shared LCM URL to watch (default {DEFAULT_LCM_URL})")
+    parser.add_argument("--monitor-url", default=DEFAULT_MONITOR_URL, metavar="URL",
+                        help="the monitor URL to watch too: ground truth, telemetry, loop timing, heartbeats "
+                             f"(default {DEFAULT_MONITOR_URL})")
     parser.add_argument("--vehicles", type=_vehicle_count, default=None, metavar="N",
                         help="also watch the per-vehicle URLs of vehicles 0..N-1 (SENSORS_<i>, MOTORS_<i> at 250 Hz; "
                              "off by default, they are kept off the shared group)")
@@ -54,7 +57,7 @@ def watched_urls(args) -> List[str]:
     if args.vehicle_url_template is not None and args.vehicles is None:
         raise UsageError("--vehicle-url-template: needs --vehicles N (how many vehicles' URLs to watch)")
     template = args.vehicle_url_template or DEFAULT_VEHICLE_URL_TEMPLATE
-    urls = [args.lcm_url]
+    urls = [args.lcm_url] + ([args.monitor_url] if args.monitor_url != args.lcm_url else [])
     for vehicle in range(args.vehicles or 0):
         try:
             url = vehicle_url(template, vehicle)
@@ -87,7 +90,7 @@ def run(args: argparse.Namespace) -> int:
     except ListenError as error:
         print(f"pigeon-swarm spy: error: {error}", file=sys.stderr)
         return 1
-    source = urls[0] + (f" (+{len(urls) - 1} vehicle URLs)" if len(urls) > 1 else "")
+    source = " + ".join(urls[:2]) + (f" (+{len(urls) - 2} vehicle URLs)" if len(urls) > 2 else "")
     if live:
         from pigeonlcm.spy_view import SpyView, run_live
 

@@ -15,14 +15,18 @@
 namespace pigeon {
 
 constexpr const char* kDefaultSharedUrl = "udpm://239.255.76.67:7667?ttl=0";
+// Monitoring traffic that no vehicle reads has its own port: every process that joins a group
+// wakes for every packet on it, and the vehicles join the shared one.
+constexpr const char* kDefaultMonitorUrl = "udpm://239.255.76.67:7668?ttl=0";
 constexpr const char* kDefaultVehicleUrlTemplate = "udpm://239.255.76.67:{port}?ttl=0";
 constexpr int kVehicleBasePort = 7700;
 
 // The template with "{port}" replaced by kVehicleBasePort + id and "{id}" by id.
 std::string vehicle_url(const std::string& url_template, int vehicle_id);
 
-// Channels. Shared URL: NEIGHBOUR_STATE, OBSTACLES, GROUND_TRUTH, COMMAND, HEARTBEAT,
-// TELEMETRY_<id>, LOOP_TIMING_<id>, LOOP_TIMING_PLANT. Vehicle URL: SENSORS_<id>, MOTORS_<id>.
+// Channels. Shared URL (the vehicles' WLAN): NEIGHBOUR_STATE, OBSTACLES, COMMAND. Monitor URL (only
+// the launcher, the logger and the spy listen): GROUND_TRUTH, HEARTBEAT, TELEMETRY_<id>,
+// LOOP_TIMING_<id>, LOOP_TIMING_PLANT. Vehicle URL: SENSORS_<id>, MOTORS_<id>.
 constexpr const char* kNeighbourStateChannel = "NEIGHBOUR_STATE";
 constexpr const char* kObstaclesChannel = "OBSTACLES";
 constexpr const char* kGroundTruthChannel = "GROUND_TRUTH";

@@ -36,9 +36,10 @@ struct PlantSafetyParameters {
 
 class PlantRuntime {
  public:
-  static constexpr int kSharedEndpoint = 0;  // GROUND_TRUTH, OBSTACLES, COMMAND, HEARTBEAT, LOOP_TIMING_PLANT
+  static constexpr int kSharedEndpoint = 0;   // OBSTACLES, COMMAND
+  static constexpr int kMonitorEndpoint = 1;  // GROUND_TRUTH, HEARTBEAT, LOOP_TIMING_PLANT
   // SENSORS_<i> goes to endpoint vehicle_endpoint(i), vehicle i's own URL.
-  static constexpr int vehicle_endpoint(int vehicle) { return 1 + vehicle; }
+  static constexpr int vehicle_endpoint(int vehicle) { return 2 + vehicle; }
 
   // Validates (validate_runtime_config) and preallocates; throws std::invalid_argument.
   // autostart: the flight clock starts at the first physics step instead of on COMMAND start.

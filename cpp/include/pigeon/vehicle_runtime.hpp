@@ -48,8 +48,10 @@ struct VehicleSafetyParameters {
 
 class VehicleRuntime {
  public:
-  static constexpr int kSharedEndpoint = 0;   // NEIGHBOUR_STATE, TELEMETRY_<id>, LOOP_TIMING_<id>, HEARTBEAT
+  static constexpr int kSharedEndpoint = 0;   // NEIGHBOUR_STATE
   static constexpr int kVehicleEndpoint = 1;  // MOTORS_<id>
+  static constexpr int kMonitorEndpoint = 2;  // TELEMETRY_<id>, LOOP_TIMING_<id>, HEARTBEAT
+  static constexpr int kEndpointCount = 3;
 
   // Validates (validate_runtime_config, the id) and preallocates; throws std::invalid_argument.
   VehicleRuntime(const SimulationConfig& config, int vehicle_id,
