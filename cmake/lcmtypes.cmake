@@ -11,8 +11,16 @@ function(pigeon_generate_lcmtypes cpp_dir_var python_dir_var)
   set(cpp_dir ${CMAKE_CURRENT_BINARY_DIR}/lcmtypes/cpp)
   set(python_dir ${CMAKE_CURRENT_BINARY_DIR}/lcmtypes/python)
   set(stamp ${CMAKE_CURRENT_BINARY_DIR}/lcmtypes/generated.stamp)
+  # Every generated header named as a product: without them Ninja, not knowing the command writes
+  # them, compiled sources against the previous headers in the build that regenerated them.
+  set(generated_headers "")
+  foreach(lcm_file ${lcm_files})
+    get_filename_component(type_name ${lcm_file} NAME_WE)
+    list(APPEND generated_headers ${cpp_dir}/pigeon_msgs/${type_name}.hpp)
+  endforeach()
   add_custom_command(
     OUTPUT ${stamp}
+    BYPRODUCTS ${generated_headers}
     COMMAND ${CMAKE_COMMAND} -E remove_directory ${cpp_dir}
     COMMAND ${CMAKE_COMMAND} -E remove_directory ${python_dir}
     COMMAND ${CMAKE_COMMAND} -E make_directory ${cpp_dir} ${python_dir}
