@@ -124,8 +124,8 @@ def fly(count: int, duration: float, realtime: bool, log: str, directory: str) -
     lost = sum(channel["lost"] or 0 for channel in summary["channels"].values())
     sent = sum(channel["sent"] or 0 for channel in summary["channels"].values())
     wall = flight_wall_time
-    # The plant's, the vehicles' and the logger's CPU time (the launcher reaps them with wait4).
-    cpu_seconds = sum(process["cpu_seconds"] or 0.0 for process in summary["processes"])
+    # The plant's, the vehicles' and the logger's CPU time (the launcher reaps them with wait4), not the witness's.
+    cpu_seconds = sum(process["cpu_seconds"] or 0.0 for process in summary["processes"] if process["role"] != "witness")
     in_formation = all(set(data["modes"]) <= {"waiting", "formation"} for data in summary["vehicles"].values())
     fresh = bool(ages) and max(ages) < NEIGHBOUR_AGE_BUDGET_MS
     reasons = [text for failed, text in (
@@ -157,6 +157,8 @@ def fly(count: int, duration: float, realtime: bool, log: str, directory: str) -
         "neighbour_state_age_on_arrival_ms": summary["neighbour_state_latency_ms"],
         "min_separation_m": (summary["metrics"] or {}).get("min_inter_vehicle_distance_m"),
         "collisions": (summary["metrics"] or {}).get("collisions"),
+        "machine_stalls": summary.get("machine_stalls"),
+        "machine_disturbed": bool((summary.get("machine_stalls") or {}).get("disturbed")),
         "passes": bool(real_time) and fraction is not None and fraction < OVERRUN_BUDGET,
     }
 
@@ -173,6 +175,9 @@ def main() -> int:
     parser.add_argument("--log", choices=("all", "shared"), default="all",
                         help="what the logger records (launch --log): all URLs, or the shared one only")
     parser.add_argument("--keep-going", action="store_true", help="try every count even after one fails")
+    parser.add_argument("--flights-when-disturbed", type=int, default=3, metavar="K",
+                        help="with --realtime: fly a count up to K times while the stall witness says the machine "
+                             "itself stopped for 20 ms or more (every flight is printed; default 3)")
     parser.add_argument("--json", metavar="FILE", help="also write the results as JSON")
     arguments = parser.parse_args()
     reason = namespace_unavailable_reason()
@@ -184,37 +189,48 @@ def main() -> int:
           f"{OVERRUN_BUDGET:.1%} of the vehicles' loop periods")
     print(f"{'N':>3} {'real time':>9} {'overruns':>9} {'wake p99':>9} {'compute p99':>11} {'plant ovr':>9} "
           f"{'cores':>5} {'age p99':>8} {'lost':>6} {'hop p50/p99 ms':>15} {'arrival age p50/p99 ms':>22} "
-          f"{'min sep':>7}")
+          f"{'min sep':>7} {'machine stall':>13}")
     results = []
     largest = None
     for count in sorted(arguments.counts):
-        with tempfile.TemporaryDirectory(prefix=f"scaling-{count}-") as directory:
-            result = fly(count, arguments.duration, arguments.realtime, arguments.log, directory)
-        results.append(result)
-        if "error" in result:
-            print(f"{count:>3} {result['error']}")
-        else:
-            hop, arrival = result["one_hop_latency_ms"], result["neighbour_state_age_on_arrival_ms"]
-            print(f"{count:>3} {'yes' if result['real_time'] else 'no':>9} "
-                  f"{show(result['vehicle_loop_overrun_fraction'], '{:.3%}'):>9} "
-                  f"{show(result['worst_wake_p99_us'], '{:.0f} us'):>9} "
-                  f"{show(result['worst_compute_p99_us'], '{:.0f} us'):>11} "
-                  f"{show(result['plant_physics_overrun_fraction'], '{:.2%}'):>9} "
-                  f"{show(result['cpu_cores_used'], '{:.2f}'):>5} "
-                  f"{show(result['neighbour_age_p99_ms'], '{:.1f}'):>8} {result['messages_lost']:>6} "
-                  f"{show(hop['p50'])}/{show(hop['p99']):>7} {show(arrival['p50']):>13}/{show(arrival['p99']):>8} "
-                  f"{show(result['min_separation_m'], '{:.2f}'):>7}", flush=True)
-            for reason in result["not_real_time_because"]:
-                print(f"      not real time: {reason}")
+        for _ in range(max(arguments.flights_when_disturbed, 1)):
+            with tempfile.TemporaryDirectory(prefix=f"scaling-{count}-") as directory:
+                result = fly(count, arguments.duration, arguments.realtime, arguments.log, directory)
+            results.append(result)
+            report(count, result)
+            if not result.get("machine_disturbed"):
+                break
         if result.get("passes"):
             largest = count
         elif not arguments.keep_going:
             break
-    print(f"largest N in real time with < {OVERRUN_BUDGET:.1%} overruns: {largest if largest is not None else 'none'}")
+    print(f"largest N in real time with < {OVERRUN_BUDGET:.1%} overruns: {largest if largest is not None else 'none'}"
+          " (judged on the last flight of each count)")
     if arguments.json:
         with open(arguments.json, "w", encoding="utf-8") as stream:
             json.dump({"duration_s": arguments.duration, "results": results, "largest": largest}, stream, indent=2)
     return 0
+
+
+def report(count: int, result: dict) -> None:
+    if "error" in result:
+        print(f"{count:>3} {result['error']}")
+        return
+    hop, arrival = result["one_hop_latency_ms"], result["neighbour_state_age_on_arrival_ms"]
+    print(f"{count:>3} {'yes' if result['real_time'] else 'no':>9} "
+          f"{show(result['vehicle_loop_overrun_fraction'], '{:.3%}'):>9} "
+          f"{show(result['worst_wake_p99_us'], '{:.0f} us'):>9} "
+          f"{show(result['worst_compute_p99_us'], '{:.0f} us'):>11} "
+          f"{show(result['plant_physics_overrun_fraction'], '{:.2%}'):>9} "
+          f"{show(result['cpu_cores_used'], '{:.2f}'):>5} "
+          f"{show(result['neighbour_age_p99_ms'], '{:.1f}'):>8} {result['messages_lost']:>6} "
+          f"{show(hop['p50'])}/{show(hop['p99']):>7} {show(arrival['p50']):>13}/{show(arrival['p99']):>8} "
+          f"{show(result['min_separation_m'], '{:.2f}'):>7} "
+          f"{show((result['machine_stalls'] or {}).get('largest_ms'), '{:.0f} ms'):>13}", flush=True)
+    for reason in result["not_real_time_because"]:
+        print(f"      not real time: {reason}")
+    if result["machine_disturbed"]:
+        print("      the machine itself stopped (stall witness): flown again unless this was the last flight")
 
 
 if __name__ == "__main__":

@@ -543,12 +543,18 @@ def test_a_vehicle_in_failsafe_makes_the_launch_fail_and_is_named(namespace, sta
     assert json.loads((out / "metrics.json").read_text())["success"] is False
 
 
+def _three_standins_with_an_exit(namespace, standin_bin, tmp_path, exit_plan):
+    """Three stand-in vehicles for 5 s; STANDIN_VEHICLE_EXIT="ID:T:STATUS" makes one exit."""
+    out = tmp_path / "out"
+    run = LauncherRun(namespace, ["--vehicles", "3", "--duration", "5", "--no-plots", "--out", str(out)],
+                      {BIN_DIR_VARIABLE: str(standin_bin), "STANDIN_VEHICLE_EXIT": exit_plan})
+    return run, out
+
+
 @needs_namespace
 @needs_messages
 def test_a_child_that_dies_is_reported_at_once_and_the_others_fly_on(namespace, standin_bin, tmp_path):
-    out = tmp_path / "out"
-    run = LauncherRun(namespace, ["--vehicles", "3", "--duration", "5", "--no-plots", "--out", str(out)],
-                      {BIN_DIR_VARIABLE: str(standin_bin), "STANDIN_VEHICLE_EXIT": "1:1.5:7"})
+    run, out = _three_standins_with_an_exit(namespace, standin_bin, tmp_path, "1:1.5:7")
     reported = run.wait_for(r"vehicle 1 \(pid \d+\) exited with status 7 at t = 1\.\d s", timeout=40)
     ended = run.wait_for(r"ended: the scenario's end", timeout=40)
     assert ended - reported > 2.0  # reported when it happened, not at the end
@@ -559,6 +565,27 @@ def test_a_child_that_dies_is_reported_at_once_and_the_others_fly_on(namespace, 
     assert statuses["vehicle 1"] == (7, True)
     assert statuses["vehicle 0"] == (0, False) and statuses["vehicle 2"] == (0, False)
     assert "FAILED" in run.stderr
+
+
+@needs_namespace
+@needs_messages
+def test_a_vehicle_that_hears_the_plants_stop_first_is_no_death(namespace, standin_bin, tmp_path):
+    # Vehicle 1 exits 0 at t = 4.9 s, as if the plant's COMMAND "stop" at the end (t = 5 s) had
+    # reached it before the launcher; the launcher waits for that stop before calling it a death.
+    run, out = _three_standins_with_an_exit(namespace, standin_bin, tmp_path, "1:4.9:0")
+    assert run.finish(timeout=60) == 0, run.stderr
+    assert "exited with status 0 at" not in run.stderr
+    summary = _summary(out)
+    assert summary["failed_vehicles"] == [] and summary["completed"]
+
+
+@needs_namespace
+@needs_messages
+def test_a_vehicle_that_exits_0_mid_flight_is_reported(namespace, standin_bin, tmp_path):
+    run, out = _three_standins_with_an_exit(namespace, standin_bin, tmp_path, "1:1.5:0")
+    run.wait_for(r"vehicle 1 \(pid \d+\) exited with status 0 at t = 1\.\d s", timeout=40)
+    assert run.finish(timeout=60) == 1
+    assert _summary(out)["failed_vehicles"] == [1]
 
 
 @needs_namespace
@@ -634,7 +661,7 @@ def _launch_real(namespace, out, arguments, timeout):
 
 # The host of this project's VM now and then stops both CPUs for 80-165 ms (docs/runtime.md, Machine
 # stalls); no process meets a deadline through that, and a vehicle rightly enters the failsafe
-# after it. A flight in which the stall witness (SCHED_FIFO 99 on every CPU) saw the machine stop
+# after it. A flight in which the stall witness (SCHED_DEADLINE, above every loop) saw the machine stop
 # for 20 ms or more is flown again, up to this many flights in all; the budgets are then asserted,
 # unchanged, on the first flight the machine did not disturb, or on the last one, which fails.
 FLIGHTS_BEFORE_GIVING_UP = 3

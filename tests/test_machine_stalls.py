@@ -1,5 +1,6 @@
-"""The stall witness's report as summary.json carries it, and the real witness against a stall
-that a test makes itself (SIGSTOP of the witness: to it, its CPUs stopped)."""
+"""The stall witness's report as summary.json carries it, the real witness against a stall that a
+test makes itself (SIGSTOP of the witness: to it, its CPUs stopped), and the witness against the
+kernel's real-time throttling, which it must not take for the machine's stall."""
 
 from __future__ import annotations
 
@@ -7,6 +8,7 @@ import json
 import os
 import signal
 import subprocess
+import sys
 import time
 
 import pytest
@@ -17,7 +19,8 @@ from pigeonlcm.machine_stalls import (DISTURBING_STALL_MS, WITNESS_FILE_NAME, de
 
 
 def _report(stalls_per_cpu, largest):
-    return {"period_us": 1000.0, "threshold_ms": 10.0, "sched_fifo_priority": 99, "memory_locked": True,
+    return {"period_us": 1000.0, "threshold_ms": 10.0, "sched_fifo_priority": 0, "memory_locked": True,
+            "scheduling": "SCHED_DEADLINE 50 us every 1000 us, not pinned",
             "problems": [], "monotonic_start_s": 100.0, "monotonic_end_s": 130.0,
             "cpus": [{"cpu": cpu, "wakeups": 30000, "wakeup_latency_us": {"p50": 30.0, "p99": 90.0, "max": largest},
                       "stalls": stalls, "stalls_not_kept": 0} for cpu, stalls in enumerate(stalls_per_cpu)],
@@ -31,7 +34,7 @@ def test_a_report_with_a_long_stall_is_disturbed(tmp_path):
     stalls = read_machine_stalls(str(tmp_path))
     assert stalls["disturbed"] and stalls["stall_count"] == 3 and stalls["largest_ms"] == 150.5
     assert [stall["seconds_after_start"] for stall in stalls["stalls"]] == [5.0, 13.3, 13.302]  # in time order
-    assert stalls["witness"] == "SCHED_FIFO 99 thread pinned to each of 2 CPUs, every 1000 us"
+    assert stalls["witness"] == "2 threads, SCHED_DEADLINE 50 us every 1000 us, not pinned"
     line = describe_machine_stalls(stalls)
     assert "3 of 10 ms or more, largest 150.5 ms" in line and "not the runtime's" in line
 
@@ -95,3 +98,51 @@ def test_the_witness_refuses_bad_options_and_writes_nothing(tmp_path):
                                capture_output=True, text=True, timeout=10)
     assert completed.returncode == 2 and "cannot be written" in completed.stderr
     assert list(tmp_path.iterdir()) == []
+
+
+SPINNER = """
+import os, sys, time
+os.sched_setaffinity(0, {int(sys.argv[1])})
+os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(80))
+end = time.monotonic() + float(sys.argv[2])
+while time.monotonic() < end:
+    pass
+"""
+
+
+def _rt_throttling_reason():
+    if os.geteuid() != 0:
+        return "needs root for SCHED_FIFO and SCHED_DEADLINE"
+    try:
+        with open("/proc/sys/kernel/sched_rt_runtime_us", encoding="ascii") as stream:
+            if int(stream.read()) < 0:
+                return "real-time throttling is off on this kernel (sched_rt_runtime_us = -1)"
+    except OSError as error:
+        return f"sched_rt_runtime_us: {error}"
+    return None
+
+
+@pytest.mark.skipif(_rt_throttling_reason() is not None, reason=_rt_throttling_reason() or "")
+def test_the_witness_does_not_take_real_time_throttling_for_a_machine_stall(tmp_path):
+    # SCHED_FIFO threads spinning on every CPU (an overloaded runtime) get the kernel's real-time
+    # throttling: every SCHED_FIFO thread waits ~50 ms each second, a pinned FIFO 99 witness too.
+    # The SCHED_DEADLINE witness, exempt from it, runs on through those 50 ms.
+    witness = _witness()
+    reports = {"fifo": tmp_path / "fifo.json", "deadline": tmp_path / "deadline.json"}
+    witnesses = [subprocess.Popen([witness, "--output", str(reports["fifo"]), "--duration", "6", "--sched-fifo", "99",
+                                   "--mlockall"], stderr=subprocess.DEVNULL),
+                 subprocess.Popen([witness, "--output", str(reports["deadline"]), "--duration", "6",
+                                   "--sched-deadline", "--sched-fifo", "99", "--mlockall"], stderr=subprocess.DEVNULL)]
+    time.sleep(1.0)
+    spinners = [subprocess.Popen([sys.executable, "-c", SPINNER, str(cpu), "3.5"]) for cpu in range(os.cpu_count())]
+    for process in spinners + witnesses:
+        assert process.wait(timeout=30) == 0
+    fifo, deadline = (json.loads(reports[name].read_text()) for name in ("fifo", "deadline"))
+    assert deadline["scheduling"].startswith("SCHED_DEADLINE") and deadline["problems"] == []
+    throttled = [stall["monotonic_s"] for cpu in fifo["cpus"] for stall in cpu["stalls"]
+                 if 40.0 <= stall["late_ms"] <= 60.0]
+    assert len(throttled) >= 2, fifo  # the throttling happened
+    deadline_stalls = [stall["monotonic_s"] for cpu in deadline["cpus"] for stall in cpu["stalls"]]
+    # A stall of the host itself would stop both witnesses; the throttling stops only the FIFO one.
+    unseen = [when for when in throttled if all(abs(when - other) > 0.06 for other in deadline_stalls)]
+    assert len(unseen) >= 2, (throttled, deadline_stalls)

@@ -1,14 +1,22 @@
-// pigeon-stall-witness: one thread pinned to each online CPU at SCHED_FIFO 99 (when permitted),
-// waking every period on absolute CLOCK_MONOTONIC deadlines and recording every wake-up later
-// than the threshold (stall_witness.hpp). A thread of the highest priority, alone on its CPU,
-// late by tens of milliseconds means the machine stopped that CPU (on a virtual machine, its
-// host). Runs until SIGTERM, SIGINT or --duration, then writes the JSON report to --output.
+// pigeon-stall-witness: one watching thread per online CPU, waking every period on absolute
+// CLOCK_MONOTONIC deadlines and recording every wake-up later than the threshold
+// (stall_witness.hpp). With --sched-deadline the threads are SCHED_DEADLINE, above every
+// SCHED_FIFO thread and exempt from the kernel's real-time throttling (which holds all SCHED_FIFO
+// threads off for the rest of a second once they have used 95 % of it: the runtime's own
+// overload, not the machine's); such a thread late by tens of milliseconds means the machine
+// stopped (on a virtual machine, its host). Deadline threads cannot be pinned; otherwise each is
+// pinned to its CPU at --sched-fifo PRIO. Runs until SIGTERM, SIGINT or --duration, then writes
+// the JSON report to --output.
 #include <pthread.h>
 #include <sched.h>
+#include <sys/syscall.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <fstream>
 #include <string>
@@ -24,19 +32,44 @@ namespace {
 
 const char* kUsage =
     "usage: pigeon-stall-witness --output FILE.json [--period-us US] [--threshold-ms MS] [--duration S]\n"
-    "                            [--sched-fifo PRIO] [--mlockall]\n";
+    "                            [--sched-deadline] [--sched-fifo PRIO] [--mlockall]\n";
 
-// Pinned and at the priority before the first deadline; a CPU that refuses either is reported.
-void watch_cpu(pigeon::StallRecord* record, std::int64_t period_ns, std::int64_t end_ns, int priority,
-               const std::atomic<bool>& stop, std::atomic<int>* pin_failures) {
-  cpu_set_t set;
-  CPU_ZERO(&set);
-  CPU_SET(record->cpu(), &set);
-  if (pthread_setaffinity_np(pthread_self(), sizeof(set), &set) != 0) pin_failures->fetch_add(1);
-  if (priority > 0) {
-    sched_param parameters{};
-    parameters.sched_priority = priority;
-    pthread_setschedparam(pthread_self(), SCHED_FIFO, &parameters);
+// The kernel's struct sched_attr (glibc has no wrapper for sched_setattr).
+struct DeadlineAttributes {
+  std::uint32_t size;
+  std::uint32_t sched_policy;
+  std::uint64_t sched_flags;
+  std::int32_t sched_nice;
+  std::uint32_t sched_priority;
+  std::uint64_t sched_runtime, sched_deadline, sched_period;
+};
+
+constexpr std::uint64_t kDeadlineRuntimeNs = 50000;  // per period: far more than a wake-up takes
+
+int become_deadline_thread(std::int64_t period_ns) {
+  DeadlineAttributes attributes{};
+  attributes.size = sizeof(attributes);
+  attributes.sched_policy = SCHED_DEADLINE;
+  attributes.sched_runtime = kDeadlineRuntimeNs;
+  attributes.sched_deadline = attributes.sched_period = static_cast<std::uint64_t>(period_ns);
+  return syscall(SYS_sched_setattr, 0, &attributes, 0) == 0 ? 0 : errno;
+}
+
+// Deadline, or pinned and at the priority, before the first deadline; refusals are counted.
+void watch_cpu(pigeon::StallRecord* record, std::int64_t period_ns, std::int64_t end_ns, bool deadline_policy,
+               int priority, const std::atomic<bool>& stop, std::atomic<int>* refusals) {
+  if (deadline_policy) {
+    if (become_deadline_thread(period_ns) != 0) refusals->fetch_add(1);
+  } else {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    CPU_SET(record->cpu(), &set);
+    if (pthread_setaffinity_np(pthread_self(), sizeof(set), &set) != 0) refusals->fetch_add(1);
+    if (priority > 0) {
+      sched_param parameters{};
+      parameters.sched_priority = priority;
+      pthread_setschedparam(pthread_self(), SCHED_FIFO, &parameters);
+    }
   }
   std::int64_t deadline = pigeon::monotonic_now_ns() + period_ns;
   while (!stop.load(std::memory_order_relaxed) && deadline < end_ns) {
@@ -55,9 +88,10 @@ int main(int argc, char** argv) {
   std::string output;
   int period_us = 1000, threshold_ms = 10, duration_s = 0;
   RealtimeOptions options;
+  bool deadline_policy = false;
   try {
     const CommandLine command_line(argc, argv, {"output", "period-us", "threshold-ms", "duration", "sched-fifo"},
-                                   {"mlockall", "help"});
+                                   {"sched-deadline", "mlockall", "help"});
     if (command_line.has("help")) {
       std::fputs(kUsage, stdout);
       return 0;
@@ -68,6 +102,7 @@ int main(int argc, char** argv) {
     duration_s = command_line.integer("duration", duration_s, 0, 86400 * 7);
     options.sched_fifo_priority = command_line.integer("sched-fifo", 0, 1, 99);
     options.lock_memory = command_line.has("mlockall");
+    deadline_policy = command_line.has("sched-deadline");
   } catch (const std::exception& error) {
     std::fprintf(stderr, "pigeon-stall-witness: %s\n%s", error.what(), kUsage);
     return 2;
@@ -94,24 +129,40 @@ int main(int argc, char** argv) {
   }
   const int cpu_count = static_cast<int>(sysconf(_SC_NPROCESSORS_ONLN));
   const std::int64_t period_ns = static_cast<std::int64_t>(period_us) * 1000;
+  if (deadline_policy) {
+    // Tried once here, in a thread of its own, so that a refusal falls back to SCHED_FIFO for all.
+    int error = 0;
+    std::thread([&] { error = become_deadline_thread(period_ns); }).join();
+    if (error != 0) {
+      realtime.problems.push_back(std::string("SCHED_DEADLINE not applied (") + std::strerror(error) +
+                                  "): SCHED_FIFO instead, which the kernel's real-time throttling also holds off");
+      deadline_policy = false;
+    }
+  }
+  const std::string scheduling = deadline_policy ? "SCHED_DEADLINE " + std::to_string(kDeadlineRuntimeNs / 1000) + " us every " +
+                                              std::to_string(period_us) + " us, not pinned"
+                        : realtime.sched_priority > 0 ? "SCHED_FIFO " + std::to_string(realtime.sched_priority) + ", pinned"
+                                                      : std::string("SCHED_OTHER, pinned");
   const std::int64_t start_ns = monotonic_now_ns();
   const std::int64_t end_ns = duration_s > 0 ? start_ns + static_cast<std::int64_t>(duration_s) * 1000000000LL
                                              : INT64_MAX;
   std::vector<StallRecord> records;
   records.reserve(static_cast<std::size_t>(cpu_count));
   for (int cpu = 0; cpu < cpu_count; ++cpu) records.emplace_back(cpu, static_cast<std::int64_t>(threshold_ms) * 1000000);
-  std::atomic<int> pin_failures{0};
+  std::atomic<int> refusals{0};
   std::vector<std::thread> threads;
   for (StallRecord& record : records) {
-    threads.emplace_back(watch_cpu, &record, period_ns, end_ns, realtime.sched_priority, std::cref(stop), &pin_failures);
+    threads.emplace_back(watch_cpu, &record, period_ns, end_ns, deadline_policy, realtime.sched_priority,
+                         std::cref(stop), &refusals);
   }
-  std::fprintf(stderr, "pigeon-stall-witness: a watching thread pinned to each of %d CPUs, every %d us, stalls from %d ms; %s\n", cpu_count, period_us,
-               threshold_ms, realtime.summary().c_str());
+  std::fprintf(stderr, "pigeon-stall-witness: %d watching threads (%s), every %d us, stalls from %d ms; %s\n",
+               cpu_count, scheduling.c_str(), period_us, threshold_ms, realtime.summary().c_str());
   for (std::thread& thread : threads) thread.join();
-  if (pin_failures.load() > 0) {
-    realtime.problems.push_back(std::to_string(pin_failures.load()) + " watching threads could not be pinned");
+  if (refusals.load() > 0) {
+    realtime.problems.push_back(std::to_string(refusals.load()) + " watching threads could not be " +
+                                (deadline_policy ? "made SCHED_DEADLINE" : "pinned"));
   }
-  const std::string report = stall_report_json(records, period_ns, realtime, static_cast<double>(start_ns) * 1e-9,
+  const std::string report = stall_report_json(records, period_ns, scheduling, realtime, static_cast<double>(start_ns) * 1e-9,
                                                static_cast<double>(monotonic_now_ns()) * 1e-9);
   const std::string partial = output + ".partial";
   {

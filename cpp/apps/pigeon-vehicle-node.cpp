@@ -139,13 +139,15 @@ int main(int argc, char** argv) {
     const NeighbourCounters counters = runtime.neighbours().counters();
     std::fprintf(stderr,
                  "pigeon-vehicle-node %d: mode %s; neighbour messages accepted %llu, rejected %llu (non-finite %llu, "
-                 "unknown sender %llu, duplicate %llu, older %llu, malformed %llu); sensor silences %llu\n",
+                 "unknown sender %llu, duplicate %llu, older %llu, malformed %llu); neighbour restarts %llu; "
+                 "sensor silences %llu\n",
                  id, vehicle_mode_name(runtime.mode()), static_cast<unsigned long long>(counters.accepted),
                  static_cast<unsigned long long>(counters.rejected()), static_cast<unsigned long long>(counters.non_finite),
                  static_cast<unsigned long long>(counters.unknown_sender),
                  static_cast<unsigned long long>(counters.duplicate),
                  static_cast<unsigned long long>(counters.older_sequence),
                  static_cast<unsigned long long>(counters.malformed),
+                 static_cast<unsigned long long>(counters.sender_restarts),
                  static_cast<unsigned long long>(runtime.sensor_silence_episodes()));
     if (receive_thread.failed()) {
       std::fprintf(stderr, "pigeon-vehicle-node %d: the LCM receive thread failed\n", id);

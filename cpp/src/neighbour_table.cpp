@@ -42,6 +42,7 @@ NeighbourTable::NeighbourTable(int vehicle_count, int own_id, double timeout,
   }
   heard_.assign(count, 0);
   last_sequence_.assign(count, 0);
+  last_start_utime_.assign(count, 0);
   slots_.reset(new Seqlock<NeighbourReport>[count]);
   reader_copies_.assign(count, NeighbourReport());
   reader_has_copy_.assign(count, 0);
@@ -62,7 +63,13 @@ NeighbourScreening NeighbourTable::offer(const NeighbourReport& report) noexcept
     return NeighbourScreening::NonFinite;
   }
   const std::size_t sender = static_cast<std::size_t>(report.sender_id);
-  if (heard_[sender] != 0) {
+  if (heard_[sender] != 0 && report.sender_start_utime > last_start_utime_[sender]) {
+    sender_restarts_.fetch_add(1, std::memory_order_relaxed);  // a new sequence: accepted below
+  } else if (heard_[sender] != 0) {
+    if (report.sender_start_utime < last_start_utime_[sender]) {
+      older_sequence_.fetch_add(1, std::memory_order_relaxed);  // still in flight from before the restart
+      return NeighbourScreening::OlderSequence;
+    }
     if (report.sequence == last_sequence_[sender]) {
       duplicate_.fetch_add(1, std::memory_order_relaxed);
       return NeighbourScreening::Duplicate;
@@ -74,6 +81,7 @@ NeighbourScreening NeighbourTable::offer(const NeighbourReport& report) noexcept
   }
   heard_[sender] = 1;
   last_sequence_[sender] = report.sequence;
+  last_start_utime_[sender] = report.sender_start_utime;
   slots_[sender].store(report);
   accepted_.fetch_add(1, std::memory_order_relaxed);
   return NeighbourScreening::Accepted;
@@ -122,6 +130,7 @@ NeighbourCounters NeighbourTable::counters() const noexcept {
   counters.duplicate = duplicate_.load(std::memory_order_relaxed);
   counters.older_sequence = older_sequence_.load(std::memory_order_relaxed);
   counters.malformed = malformed_.load(std::memory_order_relaxed);
+  counters.sender_restarts = sender_restarts_.load(std::memory_order_relaxed);
   return counters;
 }
 

@@ -27,8 +27,10 @@ void StallRecord::record(std::int64_t deadline_ns, std::int64_t wake_ns) noexcep
 }
 
 std::string stall_report_json(const std::vector<StallRecord>& records, std::int64_t period_ns,
-                              const RealtimeStatus& realtime, double monotonic_start_s, double monotonic_end_s) {
+                              const std::string& scheduling, const RealtimeStatus& realtime,
+                              double monotonic_start_s, double monotonic_end_s) {
   nlohmann::json report;
+  report["scheduling"] = scheduling;
   report["period_us"] = static_cast<double>(period_ns) / 1e3;
   report["threshold_ms"] = records.empty() ? 0.0 : static_cast<double>(records.front().threshold_ns()) / 1e6;
   report["sched_fifo_priority"] = realtime.sched_priority;

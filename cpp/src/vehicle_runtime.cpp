@@ -359,6 +359,7 @@ struct VehicleRuntime::Implementation {
   pigeon_msgs::loop_timing_t loop_timing_message{};
   pigeon_msgs::heartbeat_t heartbeat_message{};
   EncodedMessage motor_buffer, neighbour_buffer, telemetry_buffer, loop_timing_buffer, heartbeat_buffer;
+  std::int64_t start_utime = 0;  // us, the first law tick's wall clock
   std::int64_t motor_sequence = 0, neighbour_sequence = 0, telemetry_sequence = 0, loop_timing_sequence = 0,
                heartbeat_sequence = 0;
   OutgoingMessages law_out, attitude_out, rate_out, status_out;
@@ -405,6 +406,7 @@ void VehicleRuntime::receive_neighbour_state(const void* data, int size) noexcep
   NeighbourReport report;
   report.sender_id = m.sender_id;
   report.sequence = m.sequence;
+  report.sender_start_utime = m.sender_start_utime;
   report.utime = m.utime;
   report.flight_time = m.flight_time;
   report.in_formation = m.mode == pigeon_msgs::controller_telemetry_t::MODE_FORMATION;
@@ -456,6 +458,7 @@ void VehicleRuntime::receive_command(const void* data, int size) noexcept {
 const OutgoingMessages& VehicleRuntime::law_step(const RuntimeTime& now) noexcept {
   Implementation& s = *implementation_;
   s.law_out.clear();
+  if (s.start_utime == 0) s.start_utime = now.utime;  // what tells this run from an earlier one of the same id
   const SensorHandover& sensors = s.latest_sensors();
   const bool have_sensors = sensors.sequence >= 0;
   const bool fresh = s.sensors_fresh(sensors, now.monotonic);
@@ -490,6 +493,7 @@ const OutgoingMessages& VehicleRuntime::law_step(const RuntimeTime& now) noexcep
     pigeon_msgs::neighbour_state_t& n = s.neighbour_message;
     n.utime = now.utime - static_cast<std::int64_t>(std::llround(std::max(0.0, now.monotonic - sensors.receive_time) * 1e6));
     n.sequence = s.neighbour_sequence++;
+    n.sender_start_utime = s.start_utime;
     n.flight_time = sensors.flight_time;
     for (int axis = 0; axis < 3; ++axis) {
       n.position[axis] = sensors.position[axis];

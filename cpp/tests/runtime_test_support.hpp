@@ -104,6 +104,11 @@ class InProcessSwarm {
   pigeon::PlantRuntime& plant() { return plant_; }
   pigeon::VehicleRuntime& vehicle(int i) { return *vehicles_[i]; }
   void kill(int i) { alive_[i] = false; }
+  // Vehicle i's process started again: a new runtime, its sequences from 0.
+  void restart(int i) {
+    vehicles_[i].reset(new pigeon::VehicleRuntime(config_, i));
+    alive_[i] = true;
+  }
   void cut_sensors(int i, bool cut) { sensors_cut_[i] = cut; }
   // Every NEIGHBOUR_STATE payload a vehicle sent so far, in order (for replaying duplicates).
   const std::vector<std::vector<unsigned char>>& neighbour_payloads() const { return neighbour_payloads_; }

@@ -188,6 +188,36 @@ void dead_vehicle_goes_to_safe_descent_and_the_others_fly_on() {
   }
 }
 
+// Killed and started again mid-flight: its neighbours hear the new run (its sequence restarts at 0
+// with a later start time), and it flies back into the formation.
+void a_restarted_vehicle_is_heard_again_and_rejoins() {
+  InProcessSwarm swarm(pigeon_test::four_square_config(40.0));
+  swarm.run_until(8.0);
+  swarm.kill(3);
+  swarm.run_until(8.15);
+  swarm.restart(3);
+  double smallest_separation = 1e9;
+  swarm.run_until(20.0, [&] {
+    smallest_separation = std::fmin(smallest_separation, pigeon_test::minimum_separation(swarm.plant()));
+  });
+  NeighbourReport heard;
+  for (int i = 0; i < 3; ++i) {
+    CHECK(swarm.vehicle(i).neighbours().counters().sender_restarts == 1);
+    CHECK(swarm.vehicle(i).neighbours().latest(3, &heard));
+    CHECK(heard.sequence < 300 && swarm.plant().flight_time() - heard.flight_time < 0.1);
+    CHECK(swarm.vehicle(i).mode() == VehicleMode::Formation);
+  }
+  CHECK(swarm.vehicle(3).mode() == VehicleMode::Formation);
+  CHECK(swarm.plant().motor_state(3) == MotorCommandState::Fresh);
+  const FormationReference reference(pigeon_test::four_square_config().formation);
+  const double distance_to_slot =
+      (swarm.plant().vehicle_state(3).position - reference.reference(3, swarm.plant().flight_time()).position).norm();
+  std::printf("restarted vehicle: %.3f m from its slot at 20 s, min separation %.2f m\n", distance_to_slot,
+              smallest_separation);
+  CHECK(distance_to_slot < 0.2);
+  CHECK(smallest_separation >= 0.5);
+}
+
 void land_command_lands_and_the_plant_stops_the_flight() {
   InProcessSwarm swarm(pigeon_test::four_square_config(12.0));
   swarm.run_until(3.0);
@@ -276,6 +306,7 @@ int main() {
   sensor_silence_recovers_during_hold();
   sensor_silence_latches_once_descending();
   dead_vehicle_goes_to_safe_descent_and_the_others_fly_on();
+  a_restarted_vehicle_is_heard_again_and_rejoins();
   land_command_lands_and_the_plant_stops_the_flight();
   bad_neighbour_messages_change_nothing_but_counters();
   return pigeon_test::test_exit_code();

@@ -67,6 +67,28 @@ void screening() {
   CHECK(table.is_consensus_neighbour(0) && table.is_consensus_neighbour(2) && !table.is_consensus_neighbour(3));
 }
 
+// A vehicle restarted mid-flight counts its sequence from 0 again; its later start time says so.
+void a_restarted_sender_is_heard_again() {
+  NeighbourTable table(3, 0, 0.5, {1, 2});
+  NeighbourReport first = report(1, 900, 1.0);
+  first.sender_start_utime = 1000;
+  CHECK(table.offer(first) == NeighbourScreening::Accepted);
+  NeighbourReport restarted = report(1, 0, 5.0);
+  restarted.sender_start_utime = 4000000;
+  CHECK(table.offer(restarted) == NeighbourScreening::Accepted);
+  NeighbourReport heard;
+  CHECK(table.latest(1, &heard) && heard.sequence == 0 && heard.flight_time == 5.0);
+  restarted.sequence = 1;
+  CHECK(table.offer(restarted) == NeighbourScreening::Accepted);
+  CHECK(table.offer(restarted) == NeighbourScreening::Duplicate);
+  first.sequence = 901;  // still in flight from the earlier run: refused
+  CHECK(table.offer(first) == NeighbourScreening::OlderSequence);
+  CHECK(table.latest(1, &heard) && heard.sequence == 1 && heard.sender_start_utime == 4000000);
+  const NeighbourCounters counters = table.counters();
+  CHECK(counters.sender_restarts == 1 && counters.accepted == 3 && counters.older_sequence == 1);
+  CHECK(counters.duplicate == 1 && counters.rejected() == 2);
+}
+
 void staleness_and_law_inputs() {
   FormationDescription description;
   description.offsets = {Vector3(0, 0, 0), Vector3(1, 0, 0), Vector3(2, 0, 0), Vector3(3, 0, 0)};
@@ -168,6 +190,7 @@ void seqlock_never_tears() {
 
 int main() {
   screening();
+  a_restarted_sender_is_heard_again();
   staleness_and_law_inputs();
   constructor_rejects_bad_arguments();
   seqlock_never_tears();

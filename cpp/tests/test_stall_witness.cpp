@@ -62,8 +62,9 @@ void the_report_lists_every_cpu_and_its_stalls() {
   RealtimeStatus realtime;
   realtime.sched_priority = 99;
   realtime.problems.push_back("mlockall not applied: test");
-  const nlohmann::json report = nlohmann::json::parse(stall_report_json(records, kMillisecond, realtime, 1.0, 31.0));
+  const nlohmann::json report = nlohmann::json::parse(stall_report_json(records, kMillisecond, "SCHED_DEADLINE 50 us every 1000 us", realtime, 1.0, 31.0));
   CHECK(report["period_us"] == 1000.0 && report["threshold_ms"] == 10.0 && report["sched_fifo_priority"] == 99);
+  CHECK(report["scheduling"] == "SCHED_DEADLINE 50 us every 1000 us");
   CHECK(report["problems"].size() == 1 && report["monotonic_start_s"] == 1.0 && report["monotonic_end_s"] == 31.0);
   CHECK(report["cpus"].size() == 2 && report["cpus"][0]["stalls"].empty());
   CHECK(report["cpus"][1]["stalls"].size() == 1);

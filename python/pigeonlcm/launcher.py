@@ -459,7 +459,7 @@ class Launcher:
         if options.realtime and os.access(witness, os.X_OK):
             self.children.append(Child("stall witness", "witness",
                                        [witness, "--output", os.path.join(self.directory, WITNESS_FILE_NAME),
-                                        "--sched-fifo", "99", "--mlockall", "--threshold-ms",
+                                        "--sched-deadline", "--sched-fifo", "99", "--mlockall", "--threshold-ms",
                                         str(STALL_THRESHOLD_MS)],
                                        os.path.join(logs, "stall-witness.log")))
         self.children.append(Child("plant", "plant", [executables["plant"], *common, *realtime,
@@ -481,11 +481,14 @@ class Launcher:
                 continue
             if child.poll() is None:
                 continue
+            noticed_at = state.flight_time
+            if child.returncode == 0 and child.role in ("plant", "vehicle") and self._stop_arrives(0.5):
+                continue  # it heard the plant's COMMAND "stop" at the scenario's end before we did
             if child.role == "plant" and child.returncode == 0 and state.flight_time is not None \
                     and state.flight_time >= self.scenario.duration_s - 0.1:
                 return False  # it reached the end and exited (its COMMAND "stop" is still on the way)
             child.died_during_flight = True
-            when = f" at t = {self._bus.state.flight_time:.1f} s" if self._bus.state.flight_time is not None else ""
+            when = f" at t = {noticed_at:.1f} s" if noticed_at is not None else ""
             message = f"{child.name} (pid {child.pid}) {describe_exit(child.returncode)}{when}"
             tail = child.output_tail()
             self.failures.append(message)
@@ -495,6 +498,13 @@ class Launcher:
             if child.role == "plant":
                 plant_alive = False
         return plant_alive
+
+    def _stop_arrives(self, seconds: float) -> bool:
+        """Whether a COMMAND "stop" from another process is heard within seconds."""
+        deadline = time.monotonic() + seconds
+        while not self._bus.state.stop_seen and time.monotonic() < deadline:
+            self._bus.handle(0.05)
+        return self._bus.state.stop_seen
 
     def _stop_children(self, command_already_sent: bool) -> None:
         """Vehicles and plant first (COMMAND "stop", then SIGTERM, then SIGKILL), the logger last."""

@@ -1,7 +1,8 @@
-"""The machine's own stalls during a run, as pigeon-stall-witness measured them: one SCHED_FIFO 99
-thread pinned to each CPU, waking every millisecond. Such a thread late by tens of milliseconds
-means the machine stopped that CPU (on a virtual machine, its host), and every deadline missed then
-is the machine's, not the runtime's. The launcher runs the witness with --realtime; summary.json
+"""The machine's own stalls during a run, as pigeon-stall-witness measured them: one SCHED_DEADLINE
+thread per CPU, waking every millisecond, above every SCHED_FIFO loop and exempt from the kernel's
+real-time throttling (so the runtime's own overload does not show up here). Such a thread late by
+tens of milliseconds means the machine stopped (on a virtual machine, its host), and every
+deadline missed then is the machine's, not the runtime's. The launcher runs the witness with --realtime; summary.json
 carries what it saw under `machine_stalls`."""
 
 from __future__ import annotations
@@ -29,8 +30,7 @@ def read_machine_stalls(directory: str) -> Optional[Dict[str, Any]]:
                          for cpu in report["cpus"] for stall in cpu["stalls"]),
                         key=lambda stall: stall["seconds_after_start"])
         largest = float(report["largest_late_ms"])
-        return {"witness": f"SCHED_FIFO {int(report['sched_fifo_priority'])} thread pinned to each of "
-                           f"{len(report['cpus'])} CPUs, every {float(report['period_us']):g} us",
+        return {"witness": f"{len(report['cpus'])} threads, {report['scheduling']}",
                 "problems": list(report["problems"]),
                 "threshold_ms": float(report["threshold_ms"]),
                 "stall_count": int(report["stall_count"]),

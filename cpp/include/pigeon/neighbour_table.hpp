@@ -1,6 +1,6 @@
 // What a vehicle knows of the other vehicles: the last accepted neighbour-state report of each,
 // screened on arrival (non-finite, sender outside the roster, duplicated or older sequence numbers
-// are dropped and counted), handed from the receive thread to the law's loop through seqlocks,
+// are dropped and counted; a sender that restarted, with a later start time, begins a new sequence), handed from the receive thread to the law's loop through seqlocks,
 // and turned into the law's inputs with staleness: a neighbour whose report is older than the
 // timeout leaves the consensus sum but is still avoided at its extrapolated position.
 #pragma once
@@ -20,6 +20,7 @@ namespace pigeon {
 struct NeighbourReport {
   int sender_id = 0;
   std::int64_t sequence = 0;
+  std::int64_t sender_start_utime = 0;  // us, when the sender started: later means restarted
   std::int64_t utime = 0;      // us, sender's clock
   double flight_time = 0.0;    // s, the common flight clock at the sample
   double position[3] = {0.0, 0.0, 0.0};
@@ -34,7 +35,7 @@ enum class NeighbourScreening {
   NonFinite,
   UnknownSender,  // id outside [0, vehicle_count)
   Duplicate,      // the same sequence number as the last accepted one
-  OlderSequence,  // older than the last accepted one
+  OlderSequence,  // older than the last accepted one, or from before the sender's restart
 };
 
 struct NeighbourCounters {
@@ -45,6 +46,7 @@ struct NeighbourCounters {
   std::uint64_t duplicate = 0;
   std::uint64_t older_sequence = 0;
   std::uint64_t malformed = 0;  // counted by the decoder: undecodable or out-of-range fields
+  std::uint64_t sender_restarts = 0;  // accepted reports that began a sender's new sequence (not a rejection)
   std::uint64_t rejected() const { return non_finite + unknown_sender + duplicate + older_sequence + malformed; }
 };
 
@@ -87,12 +89,13 @@ class NeighbourTable {
   // Writer-owned screening state.
   std::vector<unsigned char> heard_;
   std::vector<std::int64_t> last_sequence_;
+  std::vector<std::int64_t> last_start_utime_;
   std::unique_ptr<Seqlock<NeighbourReport>[]> slots_;
   // Reader-owned: the last report copied out of each slot, used when a copy overlaps a write.
   std::vector<NeighbourReport> reader_copies_;
   std::vector<unsigned char> reader_has_copy_;
   std::atomic<std::uint64_t> accepted_{0}, own_messages_{0}, non_finite_{0}, unknown_sender_{0}, duplicate_{0},
-      older_sequence_{0}, malformed_{0};
+      older_sequence_{0}, malformed_{0}, sender_restarts_{0};
 };
 
 }  // namespace pigeon

@@ -1,8 +1,8 @@
 // How long the machine itself keeps a real-time thread from running. A virtual machine's host can
 // pause its CPUs for tens of milliseconds, and nothing the runtime does can meet a deadline then;
-// the witness (pigeon-stall-witness, one SCHED_FIFO 99 thread pinned to each CPU, waking on absolute
+// the witness (pigeon-stall-witness, one SCHED_DEADLINE thread per CPU, waking on absolute
 // deadlines) records those stalls so that a run's missed deadlines can be told apart from the
-// machine's. StallRecord is one CPU's bookkeeping, driven by times given as arguments.
+// machine's. StallRecord is one watching thread's bookkeeping, driven by times given as arguments.
 #pragma once
 
 #include <cstdint>
@@ -43,9 +43,10 @@ class StallRecord {
   std::uint64_t events_not_kept_ = 0;
 };
 
-// The witness's report: its settings, what of them took effect, and per CPU the wake-up latency
-// p50/p99/max and the stalls (times in s of CLOCK_MONOTONIC, lateness in ms).
+// The witness's report: its settings, how its threads were scheduled, what did not take effect,
+// and per CPU the wake-up latency p50/p99/max and the stalls (times in s of CLOCK_MONOTONIC,
+// lateness in ms).
 std::string stall_report_json(const std::vector<StallRecord>& records, std::int64_t period_ns,
-                              const RealtimeStatus& realtime, double monotonic_start_s, double monotonic_end_s);
+                              const std::string& scheduling, const RealtimeStatus& realtime, double monotonic_start_s, double monotonic_end_s);
 
 }  // namespace pigeon
