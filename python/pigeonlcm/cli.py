@@ -15,7 +15,7 @@ from types import ModuleType
 from typing import Iterator, List, Optional
 
 # Command modules in the order their commands are listed; each defines register(subparsers).
-COMMAND_MODULES = ("simulate_cli", "launch_cli", "experiment_cli", "log_cli", "spy_cli")
+COMMAND_MODULES = ("simulate_cli", "launch_cli", "node_cli", "experiment_cli", "log_cli", "spy_cli")
 
 
 class UsageError(Exception):
