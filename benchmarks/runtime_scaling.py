@@ -14,7 +14,10 @@ network namespace, and reads the run's summary.json:
   reported beside it, and so are the CPU cores the runtime used (the user + system time of the
   plant, the vehicles and the logger over the flight's wall time) and the messages the logger missed.
 
-The largest N that is real time with fewer than 0.1 % vehicle-loop overruns is the answer. While a
+The largest N that is real time with fewer than 0.1 % vehicle-loop overruns is the answer. With
+--realtime the launcher's stall witness (SCHED_DEADLINE) runs too; a count whose flight the machine
+itself stopped for 20 ms or more is flown again (--flights-when-disturbed, default 3 in all), and
+every flight is printed with the largest stall the witness saw. While a
 run flies, a probe publishes a neighbour_state_t-sized message on channel LATENCY_PROBE at 20 Hz with
 its send time in utime; the logger's receive timestamps give the one-hop latency (send to kernel
 receive on the loopback, under the load of the run) next to NEIGHBOUR_STATE's own age on arrival.
