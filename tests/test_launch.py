@@ -659,12 +659,12 @@ def _launch_real(namespace, out, arguments, timeout):
     return run, code
 
 
-# The host of this project's VM now and then stops both CPUs for 80-165 ms (docs/runtime.md, Machine
-# stalls); no process meets a deadline through that, and a vehicle rightly enters the failsafe
-# after it. A flight in which the stall witness (SCHED_DEADLINE, above every loop) saw the machine stop
-# for 20 ms or more is flown again, up to this many flights in all; the budgets are then asserted,
-# unchanged, on the first flight the machine did not disturb, or on the last one, which fails.
-FLIGHTS_BEFORE_GIVING_UP = 3
+# The host of this project's VM now and then stops both CPUs for 80-700 ms (docs/runtime.md, Machine
+# stalls); no process meets a deadline through that. A flight in which the stall witness
+# (SCHED_DEADLINE, above every loop) saw the machine stop for 20 ms or more is flown again, up to
+# this many flights in all; the tests then assert, unchanged, on the first flight the machine did
+# not disturb, or on the last one, and the timing budgets fail on a disturbed one.
+FLIGHTS_BEFORE_GIVING_UP = 4
 
 
 def _machine_stalls(summary: Optional[dict]) -> Optional[dict]:
@@ -713,11 +713,6 @@ def four_vehicle_flight(tmp_path_factory):
 
 
 @needs_runtime
-def test_four_vehicles_flew_while_the_machine_kept_running(four_vehicle_flight):
-    assert_the_machine_did_not_stop(four_vehicle_flight[2], four_vehicle_flight[3])
-
-
-@needs_runtime
 def test_four_vehicles_for_30_s_end_cleanly(four_vehicle_flight):
     run, code, summary, _ = four_vehicle_flight
     assert code == 0, run.stderr
@@ -744,6 +739,7 @@ def test_four_vehicles_run_with_the_realtime_settings(four_vehicle_flight):
 @needs_runtime
 def test_four_vehicles_meet_the_timing_budgets(four_vehicle_flight):
     summary = four_vehicle_flight[2]
+    assert_the_machine_did_not_stop(summary, four_vehicle_flight[3])
     for vehicle, data in summary["vehicles"].items():
         loops = data["loops"]
         assert loops is not None, f"vehicle {vehicle}: no LOOP_TIMING"
@@ -782,8 +778,7 @@ def test_a_vehicle_killed_mid_flight_is_reported_and_the_others_do_not_collide(n
         summary = _summary(out)
         return (out, reported - killed, code, summary), summary
 
-    (out, report_delay, code, summary), reports = fly_on_an_undisturbed_machine(fly)
-    assert_the_machine_did_not_stop(summary, reports)
+    (out, report_delay, code, summary), _ = fly_on_an_undisturbed_machine(fly)
     assert report_delay < 2.0
     assert code == 1
     assert summary["failed_vehicles"] == [2] and summary["completed"]
@@ -840,7 +835,7 @@ def test_forged_neighbour_messages_change_nothing_but_a_counter(namespace, tmp_p
         summary = _summary(out)
         return (run, injector, sockets, code, summary), summary
 
-    (run, injector, sockets, code, summary), reports = fly_on_an_undisturbed_machine(fly)
+    (run, injector, sockets, code, summary), _ = fly_on_an_undisturbed_machine(fly)
     assert injector.stdout.strip() == "sent", injector.stderr
     # Who listens where (ss, from the kernel): only the launcher and the logger join the monitor
     # group; every vehicle and the plant join the shared one.
@@ -849,7 +844,6 @@ def test_forged_neighbour_messages_change_nothing_but_a_counter(namespace, tmp_p
     assert "pigeon-logger" in listeners["7668"], sockets
     assert all(name == "pigeon-logger" or name.startswith("python") for name in listeners["7668"]), sockets
     assert {"pigeon-vehicl", "pigeon-plant-"} <= listeners["7667"], sockets
-    assert_the_machine_did_not_stop(summary, reports)
     assert code == 0, run.stderr
     assert summary["metrics"]["collisions"] == {"vehicle_vehicle": 0, "vehicle_obstacle": 0}
     for vehicle, data in summary["vehicles"].items():
@@ -876,8 +870,7 @@ def test_launch_and_simulate_agree_on_the_papers_square(namespace, tmp_path):
         summary = _summary(out)
         return (out, run, code, summary), summary
 
-    (out, run, code, summary), reports = fly_on_an_undisturbed_machine(fly)
-    assert_the_machine_did_not_stop(summary, reports)
+    (out, run, code, summary), _ = fly_on_an_undisturbed_machine(fly)
     assert code == 0, run.stderr
     modes = {vehicle: data["modes"] for vehicle, data in summary["vehicles"].items()}
     assert all(set(flown_modes) <= {"waiting", "formation"} for flown_modes in modes.values()), \

@@ -113,6 +113,7 @@ struct VehicleRuntime::Implementation {
       throw std::invalid_argument(
           "safety: expected a positive sensor timeout and descent speed, hold and recovery times >= 0");
     }
+    silence_ticks = std::max(1, static_cast<int>(std::ceil(safety.sensor_timeout * kRateLoopHz - 1e-9)));
     hover_thrust = config.vehicle.mass * kGravity / 4.0;
     descent_thrust = std::max(0.0, (config.vehicle.mass * kGravity - config.vehicle.linear_drag.z() * safety.descent_speed) / 4.0);
     initial_direction = config.formation.centre_velocity.head<2>();
@@ -155,9 +156,20 @@ struct VehicleRuntime::Implementation {
     return sensor_copy;
   }
 
-  bool sensors_fresh(const SensorHandover& sensors, double now) const noexcept {
-    return sensors.sequence >= 0 && now - sensors.receive_time <= safety.sensor_timeout;
+  // Sensor silence is counted in rate-loop ticks this vehicle ran without a new sample, not in
+  // wall time: when the whole machine stops (a virtual machine's host pausing it for 100-700 ms
+  // was seen), the plant and this loop stop together and the sensors were not silent; while this
+  // vehicle runs and the samples stop, it is silence within the timeout's worth of ticks.
+  void count_rate_tick(const SensorHandover& sensors) noexcept {
+    if (sensors.sequence != last_sample_sequence) {
+      last_sample_sequence = sensors.sequence;
+      ticks_without_new_sample = 0;
+    } else if (ticks_without_new_sample < silence_ticks) {
+      ++ticks_without_new_sample;
+    }
   }
+
+  bool sensors_fresh() const noexcept { return last_sample_sequence >= 0 && ticks_without_new_sample < silence_ticks; }
 
   // The flight clock: the plant's, carried by the last sample, advanced by the local clock since.
   double flight_clock(const SensorHandover& sensors, double now) noexcept {
@@ -336,6 +348,9 @@ struct VehicleRuntime::Implementation {
   VehicleMode mode = VehicleMode::Waiting;
   bool was_fresh = false;
   std::uint64_t silence_episodes = 0;
+  std::int64_t last_sample_sequence = -1;  // of the sample the last rate tick saw
+  int ticks_without_new_sample = 0;
+  int silence_ticks = 0;  // the sensor timeout in rate-loop ticks
   std::uint64_t failsafe_recoveries = 0;
   double fresh_since = 0.0;  // CLOCK_MONOTONIC s of the first fresh sample after a gap
   double flight_time = 0.0;
@@ -461,7 +476,7 @@ const OutgoingMessages& VehicleRuntime::law_step(const RuntimeTime& now) noexcep
   if (s.start_utime == 0) s.start_utime = now.utime;  // what tells this run from an earlier one of the same id
   const SensorHandover& sensors = s.latest_sensors();
   const bool have_sensors = sensors.sequence >= 0;
-  const bool fresh = s.sensors_fresh(sensors, now.monotonic);
+  const bool fresh = s.sensors_fresh();
   const double clock = s.flight_clock(sensors, now.monotonic);
   const SensorSample sample = s.to_sample(sensors);
 
@@ -515,7 +530,7 @@ const OutgoingMessages& VehicleRuntime::attitude_step(const RuntimeTime& now) no
   Implementation& s = *implementation_;
   s.attitude_out.clear();
   const SensorHandover& sensors = s.latest_sensors();
-  if (is_airborne_mode(s.mode) && s.sensors_fresh(sensors, now.monotonic)) {
+  if (is_airborne_mode(s.mode) && s.sensors_fresh()) {
     s.cascade.update_attitude(s.to_sample(sensors), 1.0 / kAttitudeLoopHz);
   }
   return s.attitude_out;
@@ -525,7 +540,8 @@ const OutgoingMessages& VehicleRuntime::rate_step(const RuntimeTime& now) noexce
   Implementation& s = *implementation_;
   s.rate_out.clear();
   const SensorHandover& sensors = s.latest_sensors();
-  const bool fresh = s.sensors_fresh(sensors, now.monotonic);
+  s.count_rate_tick(sensors);
+  const bool fresh = s.sensors_fresh();
   s.flight_clock(sensors, now.monotonic);
   s.update_mode(sensors, fresh, now.monotonic);
 

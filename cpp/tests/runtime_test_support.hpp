@@ -104,6 +104,11 @@ class InProcessSwarm {
   pigeon::PlantRuntime& plant() { return plant_; }
   pigeon::VehicleRuntime& vehicle(int i) { return *vehicles_[i]; }
   void kill(int i) { alive_[i] = false; }
+  // The whole machine stops for a while: the clock goes on, nothing runs.
+  void freeze(double seconds) {
+    tick_ += std::llround(seconds * 1000.0);
+    time_ = static_cast<double>(tick_) * 1e-3;
+  }
   // Vehicle i's process started again: a new runtime, its sequences from 0.
   void restart(int i) {
     vehicles_[i].reset(new pigeon::VehicleRuntime(config_, i));

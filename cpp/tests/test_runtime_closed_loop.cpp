@@ -218,6 +218,19 @@ void a_restarted_vehicle_is_heard_again_and_rejoins() {
   CHECK(smallest_separation >= 0.5);
 }
 
+// The machine stops for 300 ms, plant and vehicles together (as a virtual machine's host was seen
+// to do): no sample went missing while a vehicle ran, so no vehicle enters the failsafe.
+void a_machine_that_stops_altogether_is_no_sensor_silence() {
+  InProcessSwarm swarm(pigeon_test::four_square_config(40.0));
+  swarm.run_until(8.0);
+  swarm.freeze(0.3);
+  swarm.run_until(12.0);
+  for (int i = 0; i < 4; ++i) {
+    CHECK(swarm.vehicle(i).mode() == VehicleMode::Formation);
+    CHECK(swarm.vehicle(i).sensor_silence_episodes() == 0);
+  }
+}
+
 void land_command_lands_and_the_plant_stops_the_flight() {
   InProcessSwarm swarm(pigeon_test::four_square_config(12.0));
   swarm.run_until(3.0);
@@ -307,6 +320,7 @@ int main() {
   sensor_silence_latches_once_descending();
   dead_vehicle_goes_to_safe_descent_and_the_others_fly_on();
   a_restarted_vehicle_is_heard_again_and_rejoins();
+  a_machine_that_stops_altogether_is_no_sensor_silence();
   land_command_lands_and_the_plant_stops_the_flight();
   bad_neighbour_messages_change_nothing_but_counters();
   return pigeon_test::test_exit_code();

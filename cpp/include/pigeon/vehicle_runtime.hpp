@@ -37,7 +37,9 @@ enum class VehicleMode : std::int8_t {
 const char* vehicle_mode_name(VehicleMode mode);
 
 struct VehicleSafetyParameters {
-  double sensor_timeout = 0.1;      // s of sensor silence before the failsafe
+  // s of sensor silence before the failsafe, counted in the rate-loop ticks the vehicle ran without
+  // a new sample (a machine that stops altogether is no silence of the sensors)
+  double sensor_timeout = 0.1;
   double failsafe_hold_time = 2.0;  // s of holding before descending
   // s of fresh samples without a gap that end a hold and resume the formation; once the descent
   // has started the failsafe is latched.
