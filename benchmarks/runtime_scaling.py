@@ -16,7 +16,7 @@ network namespace, and reads the run's summary.json:
 
 The largest N that is real time with fewer than 0.1 % vehicle-loop overruns is the answer. With
 --realtime the launcher's stall witness (SCHED_DEADLINE) runs too; a count whose flight the machine
-itself stopped for 20 ms or more is flown again (--flights-when-disturbed, default 3 in all), and
+itself disturbed (summary machine_stalls.disturbed) is flown again (--flights-when-disturbed, default 3 in all), and
 every flight is printed with the largest stall the witness saw. While a
 run flies, a probe publishes a neighbour_state_t-sized message on channel LATENCY_PROBE at 20 Hz with
 its send time in utime; the logger's receive timestamps give the one-hop latency (send to kernel
@@ -180,7 +180,7 @@ def main() -> int:
     parser.add_argument("--keep-going", action="store_true", help="try every count even after one fails")
     parser.add_argument("--flights-when-disturbed", type=int, default=3, metavar="K",
                         help="with --realtime: fly a count up to K times while the stall witness says the machine "
-                             "itself stopped for 20 ms or more (every flight is printed; default 3)")
+                             "itself disturbed (machine_stalls.disturbed; every flight is printed; default 3)")
     parser.add_argument("--json", metavar="FILE", help="also write the results as JSON")
     arguments = parser.parse_args()
     reason = namespace_unavailable_reason()

@@ -661,9 +661,11 @@ def _launch_real(namespace, out, arguments, timeout):
 
 # The host of this project's VM now and then stops both CPUs for 80-700 ms (docs/runtime.md, Machine
 # stalls); no process meets a deadline through that. A flight in which the stall witness
-# (SCHED_DEADLINE, above every loop) saw the machine stop for 20 ms or more is flown again, up to
-# this many flights in all; the tests then assert, unchanged, on the first flight the machine did
-# not disturb, or on the last one, and the timing budgets fail on a disturbed one.
+# (SCHED_DEADLINE, above every loop) saw the machine stop long enough to break a budget by itself
+# (machine_stalls.disturbed: one stall >= 40 ms, or stalls overrunning 0.5 % of the rate periods)
+# is flown again, up to this many flights in all; the tests then assert, unchanged, on the first
+# flight the machine did not disturb, or on the last one, and the timing budgets fail on a
+# disturbed one.
 FLIGHTS_BEFORE_GIVING_UP = 4
 
 

@@ -14,8 +14,8 @@ import time
 import pytest
 
 from pigeonlcm.launcher import LaunchError, WITNESS_EXECUTABLE, find_executables
-from pigeonlcm.machine_stalls import (DISTURBING_STALL_MS, WITNESS_FILE_NAME, describe_machine_stalls,
-                                      read_machine_stalls)
+from pigeonlcm.machine_stalls import (DISTURBING_RATE_PERIOD_SHARE, DISTURBING_STALL_MS, WITNESS_FILE_NAME,
+                                      describe_machine_stalls, read_machine_stalls)
 
 
 def _report(stalls_per_cpu, largest):
@@ -39,11 +39,17 @@ def test_a_report_with_a_long_stall_is_disturbed(tmp_path):
     assert "3 of 10 ms or more, largest 150.5 ms" in line and "not the runtime's" in line
 
 
-def test_short_stalls_do_not_disturb(tmp_path):
-    (tmp_path / WITNESS_FILE_NAME).write_text(json.dumps(_report([[{"monotonic_s": 101.0, "late_ms": 12.0}], []],
-                                                                 DISTURBING_STALL_MS * 1e3 - 1.0)))
+def test_short_stalls_do_not_disturb_unless_they_add_up(tmp_path):
+    # 30 s of flight has 7500 rate periods; a 39 ms stall overruns 10 of them (0.13 %).
+    one = [{"monotonic_s": 101.0, "late_ms": DISTURBING_STALL_MS - 1.0}]
+    (tmp_path / WITNESS_FILE_NAME).write_text(json.dumps(_report([one, one], (DISTURBING_STALL_MS - 1.0) * 1e3)))
     stalls = read_machine_stalls(str(tmp_path))
     assert not stalls["disturbed"] and "not the runtime's" not in describe_machine_stalls(stalls)
+    assert stalls["stalled_rate_period_share"] == pytest.approx(10 / 7500)
+    # Four such stalls on one thread overrun 40 periods, 0.53 %: more than half the 1 % budget.
+    (tmp_path / WITNESS_FILE_NAME).write_text(json.dumps(_report([one * 4, []], (DISTURBING_STALL_MS - 1.0) * 1e3)))
+    stalls = read_machine_stalls(str(tmp_path))
+    assert stalls["disturbed"] and stalls["stalled_rate_period_share"] >= DISTURBING_RATE_PERIOD_SHARE
 
 
 def test_no_witness_and_a_broken_report_are_said_so(tmp_path):

@@ -8,13 +8,18 @@ carries what it saw under `machine_stalls`."""
 from __future__ import annotations
 
 import json
+import math
 import os
 from typing import Any, Dict, Optional
 
 WITNESS_FILE_NAME = "stall-witness.json"
 STALL_THRESHOLD_MS = 10
-# A stall this long alone misses five 250 Hz deadlines in a row; the machine disturbed the run.
-DISTURBING_STALL_MS = 20.0
+# The machine disturbed a run when its stalls alone could break a timing budget of the tests: one
+# stall this long can miss the law's 50 ms deadline, or the stalls together would overrun this
+# share of the 4 ms rate-loop periods (half the tests' 1 % budget).
+DISTURBING_STALL_MS = 40.0
+DISTURBING_RATE_PERIOD_SHARE = 0.005
+RATE_PERIOD_MS = 4.0
 
 
 def read_machine_stalls(directory: str) -> Optional[Dict[str, Any]]:
@@ -30,12 +35,18 @@ def read_machine_stalls(directory: str) -> Optional[Dict[str, Any]]:
                          for cpu in report["cpus"] for stall in cpu["stalls"]),
                         key=lambda stall: stall["seconds_after_start"])
         largest = float(report["largest_late_ms"])
+        duration_s = max(float(report["monotonic_end_s"]) - start, 1e-9)
+        # Periods a stall of L ms overruns: ceil(L / 4 ms); per watching thread, the worst of them.
+        stalled_periods = max((sum(math.ceil(float(stall["late_ms"]) / RATE_PERIOD_MS) for stall in cpu["stalls"])
+                               for cpu in report["cpus"]), default=0)
+        stalled_share = stalled_periods / (duration_s * 1000.0 / RATE_PERIOD_MS)
         return {"witness": f"{len(report['cpus'])} threads, {report['scheduling']}",
                 "problems": list(report["problems"]),
                 "threshold_ms": float(report["threshold_ms"]),
                 "stall_count": int(report["stall_count"]),
                 "largest_ms": largest,
-                "disturbed": largest >= DISTURBING_STALL_MS,
+                "stalled_rate_period_share": stalled_share,
+                "disturbed": largest >= DISTURBING_STALL_MS or stalled_share >= DISTURBING_RATE_PERIOD_SHARE,
                 "wakeup_latency_us": {str(cpu["cpu"]): cpu["wakeup_latency_us"] for cpu in report["cpus"]},
                 "stalls": stalls}
     except FileNotFoundError:
@@ -53,8 +64,9 @@ def describe_machine_stalls(stalls: Optional[Dict[str, Any]]) -> str:
     line = (f"machine stalls (the witness, {stalls['witness']}): {stalls['stall_count']} of "
             f"{stalls['threshold_ms']:g} ms or more, largest {stalls['largest_ms']:.1f} ms")
     if stalls["disturbed"]:
-        line += (f" - the machine itself stopped for {DISTURBING_STALL_MS:g} ms or more: deadlines missed "
-                 "then are not the runtime's")
+        line += (f" - the machine itself stopped long enough to break a timing budget alone ({DISTURBING_STALL_MS:g} ms "
+                 f"at once, or {DISTURBING_RATE_PERIOD_SHARE:.1%} of the 4 ms periods): deadlines missed then are "
+                 "not the runtime's")
     if stalls["problems"]:
         line += "; " + "; ".join(stalls["problems"])
     return line
