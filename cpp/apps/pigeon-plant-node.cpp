@@ -18,7 +18,7 @@ namespace {
 
 const char* kUsage =
     "usage: pigeon-plant-node --config FILE.json [--lcm-url URL] [--monitor-url URL] [--vehicle-url-template T]\n"
-    "                         [--autostart]"
+    "                         [--autostart]\n"
     "                         [--realtime] [--sched-fifo PRIO] [--mlockall] [--cpu N] [--cpu-dma-latency US]\n";
 
 struct MotorSubscription {

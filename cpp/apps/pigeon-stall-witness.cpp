@@ -139,10 +139,13 @@ int main(int argc, char** argv) {
       deadline_policy = false;
     }
   }
-  const std::string scheduling = deadline_policy ? "SCHED_DEADLINE " + std::to_string(kDeadlineRuntimeNs / 1000) + " us every " +
-                                              std::to_string(period_us) + " us, not pinned"
-                        : realtime.sched_priority > 0 ? "SCHED_FIFO " + std::to_string(realtime.sched_priority) + ", pinned"
-                                                      : std::string("SCHED_OTHER, pinned");
+  std::string scheduling = "SCHED_OTHER, pinned";
+  if (deadline_policy) {
+    scheduling = "SCHED_DEADLINE " + std::to_string(kDeadlineRuntimeNs / 1000) + " us every " +
+                 std::to_string(period_us) + " us, not pinned";
+  } else if (realtime.sched_priority > 0) {
+    scheduling = "SCHED_FIFO " + std::to_string(realtime.sched_priority) + ", pinned";
+  }
   const std::int64_t start_ns = monotonic_now_ns();
   const std::int64_t end_ns = duration_s > 0 ? start_ns + static_cast<std::int64_t>(duration_s) * 1000000000LL
                                              : INT64_MAX;

@@ -63,21 +63,18 @@ NeighbourScreening NeighbourTable::offer(const NeighbourReport& report) noexcept
     return NeighbourScreening::NonFinite;
   }
   const std::size_t sender = static_cast<std::size_t>(report.sender_id);
-  if (heard_[sender] != 0 && report.sender_start_utime > last_start_utime_[sender]) {
-    sender_restarts_.fetch_add(1, std::memory_order_relaxed);  // a new sequence: accepted below
-  } else if (heard_[sender] != 0) {
-    if (report.sender_start_utime < last_start_utime_[sender]) {
-      older_sequence_.fetch_add(1, std::memory_order_relaxed);  // still in flight from before the restart
-      return NeighbourScreening::OlderSequence;
-    }
-    if (report.sequence == last_sequence_[sender]) {
+  if (heard_[sender] != 0) {
+    // Reports are ordered by (sender's start time, sequence): a later start is the sender restarted.
+    const bool same_run = report.sender_start_utime == last_start_utime_[sender];
+    if (same_run && report.sequence == last_sequence_[sender]) {
       duplicate_.fetch_add(1, std::memory_order_relaxed);
       return NeighbourScreening::Duplicate;
     }
-    if (report.sequence < last_sequence_[sender]) {
+    if (report.sender_start_utime < last_start_utime_[sender] || (same_run && report.sequence < last_sequence_[sender])) {
       older_sequence_.fetch_add(1, std::memory_order_relaxed);
       return NeighbourScreening::OlderSequence;
     }
+    if (!same_run) sender_restarts_.fetch_add(1, std::memory_order_relaxed);
   }
   heard_[sender] = 1;
   last_sequence_[sender] = report.sequence;

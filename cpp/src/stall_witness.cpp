@@ -6,20 +6,19 @@
 
 namespace pigeon {
 
-StallRecord::StallRecord(int cpu, std::int64_t threshold_ns, int capacity)
-    : cpu_(cpu), threshold_ns_(threshold_ns), capacity_(static_cast<std::size_t>(capacity > 0 ? capacity : 0)) {
+StallRecord::StallRecord(int cpu, std::int64_t threshold_ns, int capacity) : cpu_(cpu), threshold_ns_(threshold_ns) {
   if (threshold_ns <= 0) {
     throw std::invalid_argument("threshold: " + std::to_string(threshold_ns) + " ns: expected a positive time");
   }
   if (capacity <= 0) throw std::invalid_argument("capacity: " + std::to_string(capacity) + ": expected at least 1");
-  events_.reserve(capacity_);
+  events_.reserve(static_cast<std::size_t>(capacity));
 }
 
 void StallRecord::record(std::int64_t deadline_ns, std::int64_t wake_ns) noexcept {
   const std::int64_t late = wake_ns - deadline_ns;
   wake_latency_.record(late);
   if (late < threshold_ns_) return;
-  if (events_.size() < capacity_) {
+  if (events_.size() < events_.capacity()) {
     events_.push_back(StallEvent{wake_ns, late});  // within the reserved capacity: no allocation
   } else {
     ++events_not_kept_;

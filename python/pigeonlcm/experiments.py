@@ -80,6 +80,16 @@ def _gains(**gains: float) -> Dict[str, Any]:
 # reaches the rear vehicles side-on (sensitivity to the geometry the paper leaves open).
 _CENTROID_CROSSING = {"formation": {"center": {"start": [0.0, 8.0, 2.0]}}}
 
+
+def _moving_obstacle_figures(paths: str, positions: str, distances: str) -> Tuple[Figure, ...]:
+    """The four figures of a moving-obstacle experiment; the arguments name the paper's figures."""
+    return (Figure("top_views", ("paper gains", "tuned"), "top_views",
+                   f"Paths with the obstacle's track and the swarm at the closest approach (cf. {paths})"),
+            Figure("positions", ("tuned",), "positions_velocities", f"Positions and velocities, tuned (cf. {positions})"),
+            Figure("distances", ("tuned",), "distances", f"Inter-vehicle distances, tuned (cf. {distances})"),
+            Figure("formation_error", ("tuned",), "formation_error",
+                   f"Formation error, the avoidance and the recovery, tuned (cf. {distances})"))
+
 EXPERIMENTS: Tuple[Experiment, ...] = (
     Experiment(
         name="fig07-two-vehicles",
@@ -130,13 +140,7 @@ EXPERIMENTS: Tuple[Experiment, ...] = (
                           role=SENSITIVITY, overrides=_CENTROID_CROSSING),
                   Variant("tuned, aimed at the centroid", "three-triangle-moving-obstacle.yaml", tuned=True,
                           role=SENSITIVITY, overrides=_CENTROID_CROSSING)),
-        figures=(Figure("top_views", ("paper gains", "tuned"), "top_views", "Paths with the obstacle's track and "
-                        "the swarm at the closest approach (cf. Fig. 12)"),
-                 Figure("positions", ("tuned",), "positions_velocities",
-                        "Positions and velocities, tuned (cf. Figs. 13, 14(a))"),
-                 Figure("distances", ("tuned",), "distances", "Inter-vehicle distances, tuned (cf. Fig. 14(b))"),
-                 Figure("formation_error", ("tuned",), "formation_error",
-                        "Formation error, the avoidance and the recovery, tuned (cf. Fig. 14(b))")),
+        figures=_moving_obstacle_figures("Fig. 12", "Figs. 13, 14(a)", "Fig. 14(b)"),
         notes="Why a tuned set although the paper's gains may pass every seed shown: they are not robust. The "
               "lateral term of (9) pushes a vehicle away from the side the crossing obstacle is on now, which is the "
               "side it is heading for, so with k_x_v = 0.65 a vehicle can race it and be caught: see the centroid "
@@ -151,13 +155,7 @@ EXPERIMENTS: Tuple[Experiment, ...] = (
         paper_values={"formation_recovery_time_s": 4.0},
         variants=(Variant("paper gains", "three-circle-moving-obstacle.yaml", role=PAPER_GAINS),
                   Variant("tuned", "three-circle-moving-obstacle.yaml", tuned=True, recovery_bound_s=4.0)),
-        figures=(Figure("top_views", ("paper gains", "tuned"), "top_views", "Paths with the obstacle's track and "
-                        "the swarm at the closest approach (cf. Fig. 15)"),
-                 Figure("positions", ("tuned",), "positions_velocities",
-                        "Positions and velocities, tuned (cf. Figs. 16, 17(a))"),
-                 Figure("distances", ("tuned",), "distances", "Inter-vehicle distances, tuned (cf. Fig. 17(b))"),
-                 Figure("formation_error", ("tuned",), "formation_error",
-                        "Formation error, the avoidance and the recovery, tuned (cf. Fig. 17(b))")),
+        figures=_moving_obstacle_figures("Fig. 15", "Figs. 16, 17(a)", "Fig. 17(b)"),
         notes="Why a tuned set: as for Figs. 12-14, the obstacle flies toward the side the lateral push sends the "
               "leading vehicle to (docs/experiments.md).",
     ),

@@ -37,9 +37,8 @@ class StallRecord {
  private:
   int cpu_;
   std::int64_t threshold_ns_;
-  std::size_t capacity_;
   LatencyHistogram wake_latency_;
-  std::vector<StallEvent> events_;
+  std::vector<StallEvent> events_;  // reserved to the capacity once: never grows
   std::uint64_t events_not_kept_ = 0;
 };
 
