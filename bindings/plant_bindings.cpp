@@ -11,6 +11,7 @@
 #include "numpy_conversion.hpp"
 #include "pigeon/attitude_command.hpp"
 #include "pigeon/quadrotor_plant.hpp"
+#include "pigeon/sensor_model.hpp"
 #include "pigeon/vehicle_cascade.hpp"
 #include "pigeon/wind_model.hpp"
 #include "register_bindings.hpp"

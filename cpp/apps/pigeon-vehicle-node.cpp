@@ -6,6 +6,7 @@
 #include <string>
 
 #include "pigeon/lcm_transport.hpp"
+#include "pigeon/loop_rates.hpp"
 #include "pigeon/periodic_loop.hpp"
 #include "pigeon/runtime_config_json.hpp"
 #include "pigeon/runtime_process.hpp"

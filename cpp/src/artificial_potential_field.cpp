@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "parameter_checks.hpp"
+#include "pigeon/formation_avoidance_law.hpp"
 
 namespace pigeon {
 namespace {

@@ -9,6 +9,7 @@
 
 #include "parameter_checks.hpp"
 #include "pigeon/artificial_potential_field.hpp"
+#include "pigeon/formation_avoidance_law.hpp"
 
 namespace pigeon {
 namespace {

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "pigeon/formation_reference.hpp"
+#include "pigeon/loop_rates.hpp"
 #include "pigeon/obstacle_field.hpp"
 #include "pigeon/runtime_config_json.hpp"
 #include "pigeon/seqlock.hpp"

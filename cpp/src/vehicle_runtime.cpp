@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "pigeon/formation_reference.hpp"
+#include "pigeon/loop_rates.hpp"
 #include "pigeon/runtime_config_json.hpp"
 #include "pigeon/seqlock.hpp"
 #include "pigeon/vehicle_cascade.hpp"

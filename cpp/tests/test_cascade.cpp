@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "pigeon/quadrotor_plant.hpp"
+#include "pigeon/sensor_model.hpp"
 #include "pigeon/vehicle_cascade.hpp"
 #include "test_support.hpp"
 

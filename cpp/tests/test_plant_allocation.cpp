@@ -6,6 +6,7 @@
 
 #include "allocation_counter.hpp"
 #include "pigeon/quadrotor_plant.hpp"
+#include "pigeon/sensor_model.hpp"
 #include "pigeon/vehicle_cascade.hpp"
 #include "pigeon/wind_model.hpp"
 #include "test_support.hpp"

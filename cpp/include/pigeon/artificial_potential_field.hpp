@@ -11,7 +11,7 @@
 #include <cstdint>
 #include <string>
 
-#include "pigeon/formation_avoidance_law.hpp"
+#include "pigeon/law_interface.hpp"
 #include "pigeon/math_types.hpp"
 
 namespace pigeon {

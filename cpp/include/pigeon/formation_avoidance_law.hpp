@@ -8,50 +8,11 @@
 #include <bitset>
 #include <cstdint>
 
+#include "pigeon/law_interface.hpp"
 #include "pigeon/law_parameters.hpp"
 #include "pigeon/math_types.hpp"
 
 namespace pigeon {
-
-// Obstacle ids index the engagement memory; ids must be below this.
-constexpr int kMaxTrackedObstacles = 256;
-
-struct NeighbourInput {
-  KinematicState state;                // as last heard (or extrapolated), m and m/s
-  KinematicState formation_reference;  // c_j: the neighbour's desired state
-  bool is_consensus_neighbour = false; // w_ij = 1: i hears j in the communication graph
-  bool is_fresh = true;                // stale neighbours leave the consensus sum, still avoided
-};
-
-struct ObstacleInput {
-  int id = 0;                          // stable across calls, 0 <= id < kMaxTrackedObstacles
-  Vector3 centre = Vector3::Zero();    // m; only x, y are used
-  Vector3 velocity = Vector3::Zero();  // m/s
-  double radius = 0.0;                 // m, horizontal radius of the obstacle's body
-};
-
-struct LawInputs {
-  KinematicState own;
-  KinematicState own_reference;                    // c_i
-  Vector3 reference_acceleration = Vector3::Zero(); // d/dt vc_i
-  const NeighbourInput* neighbours = nullptr;
-  int neighbour_count = 0;
-  const ObstacleInput* obstacles = nullptr;        // every obstacle the vehicle knows of
-  int obstacle_count = 0;
-};
-
-struct LawOutput {
-  Vector3 acceleration = Vector3::Zero();    // U_i after saturation, m/s^2
-  Vector3 formation_term = Vector3::Zero();  // k1d u_f
-  Vector3 collision_term = Vector3::Zero();  // -k2d sum u_c
-  Vector3 obstacle_term = Vector3::Zero();   // -k3d sum u_o
-  Vector2 flight_direction = Vector2(1.0, 0.0);
-  int detected_obstacle_count = 0;           // in the sector (6) or still engaged
-  int collision_active_count = 0;            // neighbours within R_c
-  bool speed_limited = false;
-  bool acceleration_limited = false;
-  bool input_rejected = false;               // this call's input was not finite; output is the last valid
-};
 
 class FormationAvoidanceLaw {
  public:

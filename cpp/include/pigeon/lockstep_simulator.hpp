@@ -10,54 +10,18 @@
 #include <utility>
 #include <vector>
 
-#include "pigeon/artificial_potential_field.hpp"
 #include "pigeon/formation_avoidance_law.hpp"
 #include "pigeon/formation_reference.hpp"
-#include "pigeon/model_predictive_controller.hpp"
+#include "pigeon/loop_rates.hpp"
 #include "pigeon/network_model.hpp"
 #include "pigeon/obstacle_field.hpp"
 #include "pigeon/quadrotor_plant.hpp"
 #include "pigeon/sensor_model.hpp"
+#include "pigeon/simulation_config.hpp"
 #include "pigeon/vehicle_cascade.hpp"
 #include "pigeon/wind_model.hpp"
 
 namespace pigeon {
-
-constexpr int kRateLoopHz = 250;
-constexpr int kAttitudeLoopHz = 50;
-constexpr int kLawLoopHz = 20;
-
-// Which controller runs in each vehicle's 20 Hz slot: the paper's law or one of the baselines.
-// All three take the same LawInputs and give a LawOutput, so everything else is the same.
-enum class FormationController { PaperLaw, ArtificialPotentialField, ModelPredictive };
-
-struct SimulationConfig {
-  int vehicle_count = 0;
-  std::vector<Vector3> initial_positions;  // m, one per vehicle
-  std::vector<double> initial_yaws;        // rad, empty: all zero
-  double duration = 60.0;                  // s
-  int physics_rate_hz = 1000;              // a multiple of 500
-  int record_rate_hz = 50;                 // divides physics_rate_hz
-  std::uint64_t seed = 1;
-  // A neighbour silent for longer leaves the consensus sum; it is still avoided at its position
-  // extrapolated from the last message.
-  double neighbour_timeout = 0.5;          // s
-  FormationDescription formation;
-  std::vector<std::pair<int, int>> edges;  // (j, i): i hears j (w_ij = 1)
-  std::vector<ObstacleDescription> obstacles;
-  FormationController controller = FormationController::PaperLaw;
-  LawParameters law;                                     // PaperLaw
-  ArtificialPotentialFieldParameters potential_field;   // ArtificialPotentialField
-  ModelPredictiveParameters model_predictive;           // ModelPredictive
-  QuadrotorParameters vehicle;
-  CascadeParameters cascade;
-  SensorNoiseParameters sensors;
-  WindParameters wind;
-  NetworkParameters network;
-};
-
-// Empty when valid; otherwise "field: value: what was expected".
-std::string validate(const SimulationConfig& config);
 
 // What one recorded sample holds, row-major per vehicle / obstacle.
 struct SimulationRecord {

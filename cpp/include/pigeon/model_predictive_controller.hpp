@@ -13,7 +13,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 
-#include "pigeon/formation_avoidance_law.hpp"
+#include "pigeon/law_interface.hpp"
 #include "pigeon/math_types.hpp"
 
 namespace pigeon {

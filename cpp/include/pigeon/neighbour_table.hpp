@@ -10,8 +10,8 @@
 #include <memory>
 #include <vector>
 
-#include "pigeon/formation_avoidance_law.hpp"
 #include "pigeon/formation_reference.hpp"
+#include "pigeon/law_interface.hpp"
 #include "pigeon/seqlock.hpp"
 
 namespace pigeon {

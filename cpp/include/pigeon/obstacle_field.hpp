@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "pigeon/formation_avoidance_law.hpp"
+#include "pigeon/law_interface.hpp"
 #include "pigeon/math_types.hpp"
 
 namespace pigeon {

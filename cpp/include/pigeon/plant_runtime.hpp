@@ -12,10 +12,10 @@
 #include <memory>
 
 #include "pigeon/lcm_transport.hpp"
-#include "pigeon/lockstep_simulator.hpp"
 #include "pigeon/loop_timing_histogram.hpp"
 #include "pigeon/quadrotor_plant.hpp"
 #include "pigeon/realtime_options.hpp"
+#include "pigeon/simulation_config.hpp"
 #include "pigeon/vehicle_runtime.hpp"
 
 namespace pigeon {

@@ -7,7 +7,7 @@
 
 #include <string>
 
-#include "pigeon/lockstep_simulator.hpp"
+#include "pigeon/simulation_config.hpp"
 
 namespace pigeon {
 

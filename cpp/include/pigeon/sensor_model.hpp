@@ -7,6 +7,7 @@
 
 #include "pigeon/math_types.hpp"
 #include "pigeon/quadrotor_plant.hpp"
+#include "pigeon/sensor_sample.hpp"
 
 namespace pigeon {
 
@@ -17,12 +18,6 @@ struct SensorNoiseParameters {
   double attitude_stddev = 0.005;        // rad
   double rate_stddev = 0.01;             // rad/s
   double rate_bias_random_walk = 0.001;  // rad/s per sqrt(s)
-};
-
-struct SensorSample {
-  KinematicState kinematics;                 // m, m/s
-  Vector3 roll_pitch_yaw = Vector3::Zero();  // rad
-  Vector3 body_rates = Vector3::Zero();      // rad/s
 };
 
 class SensorModel {

@@ -8,7 +8,7 @@
 #include "pigeon/motor_mixer.hpp"
 #include "pigeon/quadrotor_parameters.hpp"
 #include "pigeon/rate_controller.hpp"
-#include "pigeon/sensor_model.hpp"
+#include "pigeon/sensor_sample.hpp"
 
 namespace pigeon {
 

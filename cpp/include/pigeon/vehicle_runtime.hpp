@@ -11,10 +11,10 @@
 
 #include "pigeon/formation_avoidance_law.hpp"
 #include "pigeon/lcm_transport.hpp"
-#include "pigeon/lockstep_simulator.hpp"
 #include "pigeon/loop_timing_histogram.hpp"
 #include "pigeon/neighbour_table.hpp"
 #include "pigeon/realtime_options.hpp"
+#include "pigeon/simulation_config.hpp"
 
 namespace pigeon {
 
