@@ -28,20 +28,21 @@ pigeon_generate_lcmtypes(PIGEON_LCM_CPP_DIR PIGEON_LCM_PYTHON_DIR)
 # pigeon_msgs.jar for LCM's lcm-spy, when a JDK and lcm.jar are present (docs/spy.md)
 include(cmake/lcmtypes_java.cmake)
 
-file(GLOB PIGEON_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/src/*.cpp)
-add_library(pigeon_core ${PIGEON_CORE_SOURCES})
+# The C++ core in three layers, each including only the ones below it:
+#   control (Eigen) <- sim (adds FCL) <- runtime (adds LCM, nlohmann-json).
+include(cmake/layer_targets.cmake)
+if(PIGEON_BUILD_TESTS)
+  enable_testing()
+endif()
+add_subdirectory(cpp/control)
+add_subdirectory(cpp/sim)
+add_subdirectory(cpp/runtime)
+
+# pigeonlcm::pigeon_core: all three layers and the generated message headers, for consumers that
+# want everything (the Python module, the benchmarks, code written before the split).
+add_library(pigeon_core INTERFACE)
 add_library(pigeonlcm::pigeon_core ALIAS pigeon_core)
-target_include_directories(pigeon_core PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/cpp/include>
-  $<BUILD_INTERFACE:${PIGEON_LCM_CPP_DIR}>
-  $<INSTALL_INTERFACE:include>)
-target_link_libraries(pigeon_core PUBLIC Eigen3::Eigen fcl PkgConfig::LCM)
-target_compile_options(pigeon_core PRIVATE -Wall -Wextra)
-# Debian's LCM 1.3 lcm_coretypes.h type-puns doubles through int64_t pointers; with strict aliasing
-# GCC may reorder those accesses and decode garbage. Everything including the generated headers
-# needs this, so it is public.
-target_compile_options(pigeon_core PUBLIC -fno-strict-aliasing)
-add_dependencies(pigeon_core pigeon_lcmtypes)
+target_link_libraries(pigeon_core INTERFACE pigeon_control pigeon_sim pigeon_runtime pigeon_lcm_messages)
 
 # The runtime's executables (vehicle node, plant node, logger); the wheel installs them into
 # pigeonlcm/bin, a plain install into bin/.
@@ -53,11 +54,6 @@ endif()
 
 if(PIGEON_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
-endif()
-
-if(PIGEON_BUILD_TESTS)
-  enable_testing()
-  add_subdirectory(cpp/tests)
 endif()
 
 if(NOT SKBUILD)

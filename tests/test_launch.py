@@ -71,7 +71,7 @@ needs_runtime = pytest.mark.skipif(RUNTIME_REASON is not None or UNAVAILABLE is 
 
 def _struct_fields(header: str, struct: str) -> List[str]:
     """Member names of a C++ struct, read from its header (the JSON's names must be these)."""
-    text = (REPOSITORY / "cpp" / "include" / "pigeon" / header).read_text()
+    text = next((REPOSITORY / "cpp").glob("*/include/pigeon/" + header)).read_text()
     body = re.search(r"struct " + struct + r" \{(.*?)\n\};", text, re.S).group(1)
     return re.findall(r"^\s+[\w:<>, ]+?\s+(\w+)\s*(?:=[^;]*)?;", body, re.M)
 

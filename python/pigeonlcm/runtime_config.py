@@ -4,7 +4,7 @@ simulation.to_simulation_config, the one scenario -> core conversion) written fi
 the C++ structs' own names, so a default (a gain, a motor constant) has one source: the C++ core.
 
 The top-level fields are those of docs/launch.md and /work/prompts/runtime_contract.md; the C++
-side (cpp/src/runtime_config_json.cpp) rejects unknown keys. The network model's and the
+side (cpp/runtime/src/runtime_config_json.cpp) rejects unknown keys. The network model's and the
 recorder's settings are not part of it: in the runtime the network is LCM itself."""
 
 from __future__ import annotations

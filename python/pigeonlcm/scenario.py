@@ -43,8 +43,8 @@ SPREAD_RADIUS = 1.0               # m, the largest horizontal offset of a seeded
 SPREAD_MINIMUM_SEPARATION = 1.0   # m, seeded starts are redrawn until no two are closer than this
 SPREAD_ATTEMPTS = 200
 
-# The law's parameters by their paper names (cpp/include/pigeon/law_parameters.hpp). The checks
-# here only catch what no reading of the paper allows; the core validates the rest.
+# The law's parameters by their paper names (cpp/control/include/pigeon/law_parameters.hpp).
+# The checks here only catch what no reading of the paper allows; the core validates the rest.
 _finite = number()
 LAW_PARAMETER_PARSERS = {
     "k1p": _finite, "k1v": _finite, "k2p": _finite, "k2v": _finite,
@@ -103,7 +103,7 @@ TOP_LEVEL_FIELDS = ("name", "description", "duration_s", "physics_rate_hz", "rec
                     "sensors", "wind", "network")
 
 # The controller in each vehicle's 20 Hz slot: the paper's law (its parameters are `gains`) or a
-# baseline with its own parameters (cpp/include/pigeon/artificial_potential_field.hpp and
+# baseline with its own parameters (cpp/control/include/pigeon/artificial_potential_field.hpp and
 # model_predictive_controller.hpp; docs/experiments.md).
 CONTROLLER_KINDS = ("paper", "apf", "mpc")
 _non_negative_gain = number(minimum=0.0)

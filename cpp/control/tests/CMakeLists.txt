@@ -1,0 +1,1 @@
+pigeon_add_layer_tests(pigeon_control)
