@@ -1,4 +1,4 @@
-// Links the installed pigeonlcm::pigeon_core and uses the law and a generated message type.
+// Links the installed pigeonlcm::pigeon_core (every layer) and uses the law and a generated message type.
 #include <cstdio>
 #include "pigeon/formation_avoidance_law.hpp"
 #include "pigeon_msgs/neighbour_state_t.hpp"
