@@ -4,8 +4,10 @@
 SHELL := /bin/bash
 VENV := .venv
 CPP_TEST_BUILD := build/cpp-tests
+# The C++ that .clang-format applies to (no generated code lives in these folders).
+CPP_FORMATTED_FILES = $(shell find cpp bindings benchmarks -name '*.cpp' -o -name '*.hpp' | sort)
 
-.PHONY: setup demo test cpp-test python-test bench
+.PHONY: setup demo test cpp-test python-test bench format-check-cpp format-cpp
 
 setup:
 	tools/setup.sh
@@ -21,6 +23,13 @@ cpp-test: setup
 
 python-test: setup
 	$(VENV)/bin/python -m pytest
+
+# Fails on any C++ file that clang-format would change; `make format-cpp` rewrites them.
+format-check-cpp: setup
+	clang-format --dry-run --Werror $(CPP_FORMATTED_FILES)
+
+format-cpp: setup
+	clang-format -i $(CPP_FORMATTED_FILES)
 
 test: cpp-test python-test
 

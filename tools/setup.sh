@@ -8,6 +8,7 @@ cd "$(dirname "$0")/.."
 debian_packages=(
   build-essential pkg-config cmake ninja-build ccache python3-dev python3-venv
   libeigen3-dev libfcl-dev liblcm-dev liblcm-bin libglib2.0-dev nlohmann-json3-dev iproute2
+  clang-format
 )
 
 missing=()
