@@ -15,9 +15,10 @@ using namespace pigeon;
 namespace {
 
 void report(const char* name, const pigeon_benchmark::Timing& timing, double checksum) {
-  std::printf("{\"benchmark\": \"geometry\", \"case\": \"%s\", \"median_ns\": %.1f, \"best_ns\": %.1f, "
-              "\"checksum\": %.6g}\n",
-              name, timing.median_ns, timing.best_ns, checksum);
+  std::printf(
+      "{\"benchmark\": \"geometry\", \"case\": \"%s\", \"median_ns\": %.1f, \"best_ns\": %.1f, "
+      "\"checksum\": %.6g}\n",
+      name, timing.median_ns, timing.best_ns, checksum);
 }
 
 ObstacleDescription shaped(ObstacleShape shape, const Vector3& centre) {
@@ -41,16 +42,14 @@ int main() {
   const int calls = 200000;
   for (int k = 0; k < 3; ++k) {
     double checksum = 0.0;
-    const auto timing = pigeon_benchmark::nanoseconds_per_call(rounds, calls, [&](int call) {
-      checksum += field.clearance(k, Vector3(2.0 + 1e-6 * call, 1.0, 2.0));
-    });
+    const auto timing = pigeon_benchmark::nanoseconds_per_call(
+        rounds, calls, [&](int call) { checksum += field.clearance(k, Vector3(2.0 + 1e-6 * call, 1.0, 2.0)); });
     report(names[k], timing, checksum);
   }
   {
     double checksum = 0.0;
-    const auto timing = pigeon_benchmark::nanoseconds_per_call(rounds, calls / 10, [&](int call) {
-      checksum += field.clearance(0, Vector3(0.1 + 1e-7 * call, 0.0, 2.0));
-    });
+    const auto timing = pigeon_benchmark::nanoseconds_per_call(
+        rounds, calls / 10, [&](int call) { checksum += field.clearance(0, Vector3(0.1 + 1e-7 * call, 0.0, 2.0)); });
     report("clearance_inside_cylinder", timing, checksum);
   }
   {
@@ -69,8 +68,8 @@ int main() {
   }
   std::vector<ObstacleDescription> ten;
   for (int k = 0; k < 10; ++k) {
-    ObstacleDescription description = shaped(k % 2 == 0 ? ObstacleShape::Cylinder : ObstacleShape::Sphere,
-                                              Vector3(5.0 * k, 2.0 * (k % 3), 1.5));
+    ObstacleDescription description =
+        shaped(k % 2 == 0 ? ObstacleShape::Cylinder : ObstacleShape::Sphere, Vector3(5.0 * k, 2.0 * (k % 3), 1.5));
     if (k % 3 == 0) {
       description.motion = ObstacleMotionKind::Waypoints;
       description.waypoints = {Vector3(5.0 * k, 0, 1.5), Vector3(5.0 * k, 10, 1.5), Vector3(5.0 * k + 3, 10, 1.5)};

@@ -35,8 +35,9 @@ int main() {
     inputs.own.position.x() = 1e-6 * (call % 7);
     checksum += law.update(inputs, 0.05).acceleration.x();
   });
-  std::printf("{\"benchmark\": \"law_step\", \"neighbours\": 10, \"obstacles\": 10, \"median_ns\": %.1f, "
-              "\"best_ns\": %.1f, \"checksum\": %.3g}\n",
-              timing.median_ns, timing.best_ns, checksum);
+  std::printf(
+      "{\"benchmark\": \"law_step\", \"neighbours\": 10, \"obstacles\": 10, \"median_ns\": %.1f, "
+      "\"best_ns\": %.1f, \"checksum\": %.3g}\n",
+      timing.median_ns, timing.best_ns, checksum);
   return 0;
 }

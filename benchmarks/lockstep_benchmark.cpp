@@ -43,10 +43,11 @@ int main(int argc, char** argv) {
     const double start = pigeon_benchmark::thread_cpu_nanoseconds();
     const SimulationRecord record = simulator.run();
     const double cpu_seconds = (pigeon_benchmark::thread_cpu_nanoseconds() - start) * 1e-9;
-    std::printf("{\"benchmark\": \"lockstep\", \"vehicles\": %d, \"obstacles\": 10, \"simulated_s\": %.2f, "
-                "\"cpu_s\": %.4f, \"real_time_factor\": %.1f, \"vehicle_steps_per_s\": %.3g, \"samples\": %zu}\n",
-                vehicle_count, duration, cpu_seconds, duration / cpu_seconds,
-                vehicle_count * duration * 1000.0 / cpu_seconds, record.times.size());
+    std::printf(
+        "{\"benchmark\": \"lockstep\", \"vehicles\": %d, \"obstacles\": 10, \"simulated_s\": %.2f, "
+        "\"cpu_s\": %.4f, \"real_time_factor\": %.1f, \"vehicle_steps_per_s\": %.3g, \"samples\": %zu}\n",
+        vehicle_count, duration, cpu_seconds, duration / cpu_seconds, vehicle_count * duration * 1000.0 / cpu_seconds,
+        record.times.size());
     std::fflush(stdout);
   }
   return 0;

@@ -35,10 +35,11 @@ void measure(const char* name, const NetworkParameters& parameters, int vehicles
   const auto timing = pigeon_benchmark::nanoseconds_per_call(rounds, 1, one_round);
   const double links = static_cast<double>(vehicles) * (vehicles - 1);
   const NetworkCounters& counters = network.counters();
-  std::printf("{\"benchmark\": \"network\", \"case\": \"%s\", \"vehicles\": %d, \"message_links_per_round\": %.0f, "
-              "\"median_ns_per_message_link\": %.2f, \"best_ns_per_message_link\": %.2f, \"delivered_fraction\": %.3f}\n",
-              name, vehicles, links, timing.median_ns / links, timing.best_ns / links,
-              static_cast<double>(counters.delivered) / static_cast<double>(counters.sent));
+  std::printf(
+      "{\"benchmark\": \"network\", \"case\": \"%s\", \"vehicles\": %d, \"message_links_per_round\": %.0f, "
+      "\"median_ns_per_message_link\": %.2f, \"best_ns_per_message_link\": %.2f, \"delivered_fraction\": %.3f}\n",
+      name, vehicles, links, timing.median_ns / links, timing.best_ns / links,
+      static_cast<double>(counters.delivered) / static_cast<double>(counters.sent));
 }
 
 }  // namespace

@@ -22,7 +22,8 @@ int main() {
   const double dt = 1.0e-3;
   // Uneven commands that only yaw keep the body rotating while the wind drags it along, so no value
   // becomes trivial; each round starts again from hover and the vehicle stays in the air.
-  const pigeon::Vector4 commands(hover_thrust * 1.001, hover_thrust * 1.001, hover_thrust * 0.999, hover_thrust * 0.999);
+  const pigeon::Vector4 commands(hover_thrust * 1.001, hover_thrust * 1.001, hover_thrust * 0.999,
+                                 hover_thrust * 0.999);
   double lowest_altitude = 10.0;
   const Timing plant_timing = nanoseconds_per_call(31, 20000, [&](int call) {
     if (call == 0) plant.reset_to_hover(pigeon::Vector3(0.0, 0.0, 10.0));
@@ -40,9 +41,11 @@ int main() {
     sink += cascade.update_rate(sensors, 0.004);
   });
 
-  std::printf("plant RK4 step:                 median %.1f ns, best round %.1f ns\n", plant_timing.median_ns, plant_timing.best_ns);
+  std::printf("plant RK4 step:                 median %.1f ns, best round %.1f ns\n", plant_timing.median_ns,
+              plant_timing.best_ns);
   std::printf("cascade rate (+1/5 attitude):   median %.1f ns, best round %.1f ns\n", cascade_timing.median_ns,
               cascade_timing.best_ns);
-  std::printf("lowest altitude at the end of a round %.3f m (must be above 0: airborne), sink %.3g\n", lowest_altitude, sink.sum());
+  std::printf("lowest altitude at the end of a round %.3f m (must be above 0: airborne), sink %.3g\n", lowest_altitude,
+              sink.sum());
   return 0;
 }

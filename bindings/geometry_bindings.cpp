@@ -83,18 +83,20 @@ void register_geometry(py::module_& module) {
       .def_readwrite("is_quadrotor", &ObstacleDescription::is_quadrotor)
       .def("__repr__", [](const ObstacleDescription& self) {
         return std::string("ObstacleDescription(shape=") + shape_name(self.shape) +
-               (self.is_quadrotor ? ", quadrotor" : "") + ", centre=" + std::string(py::repr(to_numpy<3>(self.centre))) +
-               ")";
+               (self.is_quadrotor ? ", quadrotor" : "") +
+               ", centre=" + std::string(py::repr(to_numpy<3>(self.centre))) + ")";
       });
   def_vector_property(description, "centre", &ObstacleDescription::centre);
   def_vector_property(description, "half_extents", &ObstacleDescription::half_extents);
   def_vector_property(description, "velocity", &ObstacleDescription::velocity);
 
-  module.def("validate_obstacle", [](const ObstacleDescription& d) { return validate(d); }, py::arg("description"),
-             "'' when valid, else 'field: value: expected ...'.");
+  module.def(
+      "validate_obstacle", [](const ObstacleDescription& d) { return validate(d); }, py::arg("description"),
+      "'' when valid, else 'field: value: expected ...'.");
 
   py::class_<ObstacleField>(module, "ObstacleField")
-      .def(py::init<const std::vector<ObstacleDescription>&>(), py::arg("descriptions") = std::vector<ObstacleDescription>(),
+      .def(py::init<const std::vector<ObstacleDescription>&>(),
+           py::arg("descriptions") = std::vector<ObstacleDescription>(),
            "Raises ValueError naming the obstacle and field when a description is invalid.")
       .def_property_readonly("count", &ObstacleField::count)
       .def("__len__", &ObstacleField::count)
@@ -119,11 +121,14 @@ void register_geometry(py::module_& module) {
             return py::make_tuple(distance, closest);
           },
           py::arg("point"), "(distance, index) of the nearest obstacle surface; (inf, -1) with none.")
-      .def("law_inputs", [](const ObstacleField& self) {
-        std::vector<ObstacleInput> inputs(static_cast<std::size_t>(self.count()));
-        self.fill_law_inputs(inputs.data());
-        return inputs;
-      }, "The obstacles as the law sees them now (a list of ObstacleInput).");
+      .def(
+          "law_inputs",
+          [](const ObstacleField& self) {
+            std::vector<ObstacleInput> inputs(static_cast<std::size_t>(self.count()));
+            self.fill_law_inputs(inputs.data());
+            return inputs;
+          },
+          "The obstacles as the law sees them now (a list of ObstacleInput).");
 }
 
 }  // namespace pigeon::bindings

@@ -27,15 +27,31 @@ void register_law(py::module_& module) {
                                        "Parameters of the law, named as in the paper; defaults are the paper's.");
   parameters.def(py::init<>());
 #define PIGEON_LAW_FIELD(field) parameters.def_readwrite(#field, &LawParameters::field)
-  PIGEON_LAW_FIELD(k1p); PIGEON_LAW_FIELD(k1v); PIGEON_LAW_FIELD(k2p); PIGEON_LAW_FIELD(k2v);
-  PIGEON_LAW_FIELD(R_c); PIGEON_LAW_FIELD(k1c); PIGEON_LAW_FIELD(k2c);
-  PIGEON_LAW_FIELD(R_p); PIGEON_LAW_FIELD(theta_p);
-  PIGEON_LAW_FIELD(k1o); PIGEON_LAW_FIELD(k2o); PIGEON_LAW_FIELD(k_x_v); PIGEON_LAW_FIELD(k_y_v);
-  PIGEON_LAW_FIELD(R_o); PIGEON_LAW_FIELD(pass_half_width); PIGEON_LAW_FIELD(k1d); PIGEON_LAW_FIELD(k2d); PIGEON_LAW_FIELD(k3d);
-  PIGEON_LAW_FIELD(v_max); PIGEON_LAW_FIELD(a_max); PIGEON_LAW_FIELD(flight_direction_min_speed);
+  PIGEON_LAW_FIELD(k1p);
+  PIGEON_LAW_FIELD(k1v);
+  PIGEON_LAW_FIELD(k2p);
+  PIGEON_LAW_FIELD(k2v);
+  PIGEON_LAW_FIELD(R_c);
+  PIGEON_LAW_FIELD(k1c);
+  PIGEON_LAW_FIELD(k2c);
+  PIGEON_LAW_FIELD(R_p);
+  PIGEON_LAW_FIELD(theta_p);
+  PIGEON_LAW_FIELD(k1o);
+  PIGEON_LAW_FIELD(k2o);
+  PIGEON_LAW_FIELD(k_x_v);
+  PIGEON_LAW_FIELD(k_y_v);
+  PIGEON_LAW_FIELD(R_o);
+  PIGEON_LAW_FIELD(pass_half_width);
+  PIGEON_LAW_FIELD(k1d);
+  PIGEON_LAW_FIELD(k2d);
+  PIGEON_LAW_FIELD(k3d);
+  PIGEON_LAW_FIELD(v_max);
+  PIGEON_LAW_FIELD(a_max);
+  PIGEON_LAW_FIELD(flight_direction_min_speed);
 #undef PIGEON_LAW_FIELD
-  module.def("validate_law_parameters", [](const LawParameters& p) { return validate(p); },
-             "'' when valid, else 'field: value: expected ...'.");
+  module.def(
+      "validate_law_parameters", [](const LawParameters& p) { return validate(p); },
+      "'' when valid, else 'field: value: expected ...'.");
 
   py::class_<NeighbourInput>(module, "NeighbourInput")
       .def(py::init<>())
@@ -87,11 +103,12 @@ void register_law(py::module_& module) {
   py::class_<FormationAvoidanceLaw>(module, "FormationAvoidanceLaw")
       .def(py::init<const LawParameters&>(), py::arg("parameters") = LawParameters())
       .def_property("parameters", &FormationAvoidanceLaw::parameters, &FormationAvoidanceLaw::set_parameters)
-      .def("reset",
-           [](FormationAvoidanceLaw& self, const py::handle& direction) {
-             self.reset(fixed_vector_from_python<2>(direction, "initial_flight_direction"));
-           },
-           py::arg("initial_flight_direction") = py::make_tuple(1.0, 0.0))
+      .def(
+          "reset",
+          [](FormationAvoidanceLaw& self, const py::handle& direction) {
+            self.reset(fixed_vector_from_python<2>(direction, "initial_flight_direction"));
+          },
+          py::arg("initial_flight_direction") = py::make_tuple(1.0, 0.0))
       .def(
           "update",
           [](FormationAvoidanceLaw& self, const KinematicState& own, const KinematicState& own_reference,
@@ -101,8 +118,7 @@ void register_law(py::module_& module) {
           },
           py::arg("own"), py::arg("own_reference"), py::arg("neighbours") = std::vector<NeighbourInput>(),
           py::arg("obstacles") = std::vector<ObstacleInput>(), py::arg("dt") = 0.05,
-          py::arg("reference_acceleration") = py::none(),
-          "One 20 Hz step of the law (4)-(10) for this vehicle.")
+          py::arg("reference_acceleration") = py::none(), "One 20 Hz step of the law (4)-(10) for this vehicle.")
       .def_property_readonly("rejected_input_count", &FormationAvoidanceLaw::rejected_input_count);
 
   module.def(
@@ -110,8 +126,8 @@ void register_law(py::module_& module) {
       [](const KinematicState& own, const KinematicState& other, const LawParameters& parameters) {
         return to_numpy<3>(collision_repulsion(own, other, parameters));
       },
-      py::arg("own"), py::arg("other"),
-             py::arg("parameters") = LawParameters(), "u_c_ij of eq. (5), before the -k2d weight of (10).");
+      py::arg("own"), py::arg("other"), py::arg("parameters") = LawParameters(),
+      "u_c_ij of eq. (5), before the -k2d weight of (10).");
   module.def(
       "obstacle_in_field_of_view",
       [](const py::handle& own_xy, const py::handle& flight_direction, const py::handle& obstacle_xy, double radius,

@@ -10,8 +10,8 @@
 namespace pigeon::bindings {
 
 inline LawInputs law_inputs(const KinematicState& own, const KinematicState& own_reference,
-                     const std::vector<NeighbourInput>& neighbours, const std::vector<ObstacleInput>& obstacles,
-                     const py::handle& reference_acceleration) {
+                            const std::vector<NeighbourInput>& neighbours, const std::vector<ObstacleInput>& obstacles,
+                            const py::handle& reference_acceleration) {
   LawInputs inputs;
   inputs.own = own;
   inputs.own_reference = own_reference;

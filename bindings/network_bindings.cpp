@@ -29,8 +29,13 @@ void register_network(py::module_& module) {
   parameters.def(py::init<>())
       .def(py::init([](double latency, double jitter, double loss_probability, double burst_enter_probability,
                        double burst_exit_probability, double burst_loss_probability, double range) {
-             return NetworkParameters{latency, jitter, loss_probability, burst_enter_probability,
-                                      burst_exit_probability, burst_loss_probability, range};
+             return NetworkParameters{latency,
+                                      jitter,
+                                      loss_probability,
+                                      burst_enter_probability,
+                                      burst_exit_probability,
+                                      burst_loss_probability,
+                                      range};
            }),
            py::kw_only(), py::arg("latency") = NetworkParameters().latency,
            py::arg("jitter") = NetworkParameters().jitter,
@@ -46,8 +51,9 @@ void register_network(py::module_& module) {
       .def_readwrite("burst_exit_probability", &NetworkParameters::burst_exit_probability)
       .def_readwrite("burst_loss_probability", &NetworkParameters::burst_loss_probability)
       .def_readwrite("range", &NetworkParameters::range);
-  module.def("validate_network", [](const NetworkParameters& p) { return validate(p); }, py::arg("parameters"),
-             "'' when valid, else 'field: value: expected ...'.");
+  module.def(
+      "validate_network", [](const NetworkParameters& p) { return validate(p); }, py::arg("parameters"),
+      "'' when valid, else 'field: value: expected ...'.");
 
   py::class_<NetworkCounters>(module, "NetworkCounters")
       .def(py::init<>())

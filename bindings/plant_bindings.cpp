@@ -119,8 +119,9 @@ py::class_<Controller> bind_controller(py::module_& module, const char* name, co
 }
 
 void register_vehicle(py::module_& module) {
-  FieldBinder<QuadrotorParameters>(module, "QuadrotorParameters",
-                                   "Physical parameters of one quadrotor; defaults are the paper's 1.45 kg, 350 mm vehicle.")
+  FieldBinder<QuadrotorParameters>(
+      module, "QuadrotorParameters",
+      "Physical parameters of one quadrotor; defaults are the paper's 1.45 kg, 350 mm vehicle.")
       .field("mass", &QuadrotorParameters::mass, "kg")
       .field("wheelbase", &QuadrotorParameters::wheelbase, "m, motor to motor across the diagonal")
       .vector("inertia", &QuadrotorParameters::inertia)
@@ -134,26 +135,32 @@ void register_vehicle(py::module_& module) {
       .finish()
       .def("max_motor_thrust", &QuadrotorParameters::max_motor_thrust, "N per motor")
       .def("arm_length", &QuadrotorParameters::arm_length, "m, centre to motor");
-  module.def("validate_quadrotor_parameters", [](const QuadrotorParameters& parameters) { return validate(parameters); },
-             py::arg("parameters"), "'' when valid, else 'field: value: expected ...'.");
+  module.def(
+      "validate_quadrotor_parameters", [](const QuadrotorParameters& parameters) { return validate(parameters); },
+      py::arg("parameters"), "'' when valid, else 'field: value: expected ...'.");
 
   FieldBinder<QuadrotorState>(module, "QuadrotorState", "Rigid-body state; attitude is the quaternion [w, x, y, z].")
       .vector("position", &QuadrotorState::position)
       .vector("velocity", &QuadrotorState::velocity)
       .property(
           "attitude", [](const QuadrotorState& self) { return quaternion_to_numpy(self.attitude); },
-          [](QuadrotorState& self, const py::handle& value) { self.attitude = quaternion_from_python(value, "attitude"); },
+          [](QuadrotorState& self, const py::handle& value) {
+            self.attitude = quaternion_from_python(value, "attitude");
+          },
           "body to inertial, [w, x, y, z]")
       .vector("body_rates", &QuadrotorState::body_rates)
       .vector("motor_speeds", &QuadrotorState::motor_speeds)
       .finish()
       .def_property_readonly(
-          "roll_pitch_yaw", [](const QuadrotorState& self) { return to_numpy<3>(euler_angles_from_quaternion(self.attitude)); },
+          "roll_pitch_yaw",
+          [](const QuadrotorState& self) { return to_numpy<3>(euler_angles_from_quaternion(self.attitude)); },
           "ZYX Euler angles (rad) of the attitude");
 
   module.def(
       "euler_angles_from_quaternion",
-      [](const py::handle& attitude) { return to_numpy<3>(euler_angles_from_quaternion(quaternion_from_python(attitude, "attitude"))); },
+      [](const py::handle& attitude) {
+        return to_numpy<3>(euler_angles_from_quaternion(quaternion_from_python(attitude, "attitude")));
+      },
       py::arg("attitude"), "Roll, pitch, yaw (ZYX, as R in eq. (2)) of a quaternion [w, x, y, z].");
   module.def(
       "quaternion_from_euler_angles",
@@ -202,10 +209,14 @@ void register_vehicle(py::module_& module) {
       .field("saturated", &MixerOutput::saturated)
       .property(
           "saturated_positive", [](const MixerOutput& self) { return flags_to_python(self.saturated_positive); },
-          [](MixerOutput& self, const py::handle& value) { flags_from_python(value, "saturated_positive", self.saturated_positive); })
+          [](MixerOutput& self, const py::handle& value) {
+            flags_from_python(value, "saturated_positive", self.saturated_positive);
+          })
       .property(
           "saturated_negative", [](const MixerOutput& self) { return flags_to_python(self.saturated_negative); },
-          [](MixerOutput& self, const py::handle& value) { flags_from_python(value, "saturated_negative", self.saturated_negative); })
+          [](MixerOutput& self, const py::handle& value) {
+            flags_from_python(value, "saturated_negative", self.saturated_negative);
+          })
       .finish();
 
   py::class_<MotorMixer>(module, "MotorMixer",
@@ -276,7 +287,8 @@ void register_sensing_and_cascade(py::module_& module) {
       .field("rate_stddev", &SensorNoiseParameters::rate_stddev, "rad/s")
       .field("rate_bias_random_walk", &SensorNoiseParameters::rate_bias_random_walk, "rad/s per sqrt(s)")
       .finish();
-  FieldBinder<SensorSample>(module, "SensorSample", "What the vehicle measures: RTK kinematics, IMU attitude and rates.")
+  FieldBinder<SensorSample>(module, "SensorSample",
+                            "What the vehicle measures: RTK kinematics, IMU attitude and rates.")
       .field("kinematics", &SensorSample::kinematics)
       .vector("roll_pitch_yaw", &SensorSample::roll_pitch_yaw)
       .vector("body_rates", &SensorSample::body_rates)
@@ -292,8 +304,9 @@ void register_sensing_and_cascade(py::module_& module) {
       .finish();
   py::class_<WindModel>(module, "WindModel", "Seeded, deterministic wind.")
       .def(py::init<const WindParameters&, std::uint64_t>(), py::arg("parameters"), py::arg("seed"))
-      .def("step", [](WindModel& self, double dt) { return to_numpy<3>(self.step(dt)); }, py::arg("dt"),
-           "Advances by dt; wind velocity (m/s).");
+      .def(
+          "step", [](WindModel& self, double dt) { return to_numpy<3>(self.step(dt)); }, py::arg("dt"),
+          "Advances by dt; wind velocity (m/s).");
 
   py::class_<VehicleCascade>(module, "VehicleCascade", "Eq. (11), attitude loop (50 Hz), rate loop and mixer (250 Hz).")
       .def(py::init<const QuadrotorParameters&, const CascadeParameters&>(), py::arg("vehicle"),
@@ -308,11 +321,16 @@ void register_sensing_and_cascade(py::module_& module) {
       .def("update_attitude", &VehicleCascade::update_attitude, py::arg("sensors"), py::arg("dt"))
       .def(
           "update_rate",
-          [](VehicleCascade& self, const SensorSample& sensors, double dt) { return to_numpy<4>(self.update_rate(sensors, dt)); },
+          [](VehicleCascade& self, const SensorSample& sensors, double dt) {
+            return to_numpy<4>(self.update_rate(sensors, dt));
+          },
           py::arg("sensors"), py::arg("dt"), "Four motor thrust commands (N).")
-      .def_property_readonly("attitude_setpoint", [](const VehicleCascade& self) { return AttitudeSetpoint(self.attitude_setpoint()); })
-      .def_property_readonly("rate_setpoint", [](const VehicleCascade& self) { return to_numpy<3>(self.rate_setpoint()); })
-      .def_property_readonly("last_mixer_output", [](const VehicleCascade& self) { return MixerOutput(self.last_mixer_output()); });
+      .def_property_readonly("attitude_setpoint",
+                             [](const VehicleCascade& self) { return AttitudeSetpoint(self.attitude_setpoint()); })
+      .def_property_readonly("rate_setpoint",
+                             [](const VehicleCascade& self) { return to_numpy<3>(self.rate_setpoint()); })
+      .def_property_readonly("last_mixer_output",
+                             [](const VehicleCascade& self) { return MixerOutput(self.last_mixer_output()); });
 }
 
 }  // namespace

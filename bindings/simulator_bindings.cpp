@@ -94,9 +94,9 @@ void register_baselines(py::module_& module) {
   PIGEON_APF_FIELD(v_max);
   PIGEON_APF_FIELD(a_max);
 #undef PIGEON_APF_FIELD
-  module.def("validate_potential_field_parameters",
-             [](const ArtificialPotentialFieldParameters& p) { return validate(p); },
-             "'' when valid, else 'field: value: expected ...'.");
+  module.def(
+      "validate_potential_field_parameters", [](const ArtificialPotentialFieldParameters& p) { return validate(p); },
+      "'' when valid, else 'field: value: expected ...'.");
 
   py::class_<ModelPredictiveParameters> mpc_parameters(
       module, "ModelPredictiveParameters", "Parameters of the nonlinear MPC baseline (docs/experiments.md).");
@@ -121,12 +121,14 @@ void register_baselines(py::module_& module) {
   PIGEON_MPC_FIELD(obstacle_report_distance);
   PIGEON_MPC_FIELD(neighbour_report_distance);
 #undef PIGEON_MPC_FIELD
-  module.def("validate_model_predictive_parameters", [](const ModelPredictiveParameters& p) { return validate(p); },
-             "'' when valid, else 'field: value: expected ...'.");
+  module.def(
+      "validate_model_predictive_parameters", [](const ModelPredictiveParameters& p) { return validate(p); },
+      "'' when valid, else 'field: value: expected ...'.");
 
   py::class_<ArtificialPotentialField> field(module, "ArtificialPotentialField");
-  field.def(py::init<const ArtificialPotentialFieldParameters&>(),
-            py::arg("parameters") = ArtificialPotentialFieldParameters())
+  field
+      .def(py::init<const ArtificialPotentialFieldParameters&>(),
+           py::arg("parameters") = ArtificialPotentialFieldParameters())
       .def_property("parameters", &ArtificialPotentialField::parameters, &ArtificialPotentialField::set_parameters)
       .def("reset", &ArtificialPotentialField::reset);
   def_controller_update<ArtificialPotentialField>(field);
@@ -135,14 +137,12 @@ void register_baselines(py::module_& module) {
   mpc.def(py::init<const ModelPredictiveParameters&>(), py::arg("parameters") = ModelPredictiveParameters())
       .def_property_readonly("parameters", &ModelPredictiveController::parameters)
       .def("reset", &ModelPredictiveController::reset)
-      .def_property_readonly("planned_accelerations",
-                             [](const ModelPredictiveController& self) {
-                               return matrix_to_numpy(self.planned_accelerations());
-                             })
-      .def_property_readonly("planned_positions",
-                             [](const ModelPredictiveController& self) {
-                               return matrix_to_numpy(self.planned_positions());
-                             })
+      .def_property_readonly(
+          "planned_accelerations",
+          [](const ModelPredictiveController& self) { return matrix_to_numpy(self.planned_accelerations()); })
+      .def_property_readonly(
+          "planned_positions",
+          [](const ModelPredictiveController& self) { return matrix_to_numpy(self.planned_positions()); })
       .def_property_readonly("last_cost", &ModelPredictiveController::last_cost);
   def_controller_update<ModelPredictiveController>(mpc);
 }
@@ -167,11 +167,12 @@ void register_simulator(py::module_& module) {
   py::class_<FormationReference>(module, "FormationReference")
       .def(py::init<const FormationDescription&>())
       .def("reference", &FormationReference::reference, py::arg("vehicle"), py::arg("time"))
-      .def("reference_acceleration",
-           [](const FormationReference& self, int vehicle, double time) {
-             return to_numpy<3>(self.reference_acceleration(vehicle, time));
-           },
-           py::arg("vehicle"), py::arg("time"))
+      .def(
+          "reference_acceleration",
+          [](const FormationReference& self, int vehicle, double time) {
+            return to_numpy<3>(self.reference_acceleration(vehicle, time));
+          },
+          py::arg("vehicle"), py::arg("time"))
       .def("centre", [](const FormationReference& self, double time) { return to_numpy<3>(self.centre(time)); });
 
   py::class_<SimulationConfig> config(module, "SimulationConfig");
@@ -200,8 +201,9 @@ void register_simulator(py::module_& module) {
       .def_readwrite("sensors", &SimulationConfig::sensors)
       .def_readwrite("wind", &SimulationConfig::wind)
       .def_readwrite("network", &SimulationConfig::network);
-  module.def("validate_simulation_config", [](const SimulationConfig& c) { return validate(c); },
-             "'' when valid, else 'field: value: expected ...'.");
+  module.def(
+      "validate_simulation_config", [](const SimulationConfig& c) { return validate(c); },
+      "'' when valid, else 'field: value: expected ...'.");
 
   py::class_<LockstepSimulator>(module, "LockstepSimulator")
       .def(py::init<const SimulationConfig&>(), py::arg("config"))

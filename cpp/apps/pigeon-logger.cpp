@@ -4,13 +4,13 @@
 #include <lcm/eventlog.h>
 #include <lcm/lcm.h>
 
-#include <cstdio>
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <exception>
 #include <map>
-#include <stdexcept>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -106,6 +106,7 @@ int main(int argc, char** argv) {
   lcm_eventlog_destroy(log.eventlog);
   std::fprintf(stderr, "pigeon-logger: %lld events on %zu channels written to %s%s\n", total, log.counts.size(),
                output.c_str(), log.write_failures > 0 ? " (some writes failed)" : "");
-  for (const auto& entry : log.counts) std::fprintf(stderr, "pigeon-logger:   %-20s %lld\n", entry.first.c_str(), entry.second);
+  for (const auto& entry : log.counts)
+    std::fprintf(stderr, "pigeon-logger:   %-20s %lld\n", entry.first.c_str(), entry.second);
   return log.write_failures > 0 ? 1 : status;
 }

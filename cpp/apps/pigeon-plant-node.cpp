@@ -49,8 +49,10 @@ int main(int argc, char** argv) {
   std::string shared_url, monitor_url, url_template;
   bool autostart = false;
   try {
-    const CommandLine command_line(argc, argv, {"config", "lcm-url", "monitor-url", "vehicle-url-template", "sched-fifo", "cpu", "cpu-dma-latency"},
-                                   {"autostart", "realtime", "mlockall", "help"});
+    const CommandLine command_line(
+        argc, argv,
+        {"config", "lcm-url", "monitor-url", "vehicle-url-template", "sched-fifo", "cpu", "cpu-dma-latency"},
+        {"autostart", "realtime", "mlockall", "help"});
     if (command_line.has("help")) {
       std::fputs(kUsage, stdout);
       return 0;
@@ -97,9 +99,11 @@ int main(int argc, char** argv) {
     ReceiveThread receive_thread(receivers);
 
     apply_loop_thread_options(realtime_options, &realtime);
-    std::fprintf(stderr, "pigeon-plant-node: %d vehicles, %d obstacles, %d Hz physics, %.1f s; shared %s, monitor %s, vehicles %s; %s\n",
-                 count, static_cast<int>(config.obstacles.size()), config.physics_rate_hz, config.duration,
-                 shared_url.c_str(), monitor_url.c_str(), url_template.c_str(), realtime.summary().c_str());
+    std::fprintf(
+        stderr,
+        "pigeon-plant-node: %d vehicles, %d obstacles, %d Hz physics, %.1f s; shared %s, monitor %s, vehicles %s; %s\n",
+        count, static_cast<int>(config.obstacles.size()), config.physics_rate_hz, config.duration, shared_url.c_str(),
+        monitor_url.c_str(), url_template.c_str(), realtime.summary().c_str());
 
     enum { kPhysics, kStatus };
     PeriodicLoop loops[] = {PeriodicLoop("physics", config.physics_rate_hz, MissedDeadlinePolicy::CatchUp),
@@ -126,7 +130,8 @@ int main(int argc, char** argv) {
         },
         [&](int) { publish_all(*produced, endpoints.data(), endpoint_count); });
 
-    publish_all(runtime.status_step(time_now(), loops[kPhysics].timing(), realtime, true), endpoints.data(), endpoint_count);
+    publish_all(runtime.status_step(time_now(), loops[kPhysics].timing(), realtime, true), endpoints.data(),
+                endpoint_count);
     const LoopTiming& timing = loops[kPhysics].timing();
     std::fprintf(stderr,
                  "pigeon-plant-node: flight time %.2f s; physics periods %llu overruns %llu skipped %llu | wake-up p50 "
@@ -139,7 +144,8 @@ int main(int argc, char** argv) {
     for (int i = 0; i < count; ++i) {
       if (runtime.stale_motor_episodes(i) > 0 || runtime.motor_commands_rejected(i) > 0) {
         std::fprintf(stderr, "pigeon-plant-node: vehicle %d: motor commands went stale %u times, %llu rejected\n", i,
-                     runtime.stale_motor_episodes(i), static_cast<unsigned long long>(runtime.motor_commands_rejected(i)));
+                     runtime.stale_motor_episodes(i),
+                     static_cast<unsigned long long>(runtime.motor_commands_rejected(i)));
       }
     }
     if (receive_thread.failed()) {

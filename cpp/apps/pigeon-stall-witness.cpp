@@ -147,11 +147,12 @@ int main(int argc, char** argv) {
     scheduling = "SCHED_FIFO " + std::to_string(realtime.sched_priority) + ", pinned";
   }
   const std::int64_t start_ns = monotonic_now_ns();
-  const std::int64_t end_ns = duration_s > 0 ? start_ns + static_cast<std::int64_t>(duration_s) * 1000000000LL
-                                             : INT64_MAX;
+  const std::int64_t end_ns =
+      duration_s > 0 ? start_ns + static_cast<std::int64_t>(duration_s) * 1000000000LL : INT64_MAX;
   std::vector<StallRecord> records;
   records.reserve(static_cast<std::size_t>(cpu_count));
-  for (int cpu = 0; cpu < cpu_count; ++cpu) records.emplace_back(cpu, static_cast<std::int64_t>(threshold_ms) * 1000000);
+  for (int cpu = 0; cpu < cpu_count; ++cpu)
+    records.emplace_back(cpu, static_cast<std::int64_t>(threshold_ms) * 1000000);
   std::atomic<int> refusals{0};
   std::vector<std::thread> threads;
   for (StallRecord& record : records) {
@@ -165,8 +166,9 @@ int main(int argc, char** argv) {
     realtime.problems.push_back(std::to_string(refusals.load()) + " watching threads could not be " +
                                 (deadline_policy ? "made SCHED_DEADLINE" : "pinned"));
   }
-  const std::string report = stall_report_json(records, period_ns, scheduling, realtime, static_cast<double>(start_ns) * 1e-9,
-                                               static_cast<double>(monotonic_now_ns()) * 1e-9);
+  const std::string report =
+      stall_report_json(records, period_ns, scheduling, realtime, static_cast<double>(start_ns) * 1e-9,
+                        static_cast<double>(monotonic_now_ns()) * 1e-9);
   const std::string partial = output + ".partial";
   {
     std::ofstream stream(partial);

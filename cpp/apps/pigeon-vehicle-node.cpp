@@ -15,7 +15,8 @@
 namespace {
 
 const char* kUsage =
-    "usage: pigeon-vehicle-node --id I --config FILE.json [--lcm-url URL] [--monitor-url URL] [--vehicle-url-template T]\n"
+    "usage: pigeon-vehicle-node --id I --config FILE.json [--lcm-url URL] [--monitor-url URL] [--vehicle-url-template "
+    "T]\n"
     "                           [--realtime] [--sched-fifo PRIO] [--mlockall] [--cpu N] [--cpu-dma-latency US]\n";
 
 struct Subscription {
@@ -61,8 +62,10 @@ int main(int argc, char** argv) {
   RealtimeOptions realtime_options;
   std::string shared_url, monitor_url, vehicle_url_value;
   try {
-    const CommandLine command_line(argc, argv, {"id", "config", "lcm-url", "monitor-url", "vehicle-url-template", "sched-fifo", "cpu", "cpu-dma-latency"},
-                                   {"realtime", "mlockall", "help"});
+    const CommandLine command_line(
+        argc, argv,
+        {"id", "config", "lcm-url", "monitor-url", "vehicle-url-template", "sched-fifo", "cpu", "cpu-dma-latency"},
+        {"realtime", "mlockall", "help"});
     if (command_line.has("help")) {
       std::fputs(kUsage, stdout);
       return 0;
@@ -87,7 +90,7 @@ int main(int argc, char** argv) {
     VehicleRuntime runtime(config, id);
     LcmEndpoint shared(shared_url);
     LcmEndpoint own(vehicle_url_value);
-    LcmEndpoint monitor(monitor_url);  // published to only: never joined, so never woken by it
+    LcmEndpoint monitor(monitor_url);                      // published to only: never joined, so never woken by it
     LcmEndpoint* endpoints[] = {&shared, &own, &monitor};  // VehicleRuntime::k*Endpoint
 
     Subscription sensors{&runtime, kSensors}, neighbours{&runtime, kNeighbours}, obstacles{&runtime, kObstacles},
@@ -123,8 +126,9 @@ int main(int argc, char** argv) {
               produced = &runtime.status_step(now, timings, 3, realtime);
               // Mode changes are rare: reported once a second from the status loop, not from the fast ones.
               if (runtime.mode() != reported_mode) {
-                std::fprintf(stderr, "pigeon-vehicle-node %d: mode %s -> %s by flight time %.2f s (sensor silences %llu)\n",
-                             id, vehicle_mode_name(reported_mode), vehicle_mode_name(runtime.mode()), runtime.flight_time(),
+                std::fprintf(stderr,
+                             "pigeon-vehicle-node %d: mode %s -> %s by flight time %.2f s (sensor silences %llu)\n", id,
+                             vehicle_mode_name(reported_mode), vehicle_mode_name(runtime.mode()), runtime.flight_time(),
                              static_cast<unsigned long long>(runtime.sensor_silence_episodes()));
                 reported_mode = runtime.mode();
               }
@@ -138,18 +142,17 @@ int main(int argc, char** argv) {
     stop.store(true);
     for (int loop = kLaw; loop <= kRate; ++loop) print_timing(id, loops[loop].timing());
     const NeighbourCounters counters = runtime.neighbours().counters();
-    std::fprintf(stderr,
-                 "pigeon-vehicle-node %d: mode %s; neighbour messages accepted %llu, rejected %llu (non-finite %llu, "
-                 "unknown sender %llu, duplicate %llu, older %llu, malformed %llu); neighbour restarts %llu; "
-                 "sensor silences %llu\n",
-                 id, vehicle_mode_name(runtime.mode()), static_cast<unsigned long long>(counters.accepted),
-                 static_cast<unsigned long long>(counters.rejected()), static_cast<unsigned long long>(counters.non_finite),
-                 static_cast<unsigned long long>(counters.unknown_sender),
-                 static_cast<unsigned long long>(counters.duplicate),
-                 static_cast<unsigned long long>(counters.older_sequence),
-                 static_cast<unsigned long long>(counters.malformed),
-                 static_cast<unsigned long long>(counters.sender_restarts),
-                 static_cast<unsigned long long>(runtime.sensor_silence_episodes()));
+    std::fprintf(
+        stderr,
+        "pigeon-vehicle-node %d: mode %s; neighbour messages accepted %llu, rejected %llu (non-finite %llu, "
+        "unknown sender %llu, duplicate %llu, older %llu, malformed %llu); neighbour restarts %llu; "
+        "sensor silences %llu\n",
+        id, vehicle_mode_name(runtime.mode()), static_cast<unsigned long long>(counters.accepted),
+        static_cast<unsigned long long>(counters.rejected()), static_cast<unsigned long long>(counters.non_finite),
+        static_cast<unsigned long long>(counters.unknown_sender), static_cast<unsigned long long>(counters.duplicate),
+        static_cast<unsigned long long>(counters.older_sequence), static_cast<unsigned long long>(counters.malformed),
+        static_cast<unsigned long long>(counters.sender_restarts),
+        static_cast<unsigned long long>(runtime.sensor_silence_episodes()));
     if (receive_thread.failed()) {
       std::fprintf(stderr, "pigeon-vehicle-node %d: the LCM receive thread failed\n", id);
       return 1;

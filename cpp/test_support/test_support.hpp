@@ -23,21 +23,21 @@ inline int test_exit_code() {
 
 }  // namespace pigeon_test
 
-#define CHECK(condition)                                                              \
-  do {                                                                                \
-    if (!(condition)) {                                                               \
-      std::printf("%s:%d: CHECK failed: %s\n", __FILE__, __LINE__, #condition);       \
-      ++pigeon_test::failure_count();                                                 \
-    }                                                                                 \
+#define CHECK(condition)                                                        \
+  do {                                                                          \
+    if (!(condition)) {                                                         \
+      std::printf("%s:%d: CHECK failed: %s\n", __FILE__, __LINE__, #condition); \
+      ++pigeon_test::failure_count();                                           \
+    }                                                                           \
   } while (0)
 
-#define CHECK_NEAR(actual, expected, tolerance)                                                   \
-  do {                                                                                            \
-    const double check_actual_value = (actual);                                                   \
-    const double check_expected_value = (expected);                                               \
-    if (!(std::fabs(check_actual_value - check_expected_value) <= (tolerance))) {                 \
-      std::printf("%s:%d: CHECK_NEAR failed: %s = %.9g, expected %.9g +- %.3g\n", __FILE__,       \
-                  __LINE__, #actual, check_actual_value, check_expected_value, (double)(tolerance)); \
-      ++pigeon_test::failure_count();                                                             \
-    }                                                                                             \
+#define CHECK_NEAR(actual, expected, tolerance)                                                                \
+  do {                                                                                                         \
+    const double check_actual_value = (actual);                                                                \
+    const double check_expected_value = (expected);                                                            \
+    if (!(std::fabs(check_actual_value - check_expected_value) <= (tolerance))) {                              \
+      std::printf("%s:%d: CHECK_NEAR failed: %s = %.9g, expected %.9g +- %.3g\n", __FILE__, __LINE__, #actual, \
+                  check_actual_value, check_expected_value, (double)(tolerance));                              \
+      ++pigeon_test::failure_count();                                                                          \
+    }                                                                                                          \
   } while (0)

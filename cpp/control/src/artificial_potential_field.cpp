@@ -102,16 +102,16 @@ LawOutput ArtificialPotentialField::update(const LawInputs& inputs, double dt) n
     ++output.collision_active_count;
     const Vector2 normal = distance > 0.0 ? Vector2(away / distance) : Vector2(1.0, 0.0);
     const double clearance = distance - 2.0 * p.vehicle_radius;
-    neighbour_push += firas_repulsion(clearance, p.neighbour_influence - 2.0 * p.vehicle_radius, p.neighbour_gain) *
-                      normal;
+    neighbour_push +=
+        firas_repulsion(clearance, p.neighbour_influence - 2.0 * p.vehicle_radius, p.neighbour_gain) * normal;
   }
   output.collision_term = lift(neighbour_push);
 
   const double speed = horizontal(inputs.own.velocity).norm();
   if (speed > 1e-9) output.flight_direction = horizontal(inputs.own.velocity) / speed;
-  output.acceleration = saturate_acceleration(output.formation_term + output.obstacle_term + output.collision_term,
-                                              inputs.own.velocity, p.v_max, p.a_max, dt, &output.speed_limited,
-                                              &output.acceleration_limited);
+  output.acceleration =
+      saturate_acceleration(output.formation_term + output.obstacle_term + output.collision_term, inputs.own.velocity,
+                            p.v_max, p.a_max, dt, &output.speed_limited, &output.acceleration_limited);
   last_valid_output_ = output;
   return output;
 }

@@ -14,7 +14,7 @@ namespace pigeon {
 namespace {
 
 // Far beyond any vehicle (1000 g); keeps m ||U + g e3|| finite for any finite input.
-constexpr double kLargestAcceleration = 1.0e4;  // m/s^2
+constexpr double kLargestAcceleration = 1.0e4;       // m/s^2
 constexpr double kLargestTilt = 0.5 * kPi - 1.0e-3;  // rad
 
 double bounded(double value) {
@@ -48,8 +48,8 @@ AttitudeSetpoint attitude_from_acceleration(const Vector3& acceleration, double 
 
   const double magnitude = std::sqrt(forward * forward + across * across + vertical * vertical);
   AttitudeSetpoint setpoint;
-  setpoint.roll_pitch_yaw = Vector3(std::asin(std::min(1.0, std::max(-1.0, across / magnitude))),
-                                    std::atan2(forward, vertical), held_yaw);
+  setpoint.roll_pitch_yaw =
+      Vector3(std::asin(std::min(1.0, std::max(-1.0, across / magnitude))), std::atan2(forward, vertical), held_yaw);
   setpoint.collective_thrust = mass * magnitude;
   return setpoint;
 }

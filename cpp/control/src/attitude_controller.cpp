@@ -10,20 +10,18 @@ namespace pigeon {
 namespace {
 
 void require_non_negative(const Vector3& value, const char* field, const char* unit, bool strictly_positive) {
-  const bool valid = value.allFinite() && (strictly_positive ? (value.array() > 0.0).all() : (value.array() >= 0.0).all());
+  const bool valid =
+      value.allFinite() && (strictly_positive ? (value.array() > 0.0).all() : (value.array() >= 0.0).all());
   if (valid) return;
   std::ostringstream message;
-  message << "AttitudeControllerParameters." << field << ": [" << value.x() << ", " << value.y() << ", "
-          << value.z() << "]: expected three " << (strictly_positive ? "positive" : "non-negative")
-          << " numbers (" << unit << ")";
+  message << "AttitudeControllerParameters." << field << ": [" << value.x() << ", " << value.y() << ", " << value.z()
+          << "]: expected three " << (strictly_positive ? "positive" : "non-negative") << " numbers (" << unit << ")";
   throw std::invalid_argument(message.str());
 }
 
 }  // namespace
 
-AttitudeController::AttitudeController(const AttitudeControllerParameters& parameters) {
-  set_parameters(parameters);
-}
+AttitudeController::AttitudeController(const AttitudeControllerParameters& parameters) { set_parameters(parameters); }
 
 void AttitudeController::set_parameters(const AttitudeControllerParameters& parameters) {
   require_non_negative(parameters.proportional, "proportional", "1/s", false);

@@ -40,9 +40,8 @@ Vector3 collision_repulsion(const KinematicState& own, const KinematicState& oth
   return lift(repulsion);
 }
 
-bool obstacle_in_field_of_view(const Vector2& own_xy, const Vector2& flight_direction,
-                               const Vector2& obstacle_xy, double obstacle_radius,
-                               const LawParameters& parameters) noexcept {
+bool obstacle_in_field_of_view(const Vector2& own_xy, const Vector2& flight_direction, const Vector2& obstacle_xy,
+                               double obstacle_radius, const LawParameters& parameters) noexcept {
   const Vector2 to_obstacle = obstacle_xy - own_xy;
   const double distance = to_obstacle.norm();
   if (distance - obstacle_radius > parameters.R_p) return false;
@@ -62,8 +61,8 @@ void FormationAvoidanceLaw::set_parameters(const LawParameters& parameters) {
 
 void FormationAvoidanceLaw::reset(const Vector2& initial_flight_direction) {
   const double length = initial_flight_direction.norm();
-  last_flight_direction_ = (std::isfinite(length) && length > 0.0) ? Vector2(initial_flight_direction / length)
-                                                                   : Vector2(1.0, 0.0);
+  last_flight_direction_ =
+      (std::isfinite(length) && length > 0.0) ? Vector2(initial_flight_direction / length) : Vector2(1.0, 0.0);
   last_valid_output_ = LawOutput();
   last_valid_output_.flight_direction = last_flight_direction_;
   engaged_obstacles_.reset();
@@ -221,14 +220,13 @@ Vector3 FormationAvoidanceLaw::obstacle_term(const LawInputs& inputs, const Vect
     const double side = passing_side(inputs, visible[v], direction);
     const double reach = parameters_.R_o + obstacle.radius;
     // Position-effect vector: points toward the threat; U takes -k3d k1o of it, i.e. a push away.
-    Vector2 position_effect =
-        -side * parameters_.k_x_v * std::fmax(0.0, reach - std::fabs(lateral_offset)) * lateral;
+    Vector2 position_effect = -side * parameters_.k_x_v * std::fmax(0.0, reach - std::fabs(lateral_offset)) * lateral;
     const double forward_distance = direction.dot(to_obstacle);
     if (forward_distance > 0.0) {
       position_effect += forward_strength * std::fmax(0.0, reach - forward_distance) * direction;
     }
-    steering_sum += parameters_.k1o * distance_factor * position_effect +
-                    parameters_.k2o * horizontal(inputs.own.velocity);
+    steering_sum +=
+        parameters_.k1o * distance_factor * position_effect + parameters_.k2o * horizontal(inputs.own.velocity);
   }
   *detected_count = acting;
   return -parameters_.k3d * lift(steering_sum);

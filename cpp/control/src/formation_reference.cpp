@@ -56,8 +56,7 @@ KinematicState FormationReference::reference(int vehicle, double time) const noe
   KinematicState state;
   state.position = centre(time) + offset;
   // d/dt of Rz(gamma t) offset = gamma e3 x offset.
-  state.velocity = centre_velocity(time) +
-                   description_.rotation_rate * Vector3(-offset.y(), offset.x(), 0.0);
+  state.velocity = centre_velocity(time) + description_.rotation_rate * Vector3(-offset.y(), offset.x(), 0.0);
   return state;
 }
 

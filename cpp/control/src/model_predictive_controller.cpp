@@ -146,8 +146,8 @@ void ModelPredictiveController::set_reference(const LawInputs& inputs) noexcept 
   // 2 s horizon at 0.05 rad/s is a chord of 0.1 rad: the error is millimetres).
   for (int k = 0; k < steps_; ++k) {
     const double t = (k + 1) * parameters_.prediction_step;
-    const Vector3 position = inputs.own_reference.position + t * inputs.own_reference.velocity +
-                             0.5 * t * t * inputs.reference_acceleration;
+    const Vector3 position =
+        inputs.own_reference.position + t * inputs.own_reference.velocity + 0.5 * t * t * inputs.reference_acceleration;
     const Vector3 velocity = inputs.own_reference.velocity + t * inputs.reference_acceleration;
     reference_positions_.row(k) = position.transpose();
     reference_velocities_.row(k) = velocity.transpose();
@@ -196,7 +196,8 @@ double ModelPredictiveController::cost(const Eigen::MatrixXd& accelerations) noe
     const Vector2 position(positions_(k, 0), positions_(k, 1));
     const Vector2 velocity(velocities_(k, 0), velocities_(k, 1));
     const Vector2 acceleration(accelerations(k, 0), accelerations(k, 1));
-    total += p.position_weight * (position - Vector2(reference_positions_(k, 0), reference_positions_(k, 1))).squaredNorm();
+    total +=
+        p.position_weight * (position - Vector2(reference_positions_(k, 0), reference_positions_(k, 1))).squaredNorm();
     total += p.velocity_weight *
              (velocity - Vector2(reference_velocities_(k, 0), reference_velocities_(k, 1))).squaredNorm();
     total += p.acceleration_weight * acceleration.squaredNorm();
@@ -351,9 +352,9 @@ LawOutput ModelPredictiveController::update(const LawInputs& inputs, double dt) 
 
   LawOutput output;
   output.formation_term = plan_.row(0).transpose();
-  output.acceleration = saturate_acceleration(output.formation_term, inputs.own.velocity, parameters_.v_max,
-                                              parameters_.a_max, dt, &output.speed_limited,
-                                              &output.acceleration_limited);
+  output.acceleration =
+      saturate_acceleration(output.formation_term, inputs.own.velocity, parameters_.v_max, parameters_.a_max, dt,
+                            &output.speed_limited, &output.acceleration_limited);
   output.detected_obstacle_count = count_avoided_obstacles();
   const Vector2 own_xy = inputs.own.position.head<2>();
   for (int j = 0; j < inputs.neighbour_count; ++j) {

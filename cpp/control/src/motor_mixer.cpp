@@ -50,7 +50,8 @@ MixerOutput MotorMixer::mix(double collective_thrust, const Vector3& body_torque
   }
 
   // 1. Roll and pitch alone must fit in the motors' range.
-  const double roll_pitch_span = *std::max_element(roll_pitch, roll_pitch + 4) - *std::min_element(roll_pitch, roll_pitch + 4);
+  const double roll_pitch_span =
+      *std::max_element(roll_pitch, roll_pitch + 4) - *std::min_element(roll_pitch, roll_pitch + 4);
   if (roll_pitch_span > thrust_range) {
     const double scale = thrust_range / roll_pitch_span;
     for (double& share : roll_pitch) share *= scale;

@@ -42,8 +42,7 @@ std::string validate(const QuadrotorParameters& parameters) {
     return complaint("thrust_coefficient", p.thrust_coefficient, "a positive number of N / (rad/s)^2");
   }
   if (!is_positive(p.drag_torque_coefficient)) {
-    return complaint("drag_torque_coefficient", p.drag_torque_coefficient,
-                     "a positive number of N m / (rad/s)^2");
+    return complaint("drag_torque_coefficient", p.drag_torque_coefficient, "a positive number of N m / (rad/s)^2");
   }
   if (!is_positive(p.motor_time_constant)) {
     return complaint("motor_time_constant", p.motor_time_constant, "a positive number of seconds");

@@ -66,8 +66,8 @@ Vector3 RateController::update(const Vector3& rate_setpoint, const Vector3& body
   previous_rates_ = body_rates;
 
   Vector3 error = rate_setpoint - body_rates;
-  const Vector3 torque = parameters_.proportional.cwiseProduct(error) + integrator_ -
-                         parameters_.derivative.cwiseProduct(rate_derivative);
+  const Vector3 torque =
+      parameters_.proportional.cwiseProduct(error) + integrator_ - parameters_.derivative.cwiseProduct(rate_derivative);
   if (!torque.allFinite()) return last_torque_;
 
   for (int axis = 0; axis < 3; ++axis) {

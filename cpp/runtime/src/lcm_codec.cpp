@@ -24,7 +24,7 @@ __attribute__((noinline)) int decode_message(Message* message, const void* buffe
   return message->decode(buffer, 0, size);
 }
 
-#define PIGEON_LCM_CODEC(Type)                                                      \
+#define PIGEON_LCM_CODEC(Type)                                                                   \
   template int encode_message<pigeon_msgs::Type>(const pigeon_msgs::Type&, void*, int) noexcept; \
   template int decode_message<pigeon_msgs::Type>(pigeon_msgs::Type*, const void*, int) noexcept;
 

@@ -8,7 +8,8 @@ namespace pigeon {
 namespace {
 
 void replace_all(std::string* text, const std::string& pattern, const std::string& replacement) {
-  for (std::size_t at = text->find(pattern); at != std::string::npos; at = text->find(pattern, at + replacement.size())) {
+  for (std::size_t at = text->find(pattern); at != std::string::npos;
+       at = text->find(pattern, at + replacement.size())) {
     text->replace(at, pattern.size(), replacement);
   }
 }

@@ -37,13 +37,14 @@ void LatencyHistogram::clear() noexcept {
 std::int64_t LatencyHistogram::percentile_ns(double fraction) const noexcept {
   if (count_ == 0 || !(fraction > 0.0)) return 0;
   if (fraction > 1.0) fraction = 1.0;
-  const std::uint64_t rank = std::max<std::uint64_t>(
-      1, static_cast<std::uint64_t>(std::ceil(fraction * static_cast<double>(count_) - 1e-9)));
+  const std::uint64_t rank =
+      std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::ceil(fraction * static_cast<double>(count_) - 1e-9)));
   std::uint64_t cumulative = 0;
   const std::size_t last = bins_.size() - 1;
   for (std::size_t index = 0; index < last; ++index) {
     cumulative += bins_[index];
-    if (cumulative >= rank) return std::min<std::int64_t>(static_cast<std::int64_t>(index + 1) * bin_width_ns_, max_ns_);
+    if (cumulative >= rank)
+      return std::min<std::int64_t>(static_cast<std::int64_t>(index + 1) * bin_width_ns_, max_ns_);
   }
   return max_ns_;  // in the overflow bin: the largest recording is the best bound known
 }
@@ -66,8 +67,7 @@ void LatencyHistogram::rebin(std::int64_t width_ns, std::int32_t* out, int out_b
   add(out_bin_count - 1, bins_[last]);
 }
 
-LoopTiming::LoopTiming(std::string loop_name, std::int64_t period)
-    : name(std::move(loop_name)), period_ns(period) {}
+LoopTiming::LoopTiming(std::string loop_name, std::int64_t period) : name(std::move(loop_name)), period_ns(period) {}
 
 void LoopTiming::clear() noexcept {
   wake_latency.clear();

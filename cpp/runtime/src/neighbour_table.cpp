@@ -19,8 +19,7 @@ Vector3 as_vector(const double* values) { return Vector3(values[0], values[1], v
 
 }  // namespace
 
-NeighbourTable::NeighbourTable(int vehicle_count, int own_id, double timeout,
-                               const std::vector<int>& consensus_senders)
+NeighbourTable::NeighbourTable(int vehicle_count, int own_id, double timeout, const std::vector<int>& consensus_senders)
     : vehicle_count_(vehicle_count), own_id_(own_id), timeout_(timeout) {
   if (vehicle_count < 1) {
     throw std::invalid_argument("vehicle_count: " + std::to_string(vehicle_count) + ": expected at least 1");
@@ -30,7 +29,8 @@ NeighbourTable::NeighbourTable(int vehicle_count, int own_id, double timeout,
                                 std::to_string(vehicle_count - 1) + "]");
   }
   if (!(std::isfinite(timeout) && timeout > 0.0)) {
-    throw std::invalid_argument("neighbour_timeout: " + std::to_string(timeout) + ": expected a positive number of seconds");
+    throw std::invalid_argument("neighbour_timeout: " + std::to_string(timeout) +
+                                ": expected a positive number of seconds");
   }
   const std::size_t count = static_cast<std::size_t>(vehicle_count);
   is_consensus_.assign(count, 0);
@@ -70,7 +70,8 @@ NeighbourScreening NeighbourTable::offer(const NeighbourReport& report) noexcept
       duplicate_.fetch_add(1, std::memory_order_relaxed);
       return NeighbourScreening::Duplicate;
     }
-    if (report.sender_start_utime < last_start_utime_[sender] || (same_run && report.sequence < last_sequence_[sender])) {
+    if (report.sender_start_utime < last_start_utime_[sender] ||
+        (same_run && report.sequence < last_sequence_[sender])) {
       older_sequence_.fetch_add(1, std::memory_order_relaxed);
       return NeighbourScreening::OlderSequence;
     }

@@ -40,7 +40,9 @@ std::int64_t period_from_rate(double rate_hz) {
 }  // namespace
 
 PeriodicLoop::PeriodicLoop(std::string name, double rate_hz, MissedDeadlinePolicy policy, int max_catch_up_periods)
-    : timing_(std::move(name), period_from_rate(rate_hz)), policy_(policy), max_catch_up_periods_(max_catch_up_periods) {
+    : timing_(std::move(name), period_from_rate(rate_hz)),
+      policy_(policy),
+      max_catch_up_periods_(max_catch_up_periods) {
   if (max_catch_up_periods < 1) {
     throw std::invalid_argument("max_catch_up_periods: " + std::to_string(max_catch_up_periods) +
                                 ": expected at least 1");

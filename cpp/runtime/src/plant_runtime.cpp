@@ -15,8 +15,8 @@
 #include "pigeon/loop_rates.hpp"
 #include "pigeon/obstacle_field.hpp"
 #include "pigeon/runtime_config_json.hpp"
-#include "pigeon/seqlock.hpp"
 #include "pigeon/sensor_model.hpp"
+#include "pigeon/seqlock.hpp"
 #include "pigeon/wind_model.hpp"
 #include "pigeon_msgs/command_t.hpp"
 #include "pigeon_msgs/ground_truth_t.hpp"
@@ -89,13 +89,15 @@ struct PlantRuntime::Implementation {
         sensor_messages(static_cast<std::size_t>(config.vehicle_count)),
         sensor_buffers(static_cast<std::size_t>(config.vehicle_count)),
         sensor_sequences(static_cast<std::size_t>(config.vehicle_count), 0) {
-    if (!(safety.motor_command_timeout > 0.0 && safety.hold_last_command_time >= 0.0 && safety.safe_descent_speed >= 0.0 &&
-          safety.stop_repeats >= 1 && safety.stop_repeat_interval >= 0.0)) {
-      throw std::invalid_argument("safety: expected positive timeouts, a descent speed >= 0 and at least one stop repeat");
+    if (!(safety.motor_command_timeout > 0.0 && safety.hold_last_command_time >= 0.0 &&
+          safety.safe_descent_speed >= 0.0 && safety.stop_repeats >= 1 && safety.stop_repeat_interval >= 0.0)) {
+      throw std::invalid_argument(
+          "safety: expected positive timeouts, a descent speed >= 0 and at least one stop repeat");
     }
     hover_thrust = Vector4::Constant(config.vehicle.mass * kGravity / 4.0);
     descent_thrust = Vector4::Constant(
-        std::max(0.0, config.vehicle.mass * kGravity - config.vehicle.linear_drag.z() * safety.safe_descent_speed) / 4.0);
+        std::max(0.0, config.vehicle.mass * kGravity - config.vehicle.linear_drag.z() * safety.safe_descent_speed) /
+        4.0);
     plants.reserve(static_cast<std::size_t>(vehicle_count));
     sensors.reserve(static_cast<std::size_t>(vehicle_count));
     for (int i = 0; i < vehicle_count; ++i) {
@@ -163,9 +165,10 @@ struct PlantRuntime::Implementation {
       }
       if (state != FlightState::Flying) continue;
       const double age = now - vehicle.receive_time;
-      const MotorCommandState next = age <= safety.motor_command_timeout
-                                         ? MotorCommandState::Fresh
-                                         : (age <= hold_until ? MotorCommandState::HoldingLast : MotorCommandState::SafeDescent);
+      const MotorCommandState next =
+          age <= safety.motor_command_timeout
+              ? MotorCommandState::Fresh
+              : (age <= hold_until ? MotorCommandState::HoldingLast : MotorCommandState::SafeDescent);
       if (vehicle.state == MotorCommandState::Fresh && next != MotorCommandState::Fresh) ++vehicle.stale_episodes;
       vehicle.state = next;
     }
@@ -208,11 +211,14 @@ struct PlantRuntime::Implementation {
       const Vector4 applied = applied_thrust(i);
       for (int motor = 0; motor < 4; ++motor) g.applied_thrust[i][motor] = applied[motor];
       // FCL allocates only for a point inside an obstacle, that is after a collision.
-      g.obstacle_clearance[i] = obstacles.count() > 0 ? obstacles.minimum_clearance(truth.position) : kNoObstacleClearance;
+      g.obstacle_clearance[i] =
+          obstacles.count() > 0 ? obstacles.minimum_clearance(truth.position) : kNoObstacleClearance;
       g.motor_state[i] = static_cast<std::int8_t>(intake[index].state);
       g.stale_motor_episodes[i] = static_cast<std::int32_t>(intake[index].stale_episodes);
-      g.motor_commands_received[i] = static_cast<std::int64_t>(motor_commands_received[i].load(std::memory_order_relaxed));
-      g.motor_commands_rejected[i] = static_cast<std::int64_t>(motor_commands_rejected[i].load(std::memory_order_relaxed));
+      g.motor_commands_received[i] =
+          static_cast<std::int64_t>(motor_commands_received[i].load(std::memory_order_relaxed));
+      g.motor_commands_rejected[i] =
+          static_cast<std::int64_t>(motor_commands_rejected[i].load(std::memory_order_relaxed));
     }
     if (ground_truth_buffer.encode(g)) ground_truth_buffer.add_to(&physics_out, kMonitorEndpoint, kGroundTruthChannel);
   }
@@ -323,7 +329,8 @@ void PlantRuntime::receive_command(const void* data, int size) noexcept {
   if (decode_message(&m, data, size) < 0) return;
   if (m.command == pigeon_msgs::command_t::START) s.start_requested.store(true, std::memory_order_relaxed);
   // The plant's own STOP at the end comes back on the same group: only a STOP from elsewhere ends it early.
-  if (m.command == pigeon_msgs::command_t::STOP && m.sender_id != -2) s.stop_received.store(true, std::memory_order_relaxed);
+  if (m.command == pigeon_msgs::command_t::STOP && m.sender_id != -2)
+    s.stop_received.store(true, std::memory_order_relaxed);
 }
 
 const OutgoingMessages& PlantRuntime::physics_step(const RuntimeTime& now) noexcept {
@@ -340,7 +347,8 @@ const OutgoingMessages& PlantRuntime::physics_step(const RuntimeTime& now) noexc
 
   if (s.state == FlightState::Flying) {
     const Vector3 wind = s.wind.step(s.dt);
-    for (int i = 0; i < s.vehicle_count; ++i) s.plants[static_cast<std::size_t>(i)].step(s.applied_thrust(i), wind, s.dt);
+    for (int i = 0; i < s.vehicle_count; ++i)
+      s.plants[static_cast<std::size_t>(i)].step(s.applied_thrust(i), wind, s.dt);
     ++s.flight_steps;
     if (s.flight_steps >= s.total_steps) {
       s.state = FlightState::Ended;
@@ -363,7 +371,8 @@ const OutgoingMessages& PlantRuntime::status_step(const RuntimeTime& now, const 
   timing.utime = now.utime;
   timing.sequence = s.loop_timing_sequence++;
   fill_loop_statistics(physics, &timing.loops[0]);
-  if (s.loop_timing_buffer.encode(timing)) s.loop_timing_buffer.add_to(&s.status_out, kMonitorEndpoint, kPlantLoopTimingChannel);
+  if (s.loop_timing_buffer.encode(timing))
+    s.loop_timing_buffer.add_to(&s.status_out, kMonitorEndpoint, kPlantLoopTimingChannel);
   pigeon_msgs::heartbeat_t& heartbeat = s.heartbeat_message;
   heartbeat.utime = now.utime;
   heartbeat.sequence = s.heartbeat_sequence++;
@@ -374,7 +383,8 @@ const OutgoingMessages& PlantRuntime::status_step(const RuntimeTime& now, const 
   heartbeat.mode = static_cast<std::int8_t>(s.state);
   heartbeat.flight_time = s.flight_time();
   fill_realtime_status(realtime, &heartbeat);
-  if (s.heartbeat_buffer.encode(heartbeat)) s.heartbeat_buffer.add_to(&s.status_out, kMonitorEndpoint, kHeartbeatChannel);
+  if (s.heartbeat_buffer.encode(heartbeat))
+    s.heartbeat_buffer.add_to(&s.status_out, kMonitorEndpoint, kHeartbeatChannel);
   return s.status_out;
 }
 

@@ -25,7 +25,6 @@ void prefault_stack() {
 
 std::string error_text(int error) { return std::string(std::strerror(error)); }
 
-
 bool set_fifo_priority(int priority, const char* what, RealtimeStatus* status) {
   const int lowest = sched_get_priority_min(SCHED_FIFO);
   const int highest = sched_get_priority_max(SCHED_FIFO);
@@ -57,8 +56,8 @@ bool hold_cpu_dma_latency(int latency_us, RealtimeStatus* status) {
   }
   const std::int32_t request = latency_us;
   if (write(held_descriptor, &request, sizeof(request)) != static_cast<ssize_t>(sizeof(request))) {
-    status->problems.push_back("CPU latency request " + std::to_string(latency_us) + " us not applied: " +
-                               error_text(errno));
+    status->problems.push_back("CPU latency request " + std::to_string(latency_us) +
+                               " us not applied: " + error_text(errno));
     return false;
   }
   return true;

@@ -37,7 +37,8 @@ Vector3 read_vector3(const Json& value, const std::string& path) {
 std::vector<Vector3> read_vector3_list(const Json& value, const std::string& path) {
   if (!value.is_array()) fail(path, value, "an array of [x, y, z] arrays");
   std::vector<Vector3> result;
-  for (std::size_t k = 0; k < value.size(); ++k) result.push_back(read_vector3(value[k], path + "[" + std::to_string(k) + "]"));
+  for (std::size_t k = 0; k < value.size(); ++k)
+    result.push_back(read_vector3(value[k], path + "[" + std::to_string(k) + "]"));
   return result;
 }
 
@@ -74,7 +75,8 @@ class ObjectReader {
   }
   void integer(const std::string& key, int* target) {
     read(key, [&](const Json& value, const std::string& path) {
-      *target = static_cast<int>(read_integer(value, path, std::numeric_limits<int>::min(), std::numeric_limits<int>::max()));
+      *target =
+          static_cast<int>(read_integer(value, path, std::numeric_limits<int>::min(), std::numeric_limits<int>::max()));
     });
   }
   void boolean(const std::string& key, bool* target) {
@@ -383,11 +385,13 @@ std::string simulation_config_to_json(const SimulationConfig& c) {
   }
   j["obstacles"] = obstacles;
   const LawParameters& l = c.law;
-  j["law"] = {{"k1p", l.k1p}, {"k1v", l.k1v}, {"k2p", l.k2p}, {"k2v", l.k2v}, {"R_c", l.R_c}, {"k1c", l.k1c},
-              {"k2c", l.k2c}, {"R_p", l.R_p}, {"theta_p", l.theta_p}, {"k1o", l.k1o}, {"k2o", l.k2o},
-              {"k_x_v", l.k_x_v}, {"k_y_v", l.k_y_v}, {"R_o", l.R_o}, {"pass_half_width", l.pass_half_width},
-              {"k1d", l.k1d}, {"k2d", l.k2d}, {"k3d", l.k3d}, {"v_max", l.v_max}, {"a_max", l.a_max},
-              {"flight_direction_min_speed", l.flight_direction_min_speed}};
+  j["law"] = {{"k1p", l.k1p},     {"k1v", l.k1v},     {"k2p", l.k2p},
+              {"k2v", l.k2v},     {"R_c", l.R_c},     {"k1c", l.k1c},
+              {"k2c", l.k2c},     {"R_p", l.R_p},     {"theta_p", l.theta_p},
+              {"k1o", l.k1o},     {"k2o", l.k2o},     {"k_x_v", l.k_x_v},
+              {"k_y_v", l.k_y_v}, {"R_o", l.R_o},     {"pass_half_width", l.pass_half_width},
+              {"k1d", l.k1d},     {"k2d", l.k2d},     {"k3d", l.k3d},
+              {"v_max", l.v_max}, {"a_max", l.a_max}, {"flight_direction_min_speed", l.flight_direction_min_speed}};
   const QuadrotorParameters& v = c.vehicle;
   j["vehicle"] = {{"mass", v.mass},
                   {"wheelbase", v.wheelbase},

@@ -26,8 +26,8 @@ void StallRecord::record(std::int64_t deadline_ns, std::int64_t wake_ns) noexcep
 }
 
 std::string stall_report_json(const std::vector<StallRecord>& records, std::int64_t period_ns,
-                              const std::string& scheduling, const RealtimeStatus& realtime,
-                              double monotonic_start_s, double monotonic_end_s) {
+                              const std::string& scheduling, const RealtimeStatus& realtime, double monotonic_start_s,
+                              double monotonic_end_s) {
   nlohmann::json report;
   report["scheduling"] = scheduling;
   report["period_us"] = static_cast<double>(period_ns) / 1e3;

@@ -137,7 +137,8 @@ class InProcessSwarm {
           plant_.receive_motors(i, message.data, message.size, time_);
         }
       } else if (std::strcmp(channel, pigeon::kNeighbourStateChannel) == 0) {
-        if (keep_neighbour_payloads_ && from_vehicle >= 0) neighbour_payloads_.emplace_back(message.data, message.data + message.size);
+        if (keep_neighbour_payloads_ && from_vehicle >= 0)
+          neighbour_payloads_.emplace_back(message.data, message.data + message.size);
         for (int i = 0; i < count; ++i) {
           if (alive_[i]) vehicles_[i]->receive_neighbour_state(message.data, message.size);
         }

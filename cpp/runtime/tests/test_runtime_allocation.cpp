@@ -45,7 +45,7 @@ int main() {
     }
   };
   const std::function<void()> after_each_step = bookkeeping;  // built once: std::function allocates
-  swarm.run_until(3.0, after_each_step);  // warm-up: every message type has been sent and heard
+  swarm.run_until(3.0, after_each_step);                      // warm-up: every message type has been sent and heard
   for (int i = 0; i < 4; ++i) CHECK(swarm.vehicle(i).mode() == VehicleMode::Formation);
 
   const long long before = pigeon_test::allocation_count();
@@ -58,7 +58,7 @@ int main() {
   swarm.cut_sensors(1, false);
   swarm.run_until(7.0, after_each_step);
   swarm.cut_sensors(1, true);  // vehicle 1 again, now until it descends
-  swarm.kill(3);  // the plant's stale-command path
+  swarm.kill(3);               // the plant's stale-command path
   swarm.run_until(9.3, after_each_step);
   swarm.cut_sensors(1, false);
   swarm.run_until(16.0, after_each_step);

@@ -40,7 +40,8 @@ void formation_matches_lockstep() {
   swarm.run_until(30.0, [&] {
     smallest_separation = std::fmin(smallest_separation, pigeon_test::minimum_separation(swarm.plant()));
     for (int i = 0; i < 4; ++i) {
-      smallest_clearance = std::fmin(smallest_clearance, minimum_clearance(obstacles, swarm.plant().vehicle_state(i).position));
+      smallest_clearance =
+          std::fmin(smallest_clearance, minimum_clearance(obstacles, swarm.plant().vehicle_state(i).position));
     }
   });
   const double runtime_error = formation_error(swarm.plant(), reference);
@@ -51,15 +52,17 @@ void formation_matches_lockstep() {
     lockstep.step();
     for (int i = 0; i < 4; ++i) {
       for (int j = i + 1; j < 4; ++j) {
-        lockstep_separation = std::fmin(lockstep_separation,
-                                        (lockstep.vehicle_state(i).position - lockstep.vehicle_state(j).position).norm());
+        lockstep_separation = std::fmin(
+            lockstep_separation, (lockstep.vehicle_state(i).position - lockstep.vehicle_state(j).position).norm());
       }
-      lockstep_clearance = std::fmin(lockstep_clearance, minimum_clearance(obstacles, lockstep.vehicle_state(i).position));
+      lockstep_clearance =
+          std::fmin(lockstep_clearance, minimum_clearance(obstacles, lockstep.vehicle_state(i).position));
     }
   }
   double lockstep_error = 0.0;
   for (int i = 0; i < 4; ++i) {
-    lockstep_error += (lockstep.vehicle_state(i).position - reference.reference(i, lockstep.time()).position).norm() / 4.0;
+    lockstep_error +=
+        (lockstep.vehicle_state(i).position - reference.reference(i, lockstep.time()).position).norm() / 4.0;
   }
   std::printf("runtime: formation error %.3f m, min separation %.3f m, min clearance %.3f m\n", runtime_error,
               smallest_separation, smallest_clearance);
@@ -106,7 +109,8 @@ void sensor_silence_recovers_during_hold() {
   CHECK(swarm.vehicle(2).failsafe_recoveries() == 1);
   const FormationReference reference(pigeon_test::four_square_config().formation);
   swarm.run_until(8.0);
-  const double error = (swarm.plant().vehicle_state(2).position - reference.reference(2, swarm.plant().flight_time()).position).norm();
+  const double error =
+      (swarm.plant().vehicle_state(2).position - reference.reference(2, swarm.plant().flight_time()).position).norm();
   std::printf("failsafe: back in its slot within %.3f m\n", error);
   CHECK(error < 0.1);
   CHECK(swarm.vehicle(2).sensor_silence_episodes() == 1);
@@ -146,7 +150,8 @@ void sensor_silence_latches_once_descending() {
   swarm.run_until(15.0, [&] {
     for (int i : {0, 1, 3}) {
       const double error =
-          (swarm.plant().vehicle_state(i).position - reference.reference(i, swarm.plant().flight_time()).position).norm();
+          (swarm.plant().vehicle_state(i).position - reference.reference(i, swarm.plant().flight_time()).position)
+              .norm();
       worst_error_of_others = std::fmax(worst_error_of_others, error);
     }
   });
@@ -178,8 +183,8 @@ void dead_vehicle_goes_to_safe_descent_and_the_others_fly_on() {
   swarm.run_until(20.0, [&] {
     smallest_separation = std::fmin(smallest_separation, pigeon_test::minimum_separation(swarm.plant()));
   });
-  std::printf("dead vehicle: fell %.2f m, min separation %.2f m\n", z_start - swarm.plant().vehicle_state(3).position.z(),
-              smallest_separation);
+  std::printf("dead vehicle: fell %.2f m, min separation %.2f m\n",
+              z_start - swarm.plant().vehicle_state(3).position.z(), smallest_separation);
   CHECK(swarm.plant().vehicle_state(3).position.z() < z_start - 1.0);
   CHECK(smallest_separation >= 0.5);
   for (int i = 0; i < 3; ++i) {

@@ -112,7 +112,8 @@ void every_field_round_trips() {
 }
 
 void errors_name_the_field() {
-  const std::string minimal = R"({"vehicle_count": 1, "initial_positions": [[0,0,1]], "formation": {"offsets": [[0,0,0]]})";
+  const std::string minimal =
+      R"({"vehicle_count": 1, "initial_positions": [[0,0,1]], "formation": {"offsets": [[0,0,0]]})";
   CHECK(error_of(minimal + "}").empty());
   struct Case {
     std::string text;
@@ -134,7 +135,8 @@ void errors_name_the_field() {
       {minimal + R"(, "edges": [[0, 5]]})", "edges[0]: [0, 5]: expected two different vehicle ids"},
       {minimal + R"(, "cascade": {"rate": {"gain": 1}}})", "cascade.rate.gain: unknown field"},
       {minimal + R"(, "network": {"range": "far"}})", "network.range: \"far\": expected a number"},
-      {minimal + R"(, "formation": {"offsets": [[0,0,0]], "center_start": [0,0,0]}})", "formation.center_start: unknown field"},
+      {minimal + R"(, "formation": {"offsets": [[0,0,0]], "center_start": [0,0,0]}})",
+       "formation.center_start: unknown field"},
       {R"({"vehicle_count": 2, "initial_positions": [[0,0,1]], "formation": {"offsets": [[0,0,0]]}})",
        "initial_positions: 1 positions: expected 2"},
       {minimal + R"(, "network": {"range": Infinity}})", "config: not valid JSON"},
@@ -143,7 +145,8 @@ void errors_name_the_field() {
   for (const Case& c : cases) {
     const std::string error = error_of(c.text);
     if (!starts_with(error, c.expected_start)) {
-      std::printf("for %s\n  got      \"%s\"\n  expected \"%s...\"\n", c.text.c_str(), error.c_str(), c.expected_start.c_str());
+      std::printf("for %s\n  got      \"%s\"\n  expected \"%s...\"\n", c.text.c_str(), error.c_str(),
+                  c.expected_start.c_str());
     }
     CHECK(starts_with(error, c.expected_start));
   }

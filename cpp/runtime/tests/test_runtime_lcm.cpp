@@ -50,7 +50,8 @@ template <typename Message>
 Message round_trip(lcm_t* lcm, Inbox* inbox, const char* channel, const Message& message) {
   std::vector<unsigned char> bytes(static_cast<std::size_t>(message.getEncodedSize()));
   const int encoded = encode_message(message, bytes.data(), static_cast<int>(bytes.size()));
-  if (encoded != static_cast<int>(bytes.size())) std::printf("%s: encoded %d of %zu bytes\n", channel, encoded, bytes.size());
+  if (encoded != static_cast<int>(bytes.size()))
+    std::printf("%s: encoded %d of %zu bytes\n", channel, encoded, bytes.size());
   CHECK(encoded == static_cast<int>(bytes.size()));
   CHECK(lcm_publish(lcm, channel, bytes.data(), static_cast<unsigned int>(bytes.size())) == 0);
   handle_all(lcm);
@@ -102,7 +103,8 @@ void every_message_type_round_trips(lcm_t* lcm, Inbox* inbox) {
   obstacles.shape[63] = pigeon_msgs::obstacle_list_t::SHAPE_BOX;
   obstacles.half_extents[63][2] = 5.0;
   const auto o = round_trip(lcm, inbox, "OBSTACLES", obstacles);
-  CHECK(o.obstacle_count == 64 && o.id[63] == 63 && o.centre[63][1] == -4.0 && o.shape[63] == 2 && o.half_extents[63][2] == 5.0);
+  CHECK(o.obstacle_count == 64 && o.id[63] == 63 && o.centre[63][1] == -4.0 && o.shape[63] == 2 &&
+        o.half_extents[63][2] == 5.0);
 
   pigeon_msgs::ground_truth_t truth{};
   truth.vehicle_count = 64;
@@ -134,7 +136,8 @@ void every_message_type_round_trips(lcm_t* lcm, Inbox* inbox) {
   timing.loops[0].name = "law";
   timing.loops[1].name = "attitude";
   const auto l = round_trip(lcm, inbox, "LOOP_TIMING_1", timing);
-  CHECK(l.loops[2].name == "rate" && l.loops[2].wake_latency_p99_us == 412.0 && l.loops[2].wake_latency_bins[1000] == 4);
+  CHECK(l.loops[2].name == "rate" && l.loops[2].wake_latency_p99_us == 412.0 &&
+        l.loops[2].wake_latency_bins[1000] == 4);
 
   pigeon_msgs::command_t command{};
   command.command = pigeon_msgs::command_t::LAND;
@@ -230,7 +233,8 @@ void every_channel_goes_to_its_url() {
     const OutgoingMessages& out = plant.physics_step(pigeon_test::at(tick * 0.001));
     collect_endpoints(out, &plant_sent);
     for (int k = 0; k < out.count(); ++k) {
-      if (std::strcmp(out[k].channel, "SENSORS_1") == 0) vehicle.receive_sensors(out[k].data, out[k].size, tick * 0.001);
+      if (std::strcmp(out[k].channel, "SENSORS_1") == 0)
+        vehicle.receive_sensors(out[k].data, out[k].size, tick * 0.001);
     }
   }
   collect_endpoints(plant.status_step(pigeon_test::at(0.1), physics, realtime), &plant_sent);

@@ -33,8 +33,8 @@ void percentiles_match_order_statistics() {
     const std::int64_t exact = values[rank];
     const std::int64_t reported = histogram.percentile_ns(fraction);
     if (exact < 10000000) {
-      CHECK(reported >= exact);           // the upper edge of the exact value's bin...
-      CHECK(reported - exact <= 1000);    // ...within one bin width
+      CHECK(reported >= exact);         // the upper edge of the exact value's bin...
+      CHECK(reported - exact <= 1000);  // ...within one bin width
     }
   }
   CHECK(histogram.count() == 20000);
@@ -44,16 +44,16 @@ void percentiles_match_order_statistics() {
 
 void overflow_negative_and_rebin() {
   LatencyHistogram histogram(1000, 100);  // to 100 us
-  histogram.record(-5);       // bin 0
-  histogram.record(1500);     // bin 1
-  histogram.record(99999);    // bin 99
-  histogram.record(250000);   // overflow
-  histogram.record(400000);   // overflow
+  histogram.record(-5);                   // bin 0
+  histogram.record(1500);                 // bin 1
+  histogram.record(99999);                // bin 99
+  histogram.record(250000);               // overflow
+  histogram.record(400000);               // overflow
   CHECK(histogram.bin(0) == 1 && histogram.bin(1) == 1 && histogram.bin(99) == 1);
   CHECK(histogram.overflow_count() == 2);
   CHECK(histogram.max_ns() == 400000);
-  CHECK(histogram.percentile_ns(0.6) == 100000);   // the third of five, in bin 99
-  CHECK(histogram.percentile_ns(0.8) == 400000);   // in the overflow bin: the largest recording
+  CHECK(histogram.percentile_ns(0.6) == 100000);  // the third of five, in bin 99
+  CHECK(histogram.percentile_ns(0.8) == 400000);  // in the overflow bin: the largest recording
   std::int32_t coarse[6];
   histogram.rebin(20000, coarse, 6);  // 20 us bins: [0,20) [20,40) ... [80,100) and >= 100 us
   CHECK(coarse[0] == 2 && coarse[4] == 1 && coarse[5] == 2);
@@ -87,7 +87,7 @@ void deadlines_overruns_and_skips() {
   CHECK(loop.deadline_ns() == 108 * ms);
   CHECK(loop.timing().overruns == 1 && loop.timing().skipped == 0);
   loop.complete(108 * ms + 9 * ms, 10000, 117 * ms + 10000);  // woke 9 ms late: 112 and 116 passed
-  CHECK(loop.deadline_ns() == 116 * ms);  // runs once, late, for the latest passed deadline
+  CHECK(loop.deadline_ns() == 116 * ms);                      // runs once, late, for the latest passed deadline
   CHECK(loop.timing().skipped == 1);
   CHECK(loop.timing().overruns == 3);
   CHECK(loop.timing().periods == 4);
@@ -115,8 +115,8 @@ void runs_three_rates_on_the_clock() {
         return wake < start + 400000000;  // 0.4 s
       },
       [&](int) { ++publishes; });
-  std::printf("0.4 s on the clock: law %d, attitude %d, rate %d calls; rate wake-up p50 %.0f us p99 %.0f us\n", calls[0],
-              calls[1], calls[2], loops[2].timing().wake_latency.percentile_ns(0.5) / 1e3,
+  std::printf("0.4 s on the clock: law %d, attitude %d, rate %d calls; rate wake-up p50 %.0f us p99 %.0f us\n",
+              calls[0], calls[1], calls[2], loops[2].timing().wake_latency.percentile_ns(0.5) / 1e3,
               loops[2].timing().wake_latency.percentile_ns(0.99) / 1e3);
   // Deadlines at 0, 50, ... ms: 9 law calls in [0, 400] ms, 21 attitude, 101 rate (the last may stop
   // early). Never more; fewer only when a stall of the shared machine made a loop skip deadlines,

@@ -20,8 +20,8 @@ RealtimeOptions options_of(std::vector<std::string> arguments) {
   arguments.insert(arguments.begin(), "pigeon-vehicle-node");
   std::vector<char*> argv;
   for (std::string& argument : arguments) argv.push_back(&argument[0]);
-  const CommandLine command_line(static_cast<int>(argv.size()), argv.data(),
-                                 {"sched-fifo", "cpu", "cpu-dma-latency"}, {"realtime", "mlockall"});
+  const CommandLine command_line(static_cast<int>(argv.size()), argv.data(), {"sched-fifo", "cpu", "cpu-dma-latency"},
+                                 {"realtime", "mlockall"});
   return realtime_options_from(command_line);
 }
 

@@ -17,7 +17,7 @@ constexpr std::int64_t kMillisecond = 1000000;
 
 void stalls_at_or_above_the_threshold_are_kept() {
   StallRecord record(1, 10 * kMillisecond, 2);
-  record.record(0, 50000);                            // 50 us late: ordinary
+  record.record(0, 50000);                                 // 50 us late: ordinary
   record.record(1 * kMillisecond, 11 * kMillisecond - 1);  // just under 10 ms
   record.record(20 * kMillisecond, 30 * kMillisecond);     // exactly 10 ms: a stall
   record.record(40 * kMillisecond, 190 * kMillisecond);    // 150 ms
@@ -62,7 +62,8 @@ void the_report_lists_every_cpu_and_its_stalls() {
   RealtimeStatus realtime;
   realtime.sched_priority = 99;
   realtime.problems.push_back("mlockall not applied: test");
-  const nlohmann::json report = nlohmann::json::parse(stall_report_json(records, kMillisecond, "SCHED_DEADLINE 50 us every 1000 us", realtime, 1.0, 31.0));
+  const nlohmann::json report = nlohmann::json::parse(
+      stall_report_json(records, kMillisecond, "SCHED_DEADLINE 50 us every 1000 us", realtime, 1.0, 31.0));
   CHECK(report["period_us"] == 1000.0 && report["threshold_ms"] == 10.0 && report["sched_fifo_priority"] == 99);
   CHECK(report["scheduling"] == "SCHED_DEADLINE 50 us every 1000 us");
   CHECK(report["problems"].size() == 1 && report["monotonic_start_s"] == 1.0 && report["monotonic_end_s"] == 31.0);

@@ -137,9 +137,7 @@ void LockstepSimulator::run_law(int index) noexcept {
       vehicle.law_output = vehicle.model_predictive->update(inputs, law_period);
       break;
     case FormationController::PaperLaw:
-    default:
-      vehicle.law_output = vehicle.law.update(inputs, law_period);
-      break;
+    default: vehicle.law_output = vehicle.law.update(inputs, law_period); break;
   }
   vehicle.cascade.set_acceleration_command(vehicle.law_output.acceleration);
 }
@@ -153,7 +151,8 @@ void LockstepSimulator::step() noexcept {
   const int count = config_.vehicle_count;
 
   if (step_count_ % rate_divisor == 0) {
-    for (Vehicle& vehicle : vehicles_) vehicle.sample = vehicle.sensors.sample(vehicle.plant.state(), 1.0 / kRateLoopHz);
+    for (Vehicle& vehicle : vehicles_)
+      vehicle.sample = vehicle.sensors.sample(vehicle.plant.state(), 1.0 / kRateLoopHz);
   }
   if (step_count_ % law_divisor == 0) {
     for (int i = 0; i < count; ++i) true_positions_[i] = vehicles_[i].plant.state().position;
@@ -239,8 +238,8 @@ SimulationRecord LockstepSimulator::run(const std::function<bool(double)>& progr
   result.collision_active.reserve(samples * vehicles);
   result.obstacle_centres.reserve(samples * static_cast<std::size_t>(obstacles_.count()) * 3);
 
-  const std::uint64_t progress_steps = std::max<std::uint64_t>(
-      1, static_cast<std::uint64_t>(std::llround(progress_interval * config_.physics_rate_hz)));
+  const std::uint64_t progress_steps =
+      std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(progress_interval * config_.physics_rate_hz)));
   while (step_count_ < total_steps) {
     if (step_count_ % record_divisor == 0) {
       obstacles_.update(time());
@@ -256,8 +255,7 @@ SimulationRecord LockstepSimulator::run(const std::function<bool(double)>& progr
     result.rejected_law_inputs += vehicle.law.rejected_input_count() + vehicle.potential_field.rejected_input_count() +
                                   (vehicle.model_predictive ? vehicle.model_predictive->rejected_input_count() : 0);
   }
-  result.wall_time_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  result.wall_time_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return result;
 }
 

@@ -40,12 +40,12 @@ double unit_interval(std::uint64_t bits) noexcept { return static_cast<double>(b
 // Acklam's rational approximation of the inverse normal CDF (relative error below 1.2e-9): one
 // uniform per draw, with a logarithm only in the tails, several times cheaper than Box-Muller.
 double standard_normal(std::uint64_t bits) noexcept {
-  static constexpr double a[] = {-3.969683028665376e+01, 2.209460984245205e+02, -2.759285104469687e+02,
-                                 1.383577518672690e+02, -3.066479806614716e+01, 2.506628277459239e+00};
+  static constexpr double a[] = {-3.969683028665376e+01, 2.209460984245205e+02,  -2.759285104469687e+02,
+                                 1.383577518672690e+02,  -3.066479806614716e+01, 2.506628277459239e+00};
   static constexpr double b[] = {-5.447609879822406e+01, 1.615858368580409e+02, -1.556989798598866e+02,
                                  6.680131188771972e+01, -1.328068155288572e+01};
   static constexpr double c[] = {-7.784894002430293e-03, -3.223964580411365e-01, -2.400758277161838e+00,
-                                 -2.549732539343734e+00, 4.374664141464968e+00, 2.938163982698783e+00};
+                                 -2.549732539343734e+00, 4.374664141464968e+00,  2.938163982698783e+00};
   static constexpr double d[] = {7.784695709041462e-03, 3.224671290700398e-01, 2.445134137142996e+00,
                                  3.754408661907416e+00};
   constexpr double tail = 0.02425;
@@ -68,8 +68,7 @@ std::string format_number(double value) {
   return stream.str();
 }
 
-bool earlier(double time_a, std::uint32_t order_a, double time_b,
-             std::uint32_t order_b) noexcept {
+bool earlier(double time_a, std::uint32_t order_a, double time_b, std::uint32_t order_b) noexcept {
   if (time_a != time_b) return time_a < time_b;
   return static_cast<std::int32_t>(order_a - order_b) < 0;
 }
@@ -85,12 +84,11 @@ std::string validate(const NetworkParameters& parameters) {
     if (value >= 0.0 && value <= 1.0) return {};
     return std::string(field) + ": " + format_number(value) + ": expected a probability in [0, 1]";
   };
-  for (const std::string& problem :
-       {seconds("latency", parameters.latency), seconds("jitter", parameters.jitter),
-        probability("loss_probability", parameters.loss_probability),
-        probability("burst_enter_probability", parameters.burst_enter_probability),
-        probability("burst_exit_probability", parameters.burst_exit_probability),
-        probability("burst_loss_probability", parameters.burst_loss_probability)}) {
+  for (const std::string& problem : {seconds("latency", parameters.latency), seconds("jitter", parameters.jitter),
+                                     probability("loss_probability", parameters.loss_probability),
+                                     probability("burst_enter_probability", parameters.burst_enter_probability),
+                                     probability("burst_exit_probability", parameters.burst_exit_probability),
+                                     probability("burst_loss_probability", parameters.burst_loss_probability)}) {
     if (!problem.empty()) return problem;
   }
   if (!(parameters.range > 0.0)) {
@@ -201,8 +199,7 @@ void NetworkModel::merge_arrivals(int receiver) noexcept {
   queue.arrivals_in_order = true;
 }
 
-void NetworkModel::broadcast(const NeighbourMessage& message, const Vector3* sender_positions,
-                             double now) noexcept {
+void NetworkModel::broadcast(const NeighbourMessage& message, const Vector3* sender_positions, double now) noexcept {
   const int sender = message.sender;
   if (sender < 0 || sender >= vehicle_count_ || !std::isfinite(now)) return;
   const std::uint64_t draw_index = broadcast_count_[static_cast<std::size_t>(sender)]++;

@@ -22,8 +22,7 @@ std::string format_number(double value) {
 }
 
 std::string format_vector(const Vector3& value) {
-  return "(" + format_number(value.x()) + ", " + format_number(value.y()) + ", " + format_number(value.z()) +
-         ")";
+  return "(" + format_number(value.x()) + ", " + format_number(value.y()) + ", " + format_number(value.z()) + ")";
 }
 
 bool is_positive_finite(double value) { return std::isfinite(value) && value > 0.0; }
@@ -181,9 +180,8 @@ struct ObstacleField::Implementation {
 ObstacleField::ObstacleField(const std::vector<ObstacleDescription>& descriptions)
     : implementation_(std::make_unique<Implementation>()) {
   if (descriptions.size() > static_cast<std::size_t>(kMaxTrackedObstacles)) {
-    throw std::invalid_argument("obstacles: " + std::to_string(descriptions.size()) +
-                                " obstacles: expected at most " + std::to_string(kMaxTrackedObstacles) +
-                                " (the law's kMaxTrackedObstacles)");
+    throw std::invalid_argument("obstacles: " + std::to_string(descriptions.size()) + " obstacles: expected at most " +
+                                std::to_string(kMaxTrackedObstacles) + " (the law's kMaxTrackedObstacles)");
   }
   implementation_->obstacles.reserve(descriptions.size());
   for (std::size_t k = 0; k < descriptions.size(); ++k) {
@@ -225,14 +223,11 @@ ObstacleField::~ObstacleField() = default;
 ObstacleField::ObstacleField(ObstacleField&&) noexcept = default;
 ObstacleField& ObstacleField::operator=(ObstacleField&&) noexcept = default;
 
-int ObstacleField::count() const {
-  return implementation_ ? static_cast<int>(implementation_->obstacles.size()) : 0;
-}
+int ObstacleField::count() const { return implementation_ ? static_cast<int>(implementation_->obstacles.size()) : 0; }
 
 const ObstacleDescription& ObstacleField::description(int index) const {
   if (index < 0 || index >= count()) {
-    throw std::out_of_range("index: " + std::to_string(index) + ": expected 0 <= index < " +
-                            std::to_string(count()));
+    throw std::out_of_range("index: " + std::to_string(index) + ": expected 0 <= index < " + std::to_string(count()));
   }
   return implementation_->obstacles[static_cast<std::size_t>(index)].description;
 }
@@ -271,12 +266,12 @@ double ObstacleField::clearance(int index, const Vector3& point) const noexcept 
                                                       obstacle.pose, &distance, nullptr, nullptr);
       break;
     case ObstacleShape::Sphere:
-      separated = implementation.solver.shapeDistance(implementation.point, point_pose, obstacle.sphere,
-                                                      obstacle.pose, &distance, nullptr, nullptr);
+      separated = implementation.solver.shapeDistance(implementation.point, point_pose, obstacle.sphere, obstacle.pose,
+                                                      &distance, nullptr, nullptr);
       break;
     case ObstacleShape::Box:
-      separated = implementation.solver.shapeDistance(implementation.point, point_pose, obstacle.box,
-                                                      obstacle.pose, &distance, nullptr, nullptr);
+      separated = implementation.solver.shapeDistance(implementation.point, point_pose, obstacle.box, obstacle.pose,
+                                                      &distance, nullptr, nullptr);
       break;
   }
   if (separated) return distance;

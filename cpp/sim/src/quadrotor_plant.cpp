@@ -48,7 +48,8 @@ inline FlatState derivative(const FlatState& x, const StepConstants& c) {
   const double r20 = 2.0 * (xz - wy), r21 = 2.0 * (yz + wx), r22 = 1.0 - 2.0 * (xx + yy);
 
   // Drag on the air-relative velocity in body axes, plus thrust along body z, back to inertial.
-  const double air_x = x[3] - c.wind_velocity.x(), air_y = x[4] - c.wind_velocity.y(), air_z = x[5] - c.wind_velocity.z();
+  const double air_x = x[3] - c.wind_velocity.x(), air_y = x[4] - c.wind_velocity.y(),
+               air_z = x[5] - c.wind_velocity.z();
   const double body_force_x = -c.linear_drag.x() * (r00 * air_x + r10 * air_y + r20 * air_z);
   const double body_force_y = -c.linear_drag.y() * (r01 * air_x + r11 * air_y + r21 * air_z);
   const double body_force_z = thrust - c.linear_drag.z() * (r02 * air_x + r12 * air_y + r22 * air_z);

@@ -3,8 +3,8 @@
 #include "pigeon/sensor_model.hpp"
 
 #include <cmath>
-#include <stdexcept>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 
 namespace pigeon {

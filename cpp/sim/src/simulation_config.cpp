@@ -56,8 +56,8 @@ std::string validate(const SimulationConfig& config) {
     return message.str();
   }
   if (static_cast<int>(config.formation.offsets.size()) != config.vehicle_count) {
-    message << "formation.offsets: " << config.formation.offsets.size() << " offsets: expected "
-            << config.vehicle_count << " (one per vehicle)";
+    message << "formation.offsets: " << config.formation.offsets.size() << " offsets: expected " << config.vehicle_count
+            << " (one per vehicle)";
     return message.str();
   }
   for (std::size_t e = 0; e < config.edges.size(); ++e) {

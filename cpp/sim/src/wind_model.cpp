@@ -4,8 +4,8 @@
 #include "pigeon/wind_model.hpp"
 
 #include <cmath>
-#include <stdexcept>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 
 namespace pigeon {

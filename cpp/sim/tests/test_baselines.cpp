@@ -252,8 +252,8 @@ void test_updates_do_not_allocate() {
   std::vector<NeighbourInput> neighbours(6);
   std::vector<ObstacleInput> obstacles(12);
   for (int k = 0; k < 6; ++k) neighbours[k].state = state(Vector3(0.4 * k, 0.8, 2.0), Vector3(0.2, 0.0, 0.0));
-  for (int k = 0; k < 12; ++k) obstacles[k] = obstacle(k, Vector3(0.7 * k, 0.3 * k - 1.0, 2.0), 0.3,
-                                                        Vector3(k % 2 ? -1.0 : 0.0, 0.0, 0.0));
+  for (int k = 0; k < 12; ++k)
+    obstacles[k] = obstacle(k, Vector3(0.7 * k, 0.3 * k - 1.0, 2.0), 0.3, Vector3(k % 2 ? -1.0 : 0.0, 0.0, 0.0));
   LawInputs inputs = inputs_at(state(Vector3(0.0, 0.0, 2.0), Vector3(1.0, 0.0, 0.0)),
                                state(Vector3(1.0, 0.0, 2.0), Vector3(1.0, 0.0, 0.0)));
   inputs.neighbours = neighbours.data();
@@ -306,8 +306,8 @@ SimulationConfig baseline_config(FormationController controller) {
 }
 
 void test_simulator_runs_each_controller_without_allocating() {
-  for (FormationController controller : {FormationController::ArtificialPotentialField,
-                                         FormationController::ModelPredictive}) {
+  for (FormationController controller :
+       {FormationController::ArtificialPotentialField, FormationController::ModelPredictive}) {
     LockstepSimulator simulator(baseline_config(controller));
     for (int step = 0; step < 1000; ++step) simulator.step();
     const long long before = malloc_calls.load();

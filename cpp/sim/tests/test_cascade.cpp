@@ -96,7 +96,8 @@ void test_recovers_from_a_kick() {
 }
 
 void test_horizontal_step() {
-  for (const Vector3& direction : {Vector3(1.0, 0.0, 0.0), Vector3(0.0, -1.0, 0.0), Vector3(std::sqrt(0.5), std::sqrt(0.5), 0.0)}) {
+  for (const Vector3& direction :
+       {Vector3(1.0, 0.0, 0.0), Vector3(0.0, -1.0, 0.0), Vector3(std::sqrt(0.5), std::sqrt(0.5), 0.0)}) {
     const Vector3 start(0.0, 0.0, 5.0);
     ClosedLoop loop(start, false, 1);
     loop.position_reference = start + direction;
@@ -109,8 +110,9 @@ void test_horizontal_step() {
       worst_altitude_error = std::fmax(worst_altitude_error, std::fabs(loop.plant.state().position.z() - start.z()));
     }
     const double final_error = (loop.plant.state().position - loop.position_reference).norm();
-    std::printf("1 m step along (%.2f, %.2f): overshoot %.1f %%, 90 %% at %.2f s, altitude error %.3f m, final error %.2g m\n",
-                direction.x(), direction.y(), 100.0 * (peak - 1.0), time_to_90_percent, worst_altitude_error, final_error);
+    std::printf(
+        "1 m step along (%.2f, %.2f): overshoot %.1f %%, 90 %% at %.2f s, altitude error %.3f m, final error %.2g m\n",
+        direction.x(), direction.y(), 100.0 * (peak - 1.0), time_to_90_percent, worst_altitude_error, final_error);
     CHECK(peak - 1.0 < 0.25);
     CHECK(time_to_90_percent > 0.0 && time_to_90_percent < 5.0);
     CHECK(final_error < 0.01);
@@ -153,7 +155,8 @@ void test_yaw_hold() {
   loop.cascade.reset(0.5);
   for (int step = 0; step < 5000; ++step) loop.step();
   const double yaw = euler_angles_from_quaternion(loop.plant.state().attitude).z();
-  std::printf("yaw hold 0.5 rad after 5 s: %.4f rad, position error %.3g m\n", yaw, (loop.plant.state().position - start).norm());
+  std::printf("yaw hold 0.5 rad after 5 s: %.4f rad, position error %.3g m\n", yaw,
+              (loop.plant.state().position - start).norm());
   CHECK_NEAR(yaw, 0.5, 0.01);
   CHECK((loop.plant.state().position - start).norm() < 0.05);
 }

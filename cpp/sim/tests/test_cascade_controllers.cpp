@@ -23,8 +23,8 @@ Vector3 thrust_acceleration(const AttitudeSetpoint& setpoint) {
 }
 
 void test_eq11_reproduces_command() {
-  const Vector3 commands[] = {Vector3(0, 0, 0), Vector3(2.0, 0, 0), Vector3(0, -3.0, 1.0), Vector3(1.5, 2.5, -2.0),
-                              Vector3(-4.0, 1.0, 3.0), Vector3(0.3, -0.2, -6.0)};
+  const Vector3 commands[] = {Vector3(0, 0, 0),        Vector3(2.0, 0, 0),      Vector3(0, -3.0, 1.0),
+                              Vector3(1.5, 2.5, -2.0), Vector3(-4.0, 1.0, 3.0), Vector3(0.3, -0.2, -6.0)};
   const double yaws[] = {0.0, 0.7, -2.0, 3.1};
   for (const Vector3& command : commands) {
     for (double yaw : yaws) {
@@ -121,11 +121,13 @@ void test_rate_controller() {
   controller.update(Vector3::Zero(), Vector3::Zero(), dt);
   const Vector3 integrator_before = controller.update(Vector3::Zero(), Vector3::Zero(), dt);
   torque = controller.update(Vector3::Zero(), Vector3(0.1, 0.0, 0.0), dt);
-  CHECK_NEAR(torque.x() - integrator_before.x(), -parameters.proportional.x() * 0.1 - parameters.derivative.x() * 0.1 / dt, 1e-12);
+  CHECK_NEAR(torque.x() - integrator_before.x(),
+             -parameters.proportional.x() * 0.1 - parameters.derivative.x() * 0.1 / dt, 1e-12);
 
   // Integrator: grows with a steady error, bounded by the limit.
   controller.reset();
-  for (int step = 0; step < 20000; ++step) torque = controller.update(Vector3(1.0, 0.0, 0.0), Vector3(0.9, 0.0, 0.0), dt);
+  for (int step = 0; step < 20000; ++step)
+    torque = controller.update(Vector3(1.0, 0.0, 0.0), Vector3(0.9, 0.0, 0.0), dt);
   CHECK_NEAR(torque.x(), parameters.proportional.x() * 0.1 + parameters.integrator_limit.x(), 1e-9);
 
   // Frozen in the saturated sense only.

@@ -49,7 +49,7 @@ int main() {
   std::vector<ObstacleInput> inputs(static_cast<std::size_t>(field.count()));
   const Vector3 outside(1.7, -2.3, 1.4);
   const Vector3 inside(0.1, 0.1, 1.0);  // in the cylinder
-  field.clearance(0, outside);           // first calls may set up statics
+  field.clearance(0, outside);          // first calls may set up statics
   field.clearance(0, inside);
 
   const long long before = pigeon_test::allocation_count();
@@ -66,15 +66,16 @@ int main() {
     checksum += field.minimum_clearance(outside, &closest) + closest;
   }
   const long long loop_allocations = pigeon_test::allocation_count() - before;
-  std::printf("allocations in 2000 steps of update/centre/velocity/radius/law inputs/clearance outside: %lld "
-              "(checksum %g)\n", loop_allocations, checksum);
+  std::printf(
+      "allocations in 2000 steps of update/centre/velocity/radius/law inputs/clearance outside: %lld "
+      "(checksum %g)\n",
+      loop_allocations, checksum);
   CHECK(loop_allocations == 0);
 
   long long start = pigeon_test::allocation_count();
   const double depth = field.clearance(0, inside);
   const long long inside_allocations = pigeon_test::allocation_count() - start;
-  std::printf("clearance of a point inside: %g, %lld allocation(s) (FCL contact query)\n", depth,
-              inside_allocations);
+  std::printf("clearance of a point inside: %g, %lld allocation(s) (FCL contact query)\n", depth, inside_allocations);
   CHECK(depth < 0.0);
 
   // For the record: the generic fcl::distance on the same pair, unsigned and signed.

@@ -146,8 +146,7 @@ void test_delay_statistics() {
   std::vector<double> delays;
   for (int message = 0; message < 1500; ++message) {
     const double sent_at = 0.1 * message;
-    network.broadcast(message_from(message % vehicles, static_cast<std::uint64_t>(message), sent_at), nullptr,
-                      sent_at);
+    network.broadcast(message_from(message % vehicles, static_cast<std::uint64_t>(message), sent_at), nullptr, sent_at);
     for (int tick = 0; tick <= 5000; ++tick) {
       const double now = sent_at + grid * tick;
       network.deliver(now, [&](int, const NeighbourMessage&) { delays.push_back(now - sent_at); });
@@ -160,8 +159,8 @@ void test_delay_statistics() {
   double squares = 0.0;
   for (double delay : delays) squares += (delay - grid / 2 - mean) * (delay - grid / 2 - mean);
   const double deviation = std::sqrt(squares / (delays.size() - 1));
-  std::printf("delay: mean %.6f s (expected 0.02), standard deviation %.6f s (expected 0.004), %zu samples\n",
-              mean, deviation, delays.size());
+  std::printf("delay: mean %.6f s (expected 0.02), standard deviation %.6f s (expected 0.004), %zu samples\n", mean,
+              deviation, delays.size());
   const double standard_error = parameters.jitter / std::sqrt(static_cast<double>(delays.size()));
   CHECK_NEAR(mean, parameters.latency, 4 * standard_error);
   CHECK_NEAR(deviation, parameters.jitter, 0.05 * parameters.jitter);
@@ -229,9 +228,8 @@ void test_burst_loss() {
   std::vector<std::vector<bool>> received(3, std::vector<bool>(messages, false));
   for (int message = 0; message < messages; ++message) {
     network.broadcast(message_from(0, static_cast<std::uint64_t>(message), 0.0), nullptr, 0.0);
-    network.deliver(0.0, [&](int receiver, const NeighbourMessage& incoming) {
-      received[receiver][incoming.sequence] = true;
-    });
+    network.deliver(
+        0.0, [&](int receiver, const NeighbourMessage& incoming) { received[receiver][incoming.sequence] = true; });
   }
   for (int receiver = 1; receiver <= 2; ++receiver) {
     int runs = 0;

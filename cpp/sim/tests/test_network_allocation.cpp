@@ -32,12 +32,12 @@ long long allocations_in_a_run(const NetworkParameters& parameters, int per_link
   }
   const long long allocations = pigeon_test::allocation_count() - before;
   const NetworkCounters& counters = network.counters();
-  std::printf("latency %g jitter %g loss %g: %lld allocation(s); delivered %llu, lost %llu, out of range %llu, "
-              "overflowed %llu\n",
-              parameters.latency, parameters.jitter, parameters.loss_probability, allocations,
-              static_cast<unsigned long long>(counters.delivered), static_cast<unsigned long long>(counters.lost),
-              static_cast<unsigned long long>(counters.out_of_range),
-              static_cast<unsigned long long>(counters.overflowed));
+  std::printf(
+      "latency %g jitter %g loss %g: %lld allocation(s); delivered %llu, lost %llu, out of range %llu, "
+      "overflowed %llu\n",
+      parameters.latency, parameters.jitter, parameters.loss_probability, allocations,
+      static_cast<unsigned long long>(counters.delivered), static_cast<unsigned long long>(counters.lost),
+      static_cast<unsigned long long>(counters.out_of_range), static_cast<unsigned long long>(counters.overflowed));
   CHECK(received == counters.delivered);
   return allocations;
 }

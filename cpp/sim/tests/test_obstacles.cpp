@@ -57,7 +57,7 @@ void test_cylinder_clearance() {
   // Centre z is ignored: the cylinder stands on the ground, axis z in [0, 10].
   const ObstacleField field({cylinder(Vector3(2, 3, 77), 1.0, 10.0)});
   CHECK_NEAR(field.centre(0).z(), 5.0, kTolerance);
-  CHECK_NEAR(field.clearance(0, Vector3(5, 3, 5)), 2.0, kTolerance);                    // side
+  CHECK_NEAR(field.clearance(0, Vector3(5, 3, 5)), 2.0, kTolerance);  // side
   CHECK_NEAR(field.clearance(0, Vector3(2 + 3 * std::cos(0.7), 3 + 3 * std::sin(0.7), 9.99)), 2.0, 1e-9);
   CHECK_NEAR(field.clearance(0, Vector3(2.3, 3.2, 12)), 2.0, kTolerance);               // above the top cap
   CHECK_NEAR(field.clearance(0, Vector3(4, 3, 13)), std::hypot(1.0, 3.0), kTolerance);  // beyond the top rim
@@ -91,14 +91,14 @@ void test_sphere_and_quadrotor_clearance() {
 void test_box_clearance() {
   const Vector3 c(-1, 2, 4);
   const ObstacleField field({box(c, Vector3(1, 2, 3))});
-  CHECK_NEAR(field.clearance(0, c + Vector3(1.5, 0.3, -0.2)), 0.5, kTolerance);       // +x face
-  CHECK_NEAR(field.clearance(0, c + Vector3(0.2, -2.7, 1)), 0.7, kTolerance);         // -y face
-  CHECK_NEAR(field.clearance(0, c + Vector3(0, 0, 3.25)), 0.25, kTolerance);          // top face
-  CHECK_NEAR(field.clearance(0, c + Vector3(1.3, 2.4, 0)), 0.5, kTolerance);          // x-y edge
-  CHECK_NEAR(field.clearance(0, c + Vector3(0.5, -2.6, -3.8)), 1.0, kTolerance);      // y-z edge
-  CHECK_NEAR(field.clearance(0, c + Vector3(2, 4, 5)), 3.0, kTolerance);              // corner (1, 2, 2)
+  CHECK_NEAR(field.clearance(0, c + Vector3(1.5, 0.3, -0.2)), 0.5, kTolerance);   // +x face
+  CHECK_NEAR(field.clearance(0, c + Vector3(0.2, -2.7, 1)), 0.7, kTolerance);     // -y face
+  CHECK_NEAR(field.clearance(0, c + Vector3(0, 0, 3.25)), 0.25, kTolerance);      // top face
+  CHECK_NEAR(field.clearance(0, c + Vector3(1.3, 2.4, 0)), 0.5, kTolerance);      // x-y edge
+  CHECK_NEAR(field.clearance(0, c + Vector3(0.5, -2.6, -3.8)), 1.0, kTolerance);  // y-z edge
+  CHECK_NEAR(field.clearance(0, c + Vector3(2, 4, 5)), 3.0, kTolerance);          // corner (1, 2, 2)
   CHECK_NEAR(field.clearance(0, c + Vector3(-2, -3, -4)), std::sqrt(3.0), kTolerance);
-  CHECK_NEAR(field.clearance(0, c + Vector3(0.8, 0, 0)), -0.2, kTolerance);           // inside, x nearest
+  CHECK_NEAR(field.clearance(0, c + Vector3(0.8, 0, 0)), -0.2, kTolerance);  // inside, x nearest
   CHECK_NEAR(field.clearance(0, c + Vector3(0, 1.9, 0)), -0.1, kTolerance);
   CHECK_NEAR(field.clearance(0, c + Vector3(0.1, 0.1, -2.6)), -0.4, kTolerance);
   CHECK_NEAR(field.clearance(0, c), -1.0, kTolerance);
@@ -199,8 +199,8 @@ void test_waypoints() {
     const bool ok = (field.centre(index) - centre).norm() < 1e-9 && (field.velocity(index) - velocity).norm() < 1e-9;
     if (!ok) {
       std::printf("obstacle %d at t=%g: centre (%g, %g, %g) velocity (%g, %g, %g)\n", index, time,
-                  field.centre(index).x(), field.centre(index).y(), field.centre(index).z(),
-                  field.velocity(index).x(), field.velocity(index).y(), field.velocity(index).z());
+                  field.centre(index).x(), field.centre(index).y(), field.centre(index).z(), field.velocity(index).x(),
+                  field.velocity(index).y(), field.velocity(index).z());
     }
     return ok;
   };

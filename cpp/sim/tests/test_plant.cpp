@@ -33,7 +33,8 @@ void test_free_fall_then_ground() {
     plant.step(Vector4::Zero(), Vector3::Zero(), kDt);
     const double t = (step + 1) * kDt;
     const double expected_height = z0 - 0.5 * kGravity * t * t;
-    worst_relative_error = std::fmax(worst_relative_error, std::fabs(plant.state().position.z() - expected_height) / z0);
+    worst_relative_error =
+        std::fmax(worst_relative_error, std::fabs(plant.state().position.z() - expected_height) / z0);
     CHECK_NEAR(plant.state().velocity.z(), -kGravity * t, 1e-9);
   }
   CHECK(worst_relative_error < 1e-6);
@@ -82,11 +83,13 @@ void test_torque_free_rotation_conserves_momentum_and_energy() {
   double worst_momentum = 0.0, worst_energy = 0.0, worst_norm = 0.0;
   for (int step = 0; step < 10000; ++step) {
     plant.step(commands, Vector3::Zero(), kDt);
-    worst_momentum = std::fmax(worst_momentum, (momentum(plant.state()) - initial_momentum).norm() / initial_momentum.norm());
+    worst_momentum =
+        std::fmax(worst_momentum, (momentum(plant.state()) - initial_momentum).norm() / initial_momentum.norm());
     worst_energy = std::fmax(worst_energy, std::fabs(energy(plant.state()) - initial_energy) / initial_energy);
     worst_norm = std::fmax(worst_norm, std::fabs(plant.state().attitude.norm() - 1.0));
   }
-  std::printf("torque-free: momentum drift %.2e, energy drift %.2e, |q| - 1 %.2e\n", worst_momentum, worst_energy, worst_norm);
+  std::printf("torque-free: momentum drift %.2e, energy drift %.2e, |q| - 1 %.2e\n", worst_momentum, worst_energy,
+              worst_norm);
   CHECK(worst_momentum < 1e-6);
   CHECK(worst_energy < 1e-6);
   CHECK(worst_norm < 1e-12);
@@ -115,7 +118,8 @@ void test_commands_are_clamped() {
   for (int step = 0; step < 1000; ++step) plant.step(Vector4(1e9, -5.0, nan, 1e9), Vector3::Zero(), kDt);
   const Vector4 speeds = plant.state().motor_speeds;
   CHECK(speeds.allFinite());
-  CHECK(speeds[0] <= plant.parameters().max_motor_speed + 1e-9 && speeds[0] > 0.99 * plant.parameters().max_motor_speed);
+  CHECK(speeds[0] <= plant.parameters().max_motor_speed + 1e-9 &&
+        speeds[0] > 0.99 * plant.parameters().max_motor_speed);
   CHECK(speeds[1] >= plant.parameters().min_motor_speed && speeds[1] < 1.0);
   CHECK(speeds[2] < 1.0);
   CHECK(plant.state().position.allFinite());
@@ -175,7 +179,8 @@ void test_torques_match_mixer() {
   parameters.linear_drag.setZero();
   QuadrotorPlant plant(parameters);
   MotorMixer mixer(parameters);
-  const Vector3 torques[] = {Vector3(0.2, 0.0, 0.0), Vector3(0.0, -0.3, 0.0), Vector3(0.0, 0.0, 0.05), Vector3(0.1, 0.1, -0.04)};
+  const Vector3 torques[] = {Vector3(0.2, 0.0, 0.0), Vector3(0.0, -0.3, 0.0), Vector3(0.0, 0.0, 0.05),
+                             Vector3(0.1, 0.1, -0.04)};
   for (const Vector3& torque : torques) {
     const double thrust = 16.0;
     const MixerOutput mixed = mixer.mix(thrust, torque);
@@ -209,7 +214,8 @@ void test_tilted_thrust_and_drag_follow_eq1() {
   const double dt = 1.0e-6;
   plant.step(Vector4::Constant(thrust_per_motor), wind, dt);
   const Matrix3 rotation = state.attitude.toRotationMatrix();
-  const Vector3 drag = rotation * (-parameters.linear_drag.cwiseProduct(rotation.transpose() * (state.velocity - wind)));
+  const Vector3 drag =
+      rotation * (-parameters.linear_drag.cwiseProduct(rotation.transpose() * (state.velocity - wind)));
   const Vector3 expected =
       (4.0 * thrust_per_motor * rotation.col(2) + drag) / parameters.mass - kGravity * Vector3::UnitZ();
   const Vector3 acceleration = (plant.state().velocity - state.velocity) / dt;
@@ -220,8 +226,10 @@ void test_euler_helpers() {
   const Vector3 angles(0.3, -0.4, 2.5);
   const Quaternion attitude = quaternion_from_euler_angles(angles);
   CHECK_NEAR(attitude.norm(), 1.0, 1e-15);
-  const Matrix3 expected = (Eigen::AngleAxisd(angles.z(), Vector3::UnitZ()) * Eigen::AngleAxisd(angles.y(), Vector3::UnitY()) *
-                            Eigen::AngleAxisd(angles.x(), Vector3::UnitX())).toRotationMatrix();
+  const Matrix3 expected =
+      (Eigen::AngleAxisd(angles.z(), Vector3::UnitZ()) * Eigen::AngleAxisd(angles.y(), Vector3::UnitY()) *
+       Eigen::AngleAxisd(angles.x(), Vector3::UnitX()))
+          .toRotationMatrix();
   CHECK((attitude.toRotationMatrix() - expected).norm() < 1e-14);
   CHECK((euler_angles_from_quaternion(attitude) - angles).norm() < 1e-12);
   // Eq. (2), third row: R31 = -sin(theta), R32 = sin(phi) cos(theta), R33 = cos(phi) cos(theta).

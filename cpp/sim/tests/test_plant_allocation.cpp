@@ -38,7 +38,8 @@ int main() {
     const Vector3 wind_velocity = wind.step(1.0e-3);
     const SensorSample sample = sensors.sample(plant.state(), 1.0e-3);
     if (step % 50 == 0) {
-      cascade.set_acceleration_command(-2.5 * (sample.kinematics.position - reference) - 2.8 * sample.kinematics.velocity);
+      cascade.set_acceleration_command(-2.5 * (sample.kinematics.position - reference) -
+                                       2.8 * sample.kinematics.velocity);
     }
     if (step % 20 == 0) cascade.update_attitude(sample, 0.02);
     if (step % 4 == 0) commands = cascade.update_rate(sample, 0.004);

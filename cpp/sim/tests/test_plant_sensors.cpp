@@ -35,7 +35,8 @@ void test_noise_off_is_truth() {
 
 void test_seeded_and_deterministic() {
   const QuadrotorState truth = sample_truth();
-  SensorModel first(SensorNoiseParameters(), 11), second(SensorNoiseParameters(), 11), other(SensorNoiseParameters(), 12);
+  SensorModel first(SensorNoiseParameters(), 11), second(SensorNoiseParameters(), 11),
+      other(SensorNoiseParameters(), 12);
   bool all_equal = true, any_differs = false;
   for (int step = 0; step < 100; ++step) {
     const SensorSample a = first.sample(truth, 0.001), b = second.sample(truth, 0.001), c = other.sample(truth, 0.001);

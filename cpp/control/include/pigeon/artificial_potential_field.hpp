@@ -18,19 +18,19 @@ namespace pigeon {
 
 struct ArtificialPotentialFieldParameters {
   // Attraction to the slot c_i: -k_att (p - pc) within conic_distance, constant magnitude beyond.
-  double attractive_gain = 2.5;       // 1/s^2 (the paper's |k1p|)
-  double conic_distance = 1.5;        // m
-  double damping_gain = 2.8;          // 1/s, on v - vc (the paper's |k1v|)
+  double attractive_gain = 2.5;  // 1/s^2 (the paper's |k1p|)
+  double conic_distance = 1.5;   // m
+  double damping_gain = 2.8;     // 1/s, on v - vc (the paper's |k1v|)
   // Khatib's FIRAS repulsion eta (1/rho - 1/rho_0) / rho^2, rho the clearance from the vehicle's
   // centre to the obstacle's surface (horizontal), active for rho < rho_0.
-  double obstacle_gain = 1.5;         // m^3/s^2
-  double obstacle_influence = 2.0;    // m, rho_0 (the paper's R_o)
+  double obstacle_gain = 1.5;       // m^3/s^2
+  double obstacle_influence = 2.0;  // m, rho_0 (the paper's R_o)
   // The rotational component: its magnitude relative to the repulsion.
   double rotational_ratio = 1.0;
   // Repulsion from neighbours of the same form, centre to centre, within neighbour_influence.
-  double neighbour_gain = 1.5;        // m^3/s^2
-  double neighbour_influence = 1.8;   // m (the paper's R_c)
-  double vehicle_radius = 0.25;       // m, subtracted from neighbour distances
+  double neighbour_gain = 1.5;       // m^3/s^2
+  double neighbour_influence = 1.8;  // m (the paper's R_c)
+  double vehicle_radius = 0.25;      // m, subtracted from neighbour distances
   // Saturation as the paper's (10).
   double v_max = 2.0;  // m/s
   double a_max = 5.0;  // m/s^2

@@ -11,7 +11,7 @@ struct AttitudeControllerParameters {
   Vector3 proportional = Vector3(8.0, 8.0, 3.0);  // 1/s
   Vector3 integral = Vector3(0.5, 0.5, 0.1);      // 1/s^2
   Vector3 integrator_limit = Vector3(0.3, 0.3, 0.3);
-  Vector3 max_rate = Vector3(3.5, 3.5, 1.5);      // rad/s
+  Vector3 max_rate = Vector3(3.5, 3.5, 1.5);  // rad/s
 };
 
 class AttitudeController {

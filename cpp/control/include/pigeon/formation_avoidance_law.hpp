@@ -66,8 +66,7 @@ Vector3 collision_repulsion(const KinematicState& own, const KinematicState& oth
                             const LawParameters& parameters) noexcept;
 
 // (6): is an obstacle centred at obstacle_xy within R_p and +-theta_p of the flight direction?
-bool obstacle_in_field_of_view(const Vector2& own_xy, const Vector2& flight_direction,
-                               const Vector2& obstacle_xy, double obstacle_radius,
-                               const LawParameters& parameters) noexcept;
+bool obstacle_in_field_of_view(const Vector2& own_xy, const Vector2& flight_direction, const Vector2& obstacle_xy,
+                               double obstacle_radius, const LawParameters& parameters) noexcept;
 
 }  // namespace pigeon

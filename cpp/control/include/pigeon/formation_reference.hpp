@@ -11,11 +11,11 @@
 namespace pigeon {
 
 struct FormationDescription {
-  std::vector<Vector3> offsets;                  // m, one per vehicle, at time 0
-  Vector3 centre_start = Vector3::Zero();        // m
-  Vector3 centre_velocity = Vector3::Zero();     // m/s, once moving
-  double centre_start_time = 0.0;                // s
-  double rotation_rate = 0.0;                    // rad/s about +z
+  std::vector<Vector3> offsets;               // m, one per vehicle, at time 0
+  Vector3 centre_start = Vector3::Zero();     // m
+  Vector3 centre_velocity = Vector3::Zero();  // m/s, once moving
+  double centre_start_time = 0.0;             // s
+  double rotation_rate = 0.0;                 // rad/s about +z
 };
 
 std::string validate(const FormationDescription& description);

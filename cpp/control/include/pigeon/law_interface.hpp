@@ -10,10 +10,10 @@ namespace pigeon {
 constexpr int kMaxTrackedObstacles = 256;
 
 struct NeighbourInput {
-  KinematicState state;                // as last heard (or extrapolated), m and m/s
-  KinematicState formation_reference;  // c_j: the neighbour's desired state
-  bool is_consensus_neighbour = false; // w_ij = 1: i hears j in the communication graph
-  bool is_fresh = true;                // stale neighbours leave the consensus sum, still avoided
+  KinematicState state;                 // as last heard (or extrapolated), m and m/s
+  KinematicState formation_reference;   // c_j: the neighbour's desired state
+  bool is_consensus_neighbour = false;  // w_ij = 1: i hears j in the communication graph
+  bool is_fresh = true;                 // stale neighbours leave the consensus sum, still avoided
 };
 
 struct ObstacleInput {
@@ -25,11 +25,11 @@ struct ObstacleInput {
 
 struct LawInputs {
   KinematicState own;
-  KinematicState own_reference;                    // c_i
-  Vector3 reference_acceleration = Vector3::Zero(); // d/dt vc_i
+  KinematicState own_reference;                      // c_i
+  Vector3 reference_acceleration = Vector3::Zero();  // d/dt vc_i
   const NeighbourInput* neighbours = nullptr;
   int neighbour_count = 0;
-  const ObstacleInput* obstacles = nullptr;        // every obstacle the vehicle knows of
+  const ObstacleInput* obstacles = nullptr;  // every obstacle the vehicle knows of
   int obstacle_count = 0;
 };
 
@@ -39,11 +39,11 @@ struct LawOutput {
   Vector3 collision_term = Vector3::Zero();  // -k2d sum u_c
   Vector3 obstacle_term = Vector3::Zero();   // -k3d sum u_o
   Vector2 flight_direction = Vector2(1.0, 0.0);
-  int detected_obstacle_count = 0;           // in the sector (6) or still engaged
-  int collision_active_count = 0;            // neighbours within R_c
+  int detected_obstacle_count = 0;  // in the sector (6) or still engaged
+  int collision_active_count = 0;   // neighbours within R_c
   bool speed_limited = false;
   bool acceleration_limited = false;
-  bool input_rejected = false;               // this call's input was not finite; output is the last valid
+  bool input_rejected = false;  // this call's input was not finite; output is the last valid
 };
 
 }  // namespace pigeon

@@ -19,14 +19,14 @@ struct LawParameters {
   double k1c = 40.0;  // 1/s^2
   double k2c = 2.0;   // 1/s
   // (6) sector field of view.
-  double R_p = 5.0;                // m
-  double theta_p = 0.3 * kPi;      // rad, half-angle either side of the flight direction
+  double R_p = 5.0;            // m
+  double theta_p = 0.3 * kPi;  // rad, half-angle either side of the flight direction
   // (7)-(9) split-merge steering.
-  double k1o = 10.0;   // 1/s^2
-  double k2o = 0.5;    // 1/s
-  double k_x_v = 0.15; // lateral steering strength, 1/m
-  double k_y_v = -0.1; // along-track steering strength (paper's sign: flying along -Y), 1/m
-  double R_o = 2.0;    // m, trigger distance measured from the obstacle's surface (not given in the paper)
+  double k1o = 10.0;    // 1/s^2
+  double k2o = 0.5;     // 1/s
+  double k_x_v = 0.15;  // lateral steering strength, 1/m
+  double k_y_v = -0.1;  // along-track steering strength (paper's sign: flying along -Y), 1/m
+  double R_o = 2.0;     // m, trigger distance measured from the obstacle's surface (not given in the paper)
   // A vehicle laterally nearer than radius + pass_half_width to an obstacle would hit it flying
   // straight on; it passes that obstacle on the side with the wider gap (docs/control-law.md).
   double pass_half_width = 0.5;  // m

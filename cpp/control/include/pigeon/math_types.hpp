@@ -20,8 +20,6 @@ struct KinematicState {
   Vector3 velocity = Vector3::Zero();  // m/s
 };
 
-inline bool is_finite(const KinematicState& state) {
-  return state.position.allFinite() && state.velocity.allFinite();
-}
+inline bool is_finite(const KinematicState& state) { return state.position.allFinite() && state.velocity.allFinite(); }
 
 }  // namespace pigeon

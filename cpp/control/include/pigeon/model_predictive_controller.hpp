@@ -23,31 +23,31 @@ namespace pigeon {
 constexpr int kModelPredictiveMaxNeighbours = 64;
 
 struct ModelPredictiveParameters {
-  int horizon_steps = 20;              // N prediction steps
-  double prediction_step = 0.1;        // s, so a 2 s horizon (Lindqvist et al. use 40 x 0.05 s)
-  double position_weight = 4.0;        // on |p_k - pc_k|^2, 1/m^2
-  double velocity_weight = 1.0;        // on |v_k - vc_k|^2
-  double acceleration_weight = 0.05;   // on |a_k|^2
+  int horizon_steps = 20;                 // N prediction steps
+  double prediction_step = 0.1;           // s, so a 2 s horizon (Lindqvist et al. use 40 x 0.05 s)
+  double position_weight = 4.0;           // on |p_k - pc_k|^2, 1/m^2
+  double velocity_weight = 1.0;           // on |v_k - vc_k|^2
+  double acceleration_weight = 0.05;      // on |a_k|^2
   double acceleration_rate_weight = 0.2;  // on |a_k - a_{k-1}|^2 (a_{-1}: the last command)
   // Soft obstacle constraint |p_k - o_k| >= obstacle radius + vehicle_radius + obstacle_margin,
   // o_k the obstacle predicted at constant velocity, horizontal plane.
-  double obstacle_weight = 100.0;      // on [r^2 - d^2]_+^2, 1/m^4
-  double obstacle_margin = 0.5;        // m
-  double vehicle_radius = 0.25;        // m
+  double obstacle_weight = 100.0;  // on [r^2 - d^2]_+^2, 1/m^4
+  double obstacle_margin = 0.5;    // m
+  double vehicle_radius = 0.25;    // m
   // Neighbours likewise, centre to centre.
   double neighbour_weight = 100.0;
   double neighbour_safe_distance = 1.0;  // m
   // Obstacles and neighbours farther than this (surface / centre distance) are ignored.
-  double sensing_range = 5.0;          // m (the paper's R_p)
+  double sensing_range = 5.0;  // m (the paper's R_p)
   // Soft limits on the plan; the applied command is also saturated as in the paper's (10).
-  double limit_weight = 10.0;          // on [|v|^2 - v_max^2]_+^2 and [|a|^2 - a_max^2]_+^2
-  double v_max = 2.0;                  // m/s
-  double a_max = 5.0;                  // m/s^2
-  int iterations = 5;                  // Gauss-Newton iterations per call
+  double limit_weight = 10.0;  // on [|v|^2 - v_max^2]_+^2 and [|a|^2 - a_max^2]_+^2
+  double v_max = 2.0;          // m/s
+  double a_max = 5.0;          // m/s^2
+  int iterations = 5;          // Gauss-Newton iterations per call
   // Telemetry only: an obstacle counts as avoided while it constrains the plan or lies within this
   // clearance; a neighbour while it is within neighbour_report_distance.
-  double obstacle_report_distance = 2.0;    // m (the paper's R_o)
-  double neighbour_report_distance = 1.8;   // m (the paper's R_c)
+  double obstacle_report_distance = 2.0;   // m (the paper's R_o)
+  double neighbour_report_distance = 1.8;  // m (the paper's R_c)
 };
 
 // Empty when valid; otherwise "field: value: what was expected".
@@ -86,22 +86,22 @@ class ModelPredictiveController {
 
   ModelPredictiveParameters parameters_;
   int steps_ = 0;
-  Eigen::MatrixXd position_map_;   // N x N: p_{k+1} = p_0 + (k+1) h v_0 + position_map_.row(k) a
-  Eigen::MatrixXd velocity_map_;   // N x N: v_{k+1} = v_0 + velocity_map_.row(k) a
-  Eigen::MatrixXd axis_hessian_;   // N x N: the quadratic cost of one axis
+  Eigen::MatrixXd position_map_;  // N x N: p_{k+1} = p_0 + (k+1) h v_0 + position_map_.row(k) a
+  Eigen::MatrixXd velocity_map_;  // N x N: v_{k+1} = v_0 + velocity_map_.row(k) a
+  Eigen::MatrixXd axis_hessian_;  // N x N: the quadratic cost of one axis
   Eigen::LLT<Eigen::MatrixXd> axis_factor_;
-  Eigen::MatrixXd hessian_;        // 2N x 2N, horizontal plane
+  Eigen::MatrixXd hessian_;  // 2N x 2N, horizontal plane
   Eigen::LLT<Eigen::MatrixXd> horizontal_factor_;
-  Eigen::VectorXd gradient_;       // 2N
-  Eigen::VectorXd step_;           // 2N
-  Eigen::VectorXd residual_gradient_;  // 2N
-  Eigen::VectorXd axis_residual_;  // N, scratch
-  Eigen::VectorXd vertical_rhs_;   // N
-  Eigen::MatrixXd plan_;           // N x 3 accelerations
-  Eigen::MatrixXd candidate_;      // N x 3
-  Eigen::MatrixXd shifted_;        // N x 3
-  Eigen::MatrixXd positions_;      // N x 3 predicted p_1 .. p_N
-  Eigen::MatrixXd velocities_;     // N x 3 predicted v_1 .. v_N
+  Eigen::VectorXd gradient_;              // 2N
+  Eigen::VectorXd step_;                  // 2N
+  Eigen::VectorXd residual_gradient_;     // 2N
+  Eigen::VectorXd axis_residual_;         // N, scratch
+  Eigen::VectorXd vertical_rhs_;          // N
+  Eigen::MatrixXd plan_;                  // N x 3 accelerations
+  Eigen::MatrixXd candidate_;             // N x 3
+  Eigen::MatrixXd shifted_;               // N x 3
+  Eigen::MatrixXd positions_;             // N x 3 predicted p_1 .. p_N
+  Eigen::MatrixXd velocities_;            // N x 3 predicted v_1 .. v_N
   Eigen::MatrixXd reference_positions_;   // N x 3
   Eigen::MatrixXd reference_velocities_;  // N x 3
   // Obstacles (first) and neighbours within range this call, one row each: centre x, y at t = 0,

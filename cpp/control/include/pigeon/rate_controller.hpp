@@ -8,10 +8,10 @@
 namespace pigeon {
 
 struct RateControllerParameters {
-  Vector3 proportional = Vector3(0.40, 0.40, 0.20);  // N m / (rad/s)
-  Vector3 integral = Vector3(0.20, 0.20, 0.10);      // N m / rad
-  Vector3 derivative = Vector3(0.002, 0.002, 0.0);   // N m / (rad/s^2)
-  Vector3 integrator_limit = Vector3(0.3, 0.3, 0.3); // N m
+  Vector3 proportional = Vector3(0.40, 0.40, 0.20);   // N m / (rad/s)
+  Vector3 integral = Vector3(0.20, 0.20, 0.10);       // N m / rad
+  Vector3 derivative = Vector3(0.002, 0.002, 0.0);    // N m / (rad/s^2)
+  Vector3 integrator_limit = Vector3(0.3, 0.3, 0.3);  // N m
 };
 
 class RateController {

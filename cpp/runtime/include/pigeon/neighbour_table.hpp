@@ -1,8 +1,8 @@
 // What a vehicle knows of the other vehicles: the last accepted neighbour-state report of each,
 // screened on arrival (non-finite, sender outside the roster, duplicated or older sequence numbers
-// are dropped and counted; a sender that restarted, with a later start time, begins a new sequence), handed from the receive thread to the law's loop through seqlocks,
-// and turned into the law's inputs with staleness: a neighbour whose report is older than the
-// timeout leaves the consensus sum but is still avoided at its extrapolated position.
+// are dropped and counted; a sender that restarted, with a later start time, begins a new sequence), handed from the
+// receive thread to the law's loop through seqlocks, and turned into the law's inputs with staleness: a neighbour whose
+// report is older than the timeout leaves the consensus sum but is still avoided at its extrapolated position.
 #pragma once
 
 #include <atomic>
@@ -21,17 +21,17 @@ struct NeighbourReport {
   int sender_id = 0;
   std::int64_t sequence = 0;
   std::int64_t sender_start_utime = 0;  // us, when the sender started: later means restarted
-  std::int64_t utime = 0;      // us, sender's clock
-  double flight_time = 0.0;    // s, the common flight clock at the sample
+  std::int64_t utime = 0;               // us, sender's clock
+  double flight_time = 0.0;             // s, the common flight clock at the sample
   double position[3] = {0.0, 0.0, 0.0};
   double velocity[3] = {0.0, 0.0, 0.0};
   double roll_pitch_yaw[3] = {0.0, 0.0, 0.0};
-  bool in_formation = true;    // false: the sender flies a failsafe or lands (not a consensus partner)
+  bool in_formation = true;  // false: the sender flies a failsafe or lands (not a consensus partner)
 };
 
 enum class NeighbourScreening {
   Accepted,
-  OwnMessage,     // our own broadcast heard back: ignored, not an error
+  OwnMessage,  // our own broadcast heard back: ignored, not an error
   NonFinite,
   UnknownSender,  // id outside [0, vehicle_count)
   Duplicate,      // the same sequence number as the last accepted one
@@ -45,7 +45,7 @@ struct NeighbourCounters {
   std::uint64_t unknown_sender = 0;
   std::uint64_t duplicate = 0;
   std::uint64_t older_sequence = 0;
-  std::uint64_t malformed = 0;  // counted by the decoder: undecodable or out-of-range fields
+  std::uint64_t malformed = 0;        // counted by the decoder: undecodable or out-of-range fields
   std::uint64_t sender_restarts = 0;  // accepted reports that began a sender's new sequence (not a rejection)
   std::uint64_t rejected() const { return non_finite + unknown_sender + duplicate + older_sequence + malformed; }
 };

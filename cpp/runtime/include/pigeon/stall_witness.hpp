@@ -46,6 +46,7 @@ class StallRecord {
 // and per CPU the wake-up latency p50/p99/max and the stalls (times in s of CLOCK_MONOTONIC,
 // lateness in ms).
 std::string stall_report_json(const std::vector<StallRecord>& records, std::int64_t period_ns,
-                              const std::string& scheduling, const RealtimeStatus& realtime, double monotonic_start_s, double monotonic_end_s);
+                              const std::string& scheduling, const RealtimeStatus& realtime, double monotonic_start_s,
+                              double monotonic_end_s);
 
 }  // namespace pigeon

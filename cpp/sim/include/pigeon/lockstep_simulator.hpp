@@ -27,19 +27,19 @@ namespace pigeon {
 struct SimulationRecord {
   int vehicle_count = 0;
   int obstacle_count = 0;
-  std::vector<double> times;                 // T
-  std::vector<double> positions;             // T x N x 3, ground truth
-  std::vector<double> velocities;            // T x N x 3, ground truth
-  std::vector<double> roll_pitch_yaw;        // T x N x 3, ground truth
-  std::vector<double> reference_positions;   // T x N x 3, c_i(t)
-  std::vector<double> obstacle_centres;      // T x K x 3
-  std::vector<double> obstacle_clearances;   // T x N, FCL distance to the nearest obstacle surface
-  std::vector<int> detected_obstacles;       // T x N, obstacles in view or engaged (law telemetry)
-  std::vector<int> collision_active;         // T x N, neighbours within R_c (law telemetry)
+  std::vector<double> times;                    // T
+  std::vector<double> positions;                // T x N x 3, ground truth
+  std::vector<double> velocities;               // T x N x 3, ground truth
+  std::vector<double> roll_pitch_yaw;           // T x N x 3, ground truth
+  std::vector<double> reference_positions;      // T x N x 3, c_i(t)
+  std::vector<double> obstacle_centres;         // T x K x 3
+  std::vector<double> obstacle_clearances;      // T x N, FCL distance to the nearest obstacle surface
+  std::vector<int> detected_obstacles;          // T x N, obstacles in view or engaged (law telemetry)
+  std::vector<int> collision_active;            // T x N, neighbours within R_c (law telemetry)
   std::vector<double> commanded_accelerations;  // T x N x 3, U_i
   NetworkCounters network;
   std::uint64_t rejected_law_inputs = 0;
-  double wall_time_seconds = 0.0;            // of run()
+  double wall_time_seconds = 0.0;  // of run()
 };
 
 class LockstepSimulator {

@@ -13,12 +13,12 @@
 namespace pigeon {
 
 struct NetworkParameters {
-  double latency = 0.0;                 // s, mean one-way delay
-  double jitter = 0.0;                  // s, standard deviation of the delay (delay never < 0)
-  double loss_probability = 0.0;        // i.i.d. per message and link
-  double burst_enter_probability = 0.0; // per message, good -> bad state of a link
-  double burst_exit_probability = 1.0;  // per message, bad -> good
-  double burst_loss_probability = 1.0;  // loss probability while a link is bad
+  double latency = 0.0;                                    // s, mean one-way delay
+  double jitter = 0.0;                                     // s, standard deviation of the delay (delay never < 0)
+  double loss_probability = 0.0;                           // i.i.d. per message and link
+  double burst_enter_probability = 0.0;                    // per message, good -> bad state of a link
+  double burst_exit_probability = 1.0;                     // per message, bad -> good
+  double burst_loss_probability = 1.0;                     // loss probability while a link is bad
   double range = std::numeric_limits<double>::infinity();  // m, beyond it nothing arrives
 };
 
@@ -32,11 +32,11 @@ struct NeighbourMessage {
 };
 
 struct NetworkCounters {
-  std::uint64_t sent = 0;              // message-link pairs offered
+  std::uint64_t sent = 0;  // message-link pairs offered
   std::uint64_t delivered = 0;
-  std::uint64_t lost = 0;              // i.i.d. or burst loss
+  std::uint64_t lost = 0;  // i.i.d. or burst loss
   std::uint64_t out_of_range = 0;
-  std::uint64_t overflowed = 0;        // more in flight than preallocated
+  std::uint64_t overflowed = 0;  // more in flight than preallocated
 };
 
 class NetworkModel {
@@ -109,9 +109,9 @@ class NetworkModel {
   int vehicle_count_;
   std::uint64_t seed_key_;
   int max_in_flight_per_link_;
-  std::size_t queue_capacity_;                  // per receiver: (vehicle_count - 1) * per-link bound
-  std::vector<Pending> pending_;                // vehicle_count * queue_capacity_
-  std::vector<Pending> merge_scratch_;          // queue_capacity_
+  std::size_t queue_capacity_;          // per receiver: (vehicle_count - 1) * per-link bound
+  std::vector<Pending> pending_;        // vehicle_count * queue_capacity_
+  std::vector<Pending> merge_scratch_;  // queue_capacity_
   std::vector<Queue> queues_;
   std::vector<std::uint16_t> link_in_flight_;   // [sender * vehicle_count + receiver]
   std::vector<unsigned char> link_is_bad_;      // Gilbert-Elliott state, same indexing

@@ -24,11 +24,11 @@ struct ObstacleDescription {
   double height = 50.0;                         // m (cylinder)
   Vector3 half_extents = Vector3(0.5, 0.5, 5);  // m (box, axis-aligned)
   ObstacleMotionKind motion = ObstacleMotionKind::Static;
-  Vector3 velocity = Vector3::Zero();           // m/s (constant velocity)
-  std::vector<Vector3> waypoints;               // m (waypoints; the first is the start)
-  double waypoint_speed = 1.0;                  // m/s along the waypoint path
-  bool waypoint_loop = false;                   // else it stops at the last waypoint
-  double start_time = 0.0;                      // s, motion begins here
+  Vector3 velocity = Vector3::Zero();  // m/s (constant velocity)
+  std::vector<Vector3> waypoints;      // m (waypoints; the first is the start)
+  double waypoint_speed = 1.0;         // m/s along the waypoint path
+  bool waypoint_loop = false;          // else it stops at the last waypoint
+  double start_time = 0.0;             // s, motion begins here
   // A parked or scripted quadrotor used as an obstacle: its body is a sphere of `radius` (0.25 m for
   // the paper's 350 mm vehicle) whatever `shape` says; description() then reports Sphere.
   bool is_quadrotor = false;

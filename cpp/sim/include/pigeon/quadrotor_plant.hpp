@@ -11,11 +11,11 @@
 namespace pigeon {
 
 struct QuadrotorState {
-  Vector3 position = Vector3::Zero();           // m, inertial
-  Vector3 velocity = Vector3::Zero();           // m/s, inertial
-  Quaternion attitude = Quaternion::Identity(); // body to inertial
-  Vector3 body_rates = Vector3::Zero();         // rad/s, body frame (p, q, r)
-  Vector4 motor_speeds = Vector4::Zero();       // rad/s
+  Vector3 position = Vector3::Zero();            // m, inertial
+  Vector3 velocity = Vector3::Zero();            // m/s, inertial
+  Quaternion attitude = Quaternion::Identity();  // body to inertial
+  Vector3 body_rates = Vector3::Zero();          // rad/s, body frame (p, q, r)
+  Vector4 motor_speeds = Vector4::Zero();        // rad/s
 };
 
 // Roll, pitch, yaw (phi, theta, psi) of the ZYX convention used by eq. (2).

@@ -34,14 +34,14 @@ struct SimulationConfig {
   std::uint64_t seed = 1;
   // A neighbour silent for longer leaves the consensus sum; it is still avoided at its position
   // extrapolated from the last message.
-  double neighbour_timeout = 0.5;          // s
+  double neighbour_timeout = 0.5;  // s
   FormationDescription formation;
   std::vector<std::pair<int, int>> edges;  // (j, i): i hears j (w_ij = 1)
   std::vector<ObstacleDescription> obstacles;
   FormationController controller = FormationController::PaperLaw;
-  LawParameters law;                                     // PaperLaw
-  ArtificialPotentialFieldParameters potential_field;   // ArtificialPotentialField
-  ModelPredictiveParameters model_predictive;           // ModelPredictive
+  LawParameters law;                                   // PaperLaw
+  ArtificialPotentialFieldParameters potential_field;  // ArtificialPotentialField
+  ModelPredictiveParameters model_predictive;          // ModelPredictive
   QuadrotorParameters vehicle;
   CascadeParameters cascade;
   SensorNoiseParameters sensors;
