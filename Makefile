@@ -1,11 +1,13 @@
 # The two commands of the README:
 #   make demo  - set up (Debian packages, .venv) and run the main job: the four-vehicle launch
-#   make test  - set up and run every test (C++ through ctest, then pytest)
+#   make test  - set up and run every test (the C++ format check, C++ through ctest, then pytest)
 SHELL := /bin/bash
 VENV := .venv
 CPP_TEST_BUILD := build/cpp-tests
-# The C++ that .clang-format applies to (no generated code lives in these folders).
-CPP_FORMATTED_FILES = $(shell find cpp bindings benchmarks -name '*.cpp' -o -name '*.hpp' | sort)
+# The C++ that .clang-format applies to (no generated code lives in these folders). Held back
+# until the vehicle mode logic's move out of them is merged: the vehicle runtime's two files.
+CPP_FORMAT_HELD_BACK := cpp/runtime/src/vehicle_runtime.cpp cpp/runtime/include/pigeon/vehicle_runtime.hpp
+CPP_FORMATTED_FILES = $(filter-out $(CPP_FORMAT_HELD_BACK),$(shell find cpp bindings benchmarks -name '*.cpp' -o -name '*.hpp' | sort))
 
 .PHONY: setup demo test cpp-test python-test bench format-check-cpp format-cpp
 
@@ -31,7 +33,7 @@ format-check-cpp: setup
 format-cpp: setup
 	clang-format -i $(CPP_FORMATTED_FILES)
 
-test: cpp-test python-test
+test: format-check-cpp cpp-test python-test
 
 # Benchmarks: reported, not asserted (see benchmarks/).
 bench: setup
