@@ -1,4 +1,4 @@
-// One vehicle of the distributed runtime: the loop bodies, the mode logic and the messages.
+// One vehicle of the distributed runtime: the loop bodies driving the mode logic, and the messages.
 #include "pigeon/vehicle_runtime.hpp"
 
 #include <unistd.h>
@@ -26,24 +26,21 @@
 
 namespace pigeon {
 
-const char* vehicle_mode_name(VehicleMode mode) {
-  switch (mode) {
-    case VehicleMode::Waiting: return "waiting";
-    case VehicleMode::Formation: return "formation";
-    case VehicleMode::FailsafeHold: return "failsafe-hold";
-    case VehicleMode::FailsafeDescend: return "failsafe-descend";
-    case VehicleMode::Landing: return "landing";
-    case VehicleMode::Landed: return "landed";
-  }
-  return "?";
-}
-
 namespace {
+
+// VehicleMode is sent as the messages' mode: each enumerator is the MODE_* constant of its name.
+using Telemetry = pigeon_msgs::controller_telemetry_t;
+static_assert(static_cast<std::int8_t>(VehicleMode::Waiting) == Telemetry::MODE_WAITING, "VehicleMode::Waiting");
+static_assert(static_cast<std::int8_t>(VehicleMode::Formation) == Telemetry::MODE_FORMATION, "VehicleMode::Formation");
+static_assert(static_cast<std::int8_t>(VehicleMode::FailsafeHold) == Telemetry::MODE_FAILSAFE_HOLD,
+              "VehicleMode::FailsafeHold");
+static_assert(static_cast<std::int8_t>(VehicleMode::FailsafeDescend) == Telemetry::MODE_FAILSAFE_DESCEND,
+              "VehicleMode::FailsafeDescend");
+static_assert(static_cast<std::int8_t>(VehicleMode::Landing) == Telemetry::MODE_LANDING, "VehicleMode::Landing");
+static_assert(static_cast<std::int8_t>(VehicleMode::Landed) == Telemetry::MODE_LANDED, "VehicleMode::Landed");
 
 // Obstacle positions are extrapolated from the last list at most this far ahead.
 constexpr double kMaxObstacleExtrapolation = 0.5;  // s
-// Below this the descent reference stops: the vehicle is pressed gently onto the ground.
-constexpr double kDescentFloor = -0.3;  // m
 
 // The latest sensor sample, as handed from the receive thread to the loops.
 struct SensorHandover {
@@ -66,11 +63,6 @@ struct ObstacleHandover {
   double velocity[kRuntimeMaxObstacles][3];
   double radius[kRuntimeMaxObstacles];
 };
-
-bool is_airborne_mode(VehicleMode mode) {
-  return mode == VehicleMode::Formation || mode == VehicleMode::FailsafeHold || mode == VehicleMode::FailsafeDescend ||
-         mode == VehicleMode::Landing;
-}
 
 std::vector<int> consensus_senders(const SimulationConfig& config, int vehicle_id) {
   std::vector<int> senders;
@@ -102,18 +94,13 @@ struct VehicleRuntime::Implementation {
         law(config.law),
         table(config.vehicle_count, id, config.neighbour_timeout, consensus_senders(config, id)),
         yaw_hold(config.initial_yaws.empty() ? 0.0 : config.initial_yaws[static_cast<std::size_t>(id)]),
+        mode_logic(safety, kRateLoopHz),  // validates the safety parameters
         neighbour_inputs(static_cast<std::size_t>(config.vehicle_count)),
         neighbour_ages(static_cast<std::size_t>(config.vehicle_count), -1.0),
         obstacle_inputs(static_cast<std::size_t>(kRuntimeMaxObstacles)),
         motors_channel_name(motors_channel(id)),
         telemetry_channel_name(telemetry_channel(id)),
         loop_timing_channel_name(loop_timing_channel(id)) {
-    if (!(safety.sensor_timeout > 0.0 && safety.failsafe_hold_time >= 0.0 && safety.descent_speed > 0.0 &&
-          safety.failsafe_recovery_time >= 0.0)) {
-      throw std::invalid_argument(
-          "safety: expected a positive sensor timeout and descent speed, hold and recovery times >= 0");
-    }
-    silence_ticks = std::max(1, static_cast<int>(std::ceil(safety.sensor_timeout * kRateLoopHz - 1e-9)));
     hover_thrust = config.vehicle.mass * kGravity / 4.0;
     descent_thrust = std::max(0.0, (config.vehicle.mass * kGravity - config.vehicle.linear_drag.z() * safety.descent_speed) / 4.0);
     initial_direction = config.formation.centre_velocity.head<2>();
@@ -156,21 +143,6 @@ struct VehicleRuntime::Implementation {
     return sensor_copy;
   }
 
-  // Sensor silence is counted in rate-loop ticks this vehicle ran without a new sample, not in
-  // wall time: when the whole machine stops (a virtual machine's host pausing it for 100-700 ms
-  // was seen), the plant and this loop stop together and the sensors were not silent; while this
-  // vehicle runs and the samples stop, it is silence within the timeout's worth of ticks.
-  void count_rate_tick(const SensorHandover& sensors) noexcept {
-    if (sensors.sequence != last_sample_sequence) {
-      last_sample_sequence = sensors.sequence;
-      ticks_without_new_sample = 0;
-    } else if (ticks_without_new_sample < silence_ticks) {
-      ++ticks_without_new_sample;
-    }
-  }
-
-  bool sensors_fresh() const noexcept { return last_sample_sequence >= 0 && ticks_without_new_sample < silence_ticks; }
-
   // The flight clock: the plant's, carried by the last sample, advanced by the local clock since.
   double flight_clock(const SensorHandover& sensors, double now) noexcept {
     if (sensors.sequence < 0) return flight_time;
@@ -178,74 +150,6 @@ struct VehicleRuntime::Implementation {
     if (sensors.flight_state == pigeon_msgs::sensor_sample_t::FLIGHT_FLYING) clock += std::max(0.0, now - sensors.receive_time);
     flight_time = std::max(flight_time, clock);
     return flight_time;
-  }
-
-  void begin_descent(const Vector3& from, double now, VehicleMode descent_mode) noexcept {
-    descent_start = from;
-    descent_start_time = now;
-    mode = descent_mode;
-  }
-
-  // Mode transitions, once per rate-loop tick.
-  void update_mode(const SensorHandover& sensors, bool fresh, double now) noexcept {
-    if (is_airborne_mode(mode) && was_fresh && !fresh) ++silence_episodes;
-    if (fresh && !was_fresh) fresh_since = now;
-    was_fresh = fresh;
-    const bool land = land_requested.load(std::memory_order_relaxed);
-    switch (mode) {
-      case VehicleMode::Waiting:
-        if (fresh && sensors.flight_state == pigeon_msgs::sensor_sample_t::FLIGHT_FLYING) {
-          cascade.reset(yaw_hold);
-          law.reset(initial_direction);
-          mode = VehicleMode::Formation;
-        }
-        break;
-      case VehicleMode::Formation:
-        if (!fresh) {
-          hold_position = to_vector(sensors.position);
-          hold_start_time = now;
-          mode = VehicleMode::FailsafeHold;
-        } else if (land) {
-          begin_descent(to_vector(sensors.position), now, VehicleMode::Landing);
-        }
-        break;
-      case VehicleMode::FailsafeHold:
-        if (land) {
-          begin_descent(hold_position, now, VehicleMode::Landing);
-        } else if (fresh && now - fresh_since >= safety.failsafe_recovery_time) {
-          // A short gap (a loaded, non-real-time host) must not ground the swarm: the samples have
-          // been back long enough, and the vehicle has flown closed-loop on them meanwhile.
-          ++failsafe_recoveries;
-          mode = VehicleMode::Formation;
-        } else if (now - hold_start_time >= safety.failsafe_hold_time) {
-          begin_descent(hold_position, now, VehicleMode::FailsafeDescend);
-        }
-        break;
-      case VehicleMode::FailsafeDescend:
-      case VehicleMode::Landing:
-        if (fresh && sensors.position[2] <= safety.landed_height) mode = VehicleMode::Landed;
-        break;
-      case VehicleMode::Landed:
-        break;
-    }
-  }
-
-  // The set-point of the holding and descending modes, as the law's own reference c_i.
-  KinematicState safe_reference(double now) const noexcept {
-    KinematicState reference;
-    if (mode == VehicleMode::FailsafeHold) {
-      reference.position = hold_position;
-      return reference;
-    }
-    const double elapsed = std::max(0.0, now - descent_start_time);
-    reference.position = descent_start;
-    reference.position.z() = descent_start.z() - safety.descent_speed * elapsed;
-    if (reference.position.z() > kDescentFloor) {
-      reference.velocity.z() = -safety.descent_speed;
-    } else {
-      reference.position.z() = kDescentFloor;
-    }
-    return reference;
   }
 
   int fill_obstacle_inputs(double now) noexcept {
@@ -267,7 +171,7 @@ struct VehicleRuntime::Implementation {
     t.utime = now.utime;
     t.sequence = telemetry_sequence++;
     t.flight_time = flight_time;
-    t.mode = static_cast<std::int8_t>(mode);
+    t.mode = static_cast<std::int8_t>(mode_logic.mode());
     t.sensors_fresh = fresh;
     t.sensor_age = sensors.sequence >= 0 ? now.monotonic - sensors.receive_time : -1.0;
     copy_vector(sample.kinematics.position, t.position);
@@ -311,7 +215,7 @@ struct VehicleRuntime::Implementation {
     t.law_inputs_rejected = static_cast<std::int64_t>(law.rejected_input_count());
     t.sensor_samples_received = static_cast<std::int64_t>(sensor_samples_received.load(std::memory_order_relaxed));
     t.sensor_samples_rejected = static_cast<std::int64_t>(sensor_samples_rejected.load(std::memory_order_relaxed));
-    t.sensor_silence_episodes = static_cast<std::int64_t>(silence_episodes);
+    t.sensor_silence_episodes = static_cast<std::int64_t>(mode_logic.sensor_silence_episodes());
     t.obstacle_lists_received = static_cast<std::int64_t>(obstacle_lists_received.load(std::memory_order_relaxed));
   }
 
@@ -345,19 +249,8 @@ struct VehicleRuntime::Implementation {
   ObstacleHandover obstacle_staging;
 
   // Loop-thread state.
-  VehicleMode mode = VehicleMode::Waiting;
-  bool was_fresh = false;
-  std::uint64_t silence_episodes = 0;
-  std::int64_t last_sample_sequence = -1;  // of the sample the last rate tick saw
-  int ticks_without_new_sample = 0;
-  int silence_ticks = 0;  // the sensor timeout in rate-loop ticks
-  std::uint64_t failsafe_recoveries = 0;
-  double fresh_since = 0.0;  // CLOCK_MONOTONIC s of the first fresh sample after a gap
+  VehicleModeLogic mode_logic;  // driven on CLOCK_MONOTONIC s
   double flight_time = 0.0;
-  Vector3 hold_position = Vector3::Zero();
-  double hold_start_time = 0.0;
-  Vector3 descent_start = Vector3::Zero();
-  double descent_start_time = 0.0;
   LawOutput law_output;
   Vector4 motor_thrusts = Vector4::Zero();
   std::vector<NeighbourInput> neighbour_inputs;
@@ -476,26 +369,25 @@ const OutgoingMessages& VehicleRuntime::law_step(const RuntimeTime& now) noexcep
   if (s.start_utime == 0) s.start_utime = now.utime;  // what tells this run from an earlier one of the same id
   const SensorHandover& sensors = s.latest_sensors();
   const bool have_sensors = sensors.sequence >= 0;
-  const bool fresh = s.sensors_fresh();
+  const bool fresh = s.mode_logic.sensors_fresh();
   const double clock = s.flight_clock(sensors, now.monotonic);
   const SensorSample sample = s.to_sample(sensors);
 
   const int neighbour_count = s.table.fill_law_inputs(clock, s.formation, s.neighbour_inputs.data(), s.neighbour_ages.data());
   const int obstacle_count = s.fill_obstacle_inputs(clock);
 
-  KinematicState reference = s.formation.reference(s.id, clock);
-  Vector3 reference_acceleration = s.formation.reference_acceleration(s.id, clock);
-  if (s.mode == VehicleMode::FailsafeHold || s.mode == VehicleMode::FailsafeDescend || s.mode == VehicleMode::Landing) {
-    reference = s.safe_reference(now.monotonic);
-    reference_acceleration = Vector3::Zero();
+  const VehicleModeSetpoint setpoint = s.mode_logic.law_setpoint(
+      s.formation.reference(s.id, clock), s.formation.reference_acceleration(s.id, clock), now.monotonic);
+  const KinematicState& reference = setpoint.reference;
+  if (!setpoint.follows_formation) {
     // Holding or landing, the vehicle leaves the formation: only avoidance remains of the neighbours.
     for (int k = 0; k < neighbour_count; ++k) s.neighbour_inputs[static_cast<std::size_t>(k)].is_consensus_neighbour = false;
   }
-  if (is_airborne_mode(s.mode) && fresh) {
+  if (s.mode_logic.flies_closed_loop()) {
     LawInputs inputs;
     inputs.own = sample.kinematics;
     inputs.own_reference = reference;
-    inputs.reference_acceleration = reference_acceleration;
+    inputs.reference_acceleration = setpoint.reference_acceleration;
     inputs.neighbours = s.neighbour_inputs.data();
     inputs.neighbour_count = neighbour_count;
     inputs.obstacles = s.obstacle_inputs.data();
@@ -515,7 +407,7 @@ const OutgoingMessages& VehicleRuntime::law_step(const RuntimeTime& now) noexcep
       n.velocity[axis] = sensors.velocity[axis];
       n.roll_pitch_yaw[axis] = sensors.roll_pitch_yaw[axis];
     }
-    n.mode = static_cast<std::int8_t>(s.mode);
+    n.mode = static_cast<std::int8_t>(s.mode_logic.mode());
     n.auth_tag_length = 0;
     if (s.neighbour_buffer.encode(n)) s.neighbour_buffer.add_to(&s.law_out, kSharedEndpoint, kNeighbourStateChannel);
   }
@@ -530,7 +422,7 @@ const OutgoingMessages& VehicleRuntime::attitude_step(const RuntimeTime& now) no
   Implementation& s = *implementation_;
   s.attitude_out.clear();
   const SensorHandover& sensors = s.latest_sensors();
-  if (is_airborne_mode(s.mode) && s.sensors_fresh()) {
+  if (s.mode_logic.flies_closed_loop()) {
     s.cascade.update_attitude(s.to_sample(sensors), 1.0 / kAttitudeLoopHz);
   }
   return s.attitude_out;
@@ -540,26 +432,36 @@ const OutgoingMessages& VehicleRuntime::rate_step(const RuntimeTime& now) noexce
   Implementation& s = *implementation_;
   s.rate_out.clear();
   const SensorHandover& sensors = s.latest_sensors();
-  s.count_rate_tick(sensors);
-  const bool fresh = s.sensors_fresh();
   s.flight_clock(sensors, now.monotonic);
-  s.update_mode(sensors, fresh, now.monotonic);
+  VehicleModeInputs mode_inputs;
+  mode_inputs.time = now.monotonic;
+  mode_inputs.sensor_sequence = sensors.sequence;
+  mode_inputs.sensor_position = to_vector(sensors.position);
+  mode_inputs.plant_flying = sensors.flight_state == pigeon_msgs::sensor_sample_t::FLIGHT_FLYING;
+  mode_inputs.land_commanded = s.land_requested.load(std::memory_order_relaxed);
+  const VehicleModeOutput mode_output = s.mode_logic.update(mode_inputs);
+  if (mode_output.entered_formation) {
+    s.cascade.reset(s.yaw_hold);
+    s.law.reset(s.initial_direction);
+  }
 
-  switch (s.mode) {
-    case VehicleMode::Waiting:
+  switch (mode_output.motors) {
+    case VehicleMotorDemand::WaitingHover:
       s.cascade.reset(s.yaw_hold);
       s.motor_thrusts = Vector4::Constant(s.hover_thrust);
       break;
-    case VehicleMode::Landed:
+    case VehicleMotorDemand::Off:
       s.motor_thrusts = Vector4::Zero();
       break;
-    default:
-      if (fresh) {
-        s.motor_thrusts = s.cascade.update_rate(s.to_sample(sensors), 1.0 / kRateLoopHz);
-      } else {
-        // Blind: no attitude to close a loop on. Equal thrusts, no torque.
-        s.motor_thrusts = Vector4::Constant(s.mode == VehicleMode::FailsafeHold ? s.hover_thrust : s.descent_thrust);
-      }
+    case VehicleMotorDemand::ClosedLoop:
+      s.motor_thrusts = s.cascade.update_rate(s.to_sample(sensors), 1.0 / kRateLoopHz);
+      break;
+    // Blind: no attitude to close a loop on. Equal thrusts, no torque.
+    case VehicleMotorDemand::BlindHover:
+      s.motor_thrusts = Vector4::Constant(s.hover_thrust);
+      break;
+    case VehicleMotorDemand::BlindDescent:
+      s.motor_thrusts = Vector4::Constant(s.descent_thrust);
       break;
   }
   pigeon_msgs::motor_command_t& m = s.motor_message;
@@ -567,7 +469,7 @@ const OutgoingMessages& VehicleRuntime::rate_step(const RuntimeTime& now) noexce
   m.sequence = s.motor_sequence++;
   m.sensor_sequence = sensors.sequence;
   for (int motor = 0; motor < 4; ++motor) m.thrust[motor] = s.motor_thrusts[motor];
-  m.mode = static_cast<std::int8_t>(s.mode);
+  m.mode = static_cast<std::int8_t>(mode_output.mode);
   if (s.motor_buffer.encode(m)) s.motor_buffer.add_to(&s.rate_out, kVehicleEndpoint, s.motors_channel_name.c_str());
   return s.rate_out;
 }
@@ -590,9 +492,9 @@ const OutgoingMessages& VehicleRuntime::status_step(const RuntimeTime& now, cons
   heartbeat.sequence = s.heartbeat_sequence++;
   heartbeat.state = stopping || s.stop.load(std::memory_order_relaxed)
                         ? pigeon_msgs::heartbeat_t::STATE_STOPPING
-                        : (s.mode == VehicleMode::Waiting ? pigeon_msgs::heartbeat_t::STATE_STARTING
+                        : (s.mode_logic.mode() == VehicleMode::Waiting ? pigeon_msgs::heartbeat_t::STATE_STARTING
                                                           : pigeon_msgs::heartbeat_t::STATE_RUNNING);
-  heartbeat.mode = static_cast<std::int8_t>(s.mode);
+  heartbeat.mode = static_cast<std::int8_t>(s.mode_logic.mode());
   heartbeat.flight_time = s.flight_time;
   fill_realtime_status(realtime, &heartbeat);
   if (s.heartbeat_buffer.encode(heartbeat)) s.heartbeat_buffer.add_to(&s.status_out, kMonitorEndpoint, kHeartbeatChannel);
@@ -601,7 +503,7 @@ const OutgoingMessages& VehicleRuntime::status_step(const RuntimeTime& now, cons
 
 int VehicleRuntime::vehicle_id() const noexcept { return implementation_->id; }
 bool VehicleRuntime::stop_requested() const noexcept { return implementation_->stop.load(std::memory_order_relaxed); }
-VehicleMode VehicleRuntime::mode() const noexcept { return implementation_->mode; }
+VehicleMode VehicleRuntime::mode() const noexcept { return implementation_->mode_logic.mode(); }
 double VehicleRuntime::flight_time() const noexcept { return implementation_->flight_time; }
 const LawOutput& VehicleRuntime::last_law_output() const noexcept { return implementation_->law_output; }
 const Vector4& VehicleRuntime::last_motor_thrusts() const noexcept { return implementation_->motor_thrusts; }
@@ -609,7 +511,9 @@ const NeighbourTable& VehicleRuntime::neighbours() const noexcept { return imple
 std::uint64_t VehicleRuntime::sensor_samples_rejected() const noexcept {
   return implementation_->sensor_samples_rejected.load(std::memory_order_relaxed);
 }
-std::uint64_t VehicleRuntime::sensor_silence_episodes() const noexcept { return implementation_->silence_episodes; }
-std::uint64_t VehicleRuntime::failsafe_recoveries() const noexcept { return implementation_->failsafe_recoveries; }
+std::uint64_t VehicleRuntime::sensor_silence_episodes() const noexcept {
+  return implementation_->mode_logic.sensor_silence_episodes();
+}
+std::uint64_t VehicleRuntime::failsafe_recoveries() const noexcept { return implementation_->mode_logic.failsafe_recoveries(); }
 
 }  // namespace pigeon

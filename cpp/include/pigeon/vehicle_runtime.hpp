@@ -15,6 +15,7 @@
 #include "pigeon/loop_timing_histogram.hpp"
 #include "pigeon/neighbour_table.hpp"
 #include "pigeon/realtime_options.hpp"
+#include "pigeon/vehicle_mode_logic.hpp"
 
 namespace pigeon {
 
@@ -25,28 +26,8 @@ struct RuntimeTime {
   std::int64_t utime = 0;
 };
 
-// The values of controller_telemetry_t.MODE_*.
-enum class VehicleMode : std::int8_t {
-  Waiting = 0,          // no flight yet: motors at hover thrust, controllers held in reset
-  Formation = 1,        // the law flies the formation
-  FailsafeHold = 2,     // sensors were silent too long: hold the last position
-  FailsafeDescend = 3,  // then descend
-  Landing = 4,          // COMMAND land: descend where it is
-  Landed = 5,           // on the ground after a descent: motors off
-};
-const char* vehicle_mode_name(VehicleMode mode);
-
-struct VehicleSafetyParameters {
-  // s of sensor silence before the failsafe, counted in the rate-loop ticks the vehicle ran without
-  // a new sample (a machine that stops altogether is no silence of the sensors)
-  double sensor_timeout = 0.1;
-  double failsafe_hold_time = 2.0;  // s of holding before descending
-  // s of fresh samples without a gap that end a hold and resume the formation; once the descent
-  // has started the failsafe is latched.
-  double failsafe_recovery_time = 0.5;
-  double descent_speed = 0.5;       // m/s
-  double landed_height = 0.1;       // m: a descending vehicle lower than this has landed
-};
+// The vehicle's safety parameters are those of its mode logic (timeouts, descent, landing).
+using VehicleSafetyParameters = VehicleModeParameters;
 
 class VehicleRuntime {
  public:

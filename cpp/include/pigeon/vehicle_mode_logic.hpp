@@ -1,0 +1,120 @@
+// The vehicle's mode state machine (waiting, formation, failsafe hold and descent, landing, landed),
+// apart from the loops and the transport: once per rate-loop tick update() takes the latest sample's
+// sequence number and position, the plant's flight state, the latched LAND command and the loop's
+// time, and says which mode holds and what the motors must get; law_setpoint() gives the set-point
+// the law flies in that mode. No clock, no allocation, no exception after the parameters are set.
+#pragma once
+
+#include <cstdint>
+
+#include "pigeon/math_types.hpp"
+
+namespace pigeon {
+
+// The values of controller_telemetry_t.MODE_* (checked where the message is encoded).
+enum class VehicleMode : std::int8_t {
+  Waiting = 0,          // no flight yet: motors at hover thrust, controllers held in reset
+  Formation = 1,        // the law flies the formation
+  FailsafeHold = 2,     // sensors were silent too long: hold the last position
+  FailsafeDescend = 3,  // then descend
+  Landing = 4,          // COMMAND land: descend where it is
+  Landed = 5,           // on the ground after a descent: motors off
+};
+const char* vehicle_mode_name(VehicleMode mode);
+bool is_airborne_mode(VehicleMode mode) noexcept;  // formation, failsafe hold or descent, landing
+
+struct VehicleModeParameters {
+  // s of sensor silence before the failsafe, counted in the rate-loop ticks the vehicle ran without
+  // a new sample (a machine that stops altogether is no silence of the sensors)
+  double sensor_timeout = 0.1;
+  double failsafe_hold_time = 2.0;  // s of holding before descending
+  // s of fresh samples without a gap that end a hold and resume the formation; once the descent
+  // has started the failsafe is latched.
+  double failsafe_recovery_time = 0.5;
+  double descent_speed = 0.5;       // m/s
+  double landed_height = 0.1;       // m: a descending vehicle lower than this has landed
+  // m: the descending set-point stops here, pressing the vehicle gently onto the ground.
+  double descent_floor_height = -0.3;
+};
+
+// What the rate loop sends to the motors after this tick's transitions.
+enum class VehicleMotorDemand : std::int8_t {
+  WaitingHover,  // the cascade held in reset, four equal hover thrusts
+  ClosedLoop,    // the cascade's rate loop on the fresh sample
+  BlindHover,    // holding without samples: four equal hover thrusts, no torque
+  BlindDescent,  // descending without samples: four equal descent thrusts, no torque
+  Off,           // landed
+};
+
+struct VehicleModeInputs {
+  double time = 0.0;                       // s, the loop's clock (CLOCK_MONOTONIC in the runtime)
+  std::int64_t sensor_sequence = -1;       // of the latest sample (-1: none ever arrived)
+  Vector3 sensor_position = Vector3::Zero();  // m, the latest sample's
+  bool plant_flying = false;               // the latest sample says the plant's flight has started
+  bool land_commanded = false;             // a LAND for this vehicle was received (latched)
+};
+
+struct VehicleModeOutput {
+  VehicleMode mode = VehicleMode::Waiting;
+  bool sensors_fresh = false;
+  // Waiting has just become formation: the law and the cascade must start from reset.
+  bool entered_formation = false;
+  VehicleMotorDemand motors = VehicleMotorDemand::WaitingHover;
+  bool input_rejected = false;  // time or position not finite: nothing changed this tick
+};
+
+// The law's set-point in the present mode.
+struct VehicleModeSetpoint {
+  KinematicState reference;                          // c_i: the formation's, the hold or the descent
+  Vector3 reference_acceleration = Vector3::Zero();  // m/s^2
+  bool follows_formation = true;  // false while holding or descending: the consensus term is dropped
+};
+
+class VehicleModeLogic {
+ public:
+  // rate_loop_hz: how often update() is called; the sensor timeout becomes a count of its ticks.
+  // Both throw std::invalid_argument on values out of range.
+  VehicleModeLogic(const VehicleModeParameters& parameters, double rate_loop_hz);
+  void set_parameters(const VehicleModeParameters& parameters, double rate_loop_hz);
+  const VehicleModeParameters& parameters() const noexcept { return parameters_; }
+  int sensor_silence_ticks() const noexcept { return sensor_silence_ticks_; }  // the timeout, at least 1
+
+  // Once per rate-loop tick.
+  VehicleModeOutput update(const VehicleModeInputs& inputs) noexcept;
+
+  // The set-point the law flies at `time` (the clock of update()): the formation's reference as
+  // given while waiting, in formation or landed, else the hold position or the descending set-point.
+  VehicleModeSetpoint law_setpoint(const KinematicState& formation_reference,
+                                   const Vector3& formation_reference_acceleration, double time) const noexcept;
+
+  VehicleMode mode() const noexcept { return mode_; }
+  // A sample has arrived, and fewer than sensor_silence_ticks() ticks have run since the last new one.
+  bool sensors_fresh() const noexcept;
+  // The law and the attitude loop run: airborne, on fresh samples.
+  bool flies_closed_loop() const noexcept { return is_airborne_mode(mode_) && sensors_fresh(); }
+  std::uint64_t sensor_silence_episodes() const noexcept { return silence_episodes_; }  // while airborne
+  std::uint64_t failsafe_recoveries() const noexcept { return failsafe_recoveries_; }  // holds ended by samples
+  std::uint64_t rejected_input_count() const noexcept { return rejected_inputs_; }
+
+ private:
+  void count_tick(std::int64_t sensor_sequence) noexcept;
+  void begin_descent(const Vector3& from, double time, VehicleMode descent_mode) noexcept;
+  VehicleModeOutput output(bool entered_formation, bool input_rejected) const noexcept;
+
+  VehicleModeParameters parameters_;
+  int sensor_silence_ticks_ = 1;
+  VehicleMode mode_ = VehicleMode::Waiting;
+  std::int64_t last_sample_sequence_ = -1;  // of the sample the last tick saw
+  int ticks_without_new_sample_ = 0;
+  bool was_fresh_ = false;
+  double fresh_since_ = 0.0;  // s, the time of the first fresh tick after a gap
+  Vector3 hold_position_ = Vector3::Zero();
+  double hold_start_time_ = 0.0;
+  Vector3 descent_start_ = Vector3::Zero();
+  double descent_start_time_ = 0.0;
+  std::uint64_t silence_episodes_ = 0;
+  std::uint64_t failsafe_recoveries_ = 0;
+  std::uint64_t rejected_inputs_ = 0;
+};
+
+}  // namespace pigeon
