@@ -4,10 +4,8 @@
 SHELL := /bin/bash
 VENV := .venv
 CPP_TEST_BUILD := build/cpp-tests
-# The C++ that .clang-format applies to (no generated code lives in these folders). Held back
-# until the vehicle mode logic's move out of them is merged: the vehicle runtime's two files.
-CPP_FORMAT_HELD_BACK := cpp/runtime/src/vehicle_runtime.cpp cpp/runtime/include/pigeon/vehicle_runtime.hpp
-CPP_FORMATTED_FILES = $(filter-out $(CPP_FORMAT_HELD_BACK),$(shell find cpp bindings benchmarks -name '*.cpp' -o -name '*.hpp' | sort))
+# The C++ that .clang-format applies to (no generated code lives in these folders).
+CPP_FORMATTED_FILES = $(shell find cpp bindings benchmarks -name '*.cpp' -o -name '*.hpp' | sort)
 
 .PHONY: setup demo test cpp-test python-test bench format-check-cpp format-cpp
 

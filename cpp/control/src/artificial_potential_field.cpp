@@ -4,8 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "parameter_checks.hpp"
 #include "pigeon/formation_avoidance_law.hpp"
+#include "pigeon/parameter_checks.hpp"
 
 namespace pigeon {
 namespace {

@@ -7,9 +7,9 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "parameter_checks.hpp"
 #include "pigeon/artificial_potential_field.hpp"
 #include "pigeon/formation_avoidance_law.hpp"
+#include "pigeon/parameter_checks.hpp"
 
 namespace pigeon {
 namespace {

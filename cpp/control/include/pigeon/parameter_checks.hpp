@@ -1,5 +1,5 @@
 // Validation of a parameter struct as a table of checks: the first one that fails (or is not
-// finite) becomes "field: value: expected ...". Shared by the baselines' validate() functions.
+// finite) becomes "field: value: expected ...". Shared by the validate() functions of every layer.
 #pragma once
 
 #include <cmath>
