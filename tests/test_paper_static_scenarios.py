@@ -11,7 +11,7 @@ import pytest
 
 from conftest import SCENARIOS
 from pigeonlcm import Scenario, simulate
-from pigeonlcm.scenario_transforms import rotate_scenario
+from pigeonlcm.scenario.transforms import rotate_scenario
 
 PAPER_STATIC_SCENARIOS = ["two-vehicle-static", "four-square-static"]
 SEEDS = range(1, 9)

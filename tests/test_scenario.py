@@ -11,7 +11,7 @@ import pytest
 import yaml
 
 from conftest import SCENARIOS
-from pigeonlcm.formation_shapes import circle_offsets, line_offsets, polygon_offsets, triangle_offsets
+from pigeonlcm.scenario.shapes import circle_offsets, line_offsets, polygon_offsets, triangle_offsets
 from pigeonlcm.scenario import Scenario, ScenarioError, seeded_spread, topology_edges
 
 

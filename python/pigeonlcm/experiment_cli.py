@@ -81,7 +81,7 @@ def _selected(names: Optional[List[str]]):
         try:
             selected.append(get_experiment(name))
         except KeyError:
-            from pigeonlcm.scenario_schema import closest_name
+            from pigeonlcm.scenario.schema import closest_name
 
             suggestion = closest_name(name, [experiment.name for experiment in EXPERIMENTS])
             hint = f"; did you mean {suggestion!r}?" if suggestion else ""

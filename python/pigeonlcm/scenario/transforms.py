@@ -9,7 +9,8 @@ from typing import Optional, Sequence
 
 import numpy as np
 
-from pigeonlcm.scenario import Scenario, ScenarioError
+from pigeonlcm.scenario.model import Scenario
+from pigeonlcm.scenario.schema import ScenarioError
 
 
 def _rotation(angle_rad: float) -> np.ndarray:

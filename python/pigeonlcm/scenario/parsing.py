@@ -1,338 +1,43 @@
-"""Scenarios: the YAML description of one lockstep experiment (vehicles, formation, topology,
-obstacles, gains, vehicle, sensors, wind, network), parsed into plain dataclasses with every field
-checked. The format is documented in docs/scenarios.md; the conversion to the C++ core's
-SimulationConfig lives in simulation.py."""
+"""Reading a scenario mapping (parsed YAML) into the keyword arguments of Scenario, every field
+checked, and the way back to plain types (YAML/JSON ready)."""
 
 from __future__ import annotations
 
 import dataclasses
-import math
-import os
-import re
-from dataclasses import dataclass, field
 from typing import Any, Dict, List, Mapping, Optional, Tuple, Union
 
 import numpy as np
 import yaml
 
-from pigeonlcm.formation_shapes import SHAPE_SIZE_FIELD, SHAPES, shape_offsets
-from pigeonlcm.scenario_schema import (
-    MISSING,
-    MappingReader,
-    ScenarioError,
-    boolean,
-    choice,
-    integer,
-    list_of,
-    matrix_rows,
-    number,
-    text,
-    vector,
+from pigeonlcm.scenario.fields import (
+    CONTROLLER_KINDS,
+    CONTROLLER_PARAMETER_PARSERS,
+    DEFAULT_PHYSICS_RATE_HZ,
+    DEFAULT_RECORD_RATE_HZ,
+    DEFAULT_SEED,
+    GAIN_MATRIX_ALIASES,
+    LAW_PARAMETER_NAMES,
+    LAW_PARAMETER_PARSERS,
+    NAME_PATTERN,
+    NETWORK_FIELDS,
+    OBSTACLE_FIELDS,
+    OBSTACLE_SHAPES,
+    QUADROTOR_OBSTACLE_RADIUS,
+    SENSOR_FIELDS,
+    TOP_LEVEL_FIELDS,
+    TOPOLOGIES,
+    VEHICLE_PARAMETER_PARSERS,
+    WIND_FIELDS,
+    finite_number,
+    positive_number,
+    probability,
 )
-
-__all__ = ["Scenario", "ScenarioError", "FormationSpec", "ObstacleSpec", "NetworkSpec", "ControllerSpec",
-           "LAW_PARAMETER_NAMES", "VEHICLE_PARAMETER_NAMES", "SENSOR_FIELDS", "WIND_FIELDS", "CONTROLLER_KINDS"]
-
-Vector3 = Tuple[float, ...]  # three components once parsed
-
-DEFAULT_PHYSICS_RATE_HZ = 1000
-DEFAULT_RECORD_RATE_HZ = 50
-DEFAULT_SEED = 1
-QUADROTOR_OBSTACLE_RADIUS = 0.25  # m, a parked or scripted quadrotor's body with propellers
-SPREAD_RADIUS = 1.0               # m, the largest horizontal offset of a seeded start from its slot
-SPREAD_MINIMUM_SEPARATION = 1.0   # m, seeded starts are redrawn until no two are closer than this
-SPREAD_ATTEMPTS = 200
-
-# The law's parameters by their paper names (cpp/include/pigeon/law_parameters.hpp). The checks
-# here only catch what no reading of the paper allows; the core validates the rest.
-_finite = number()
-LAW_PARAMETER_PARSERS = {
-    "k1p": _finite, "k1v": _finite, "k2p": _finite, "k2v": _finite,
-    "R_c": number("m", strictly_positive=True), "k1c": _finite, "k2c": _finite,
-    "R_p": number("m", strictly_positive=True), "theta_p": number("rad", minimum=0.0, maximum=math.pi,
-                                                                   inclusive_minimum=False),
-    "k1o": _finite, "k2o": _finite, "k_x_v": _finite, "k_y_v": _finite,
-    "R_o": number("m", strictly_positive=True),
-    "k1d": _finite, "k2d": _finite, "k3d": _finite,
-    "v_max": number("m/s", strictly_positive=True), "a_max": number("m/s^2", strictly_positive=True),
-    "flight_direction_min_speed": number("m/s", minimum=0.0),
-}
-LAW_PARAMETER_NAMES = tuple(LAW_PARAMETER_PARSERS)
-# K1 = I3 (x) [k1p, k1v], K2 = I3 (x) [k2p, k2v], as the paper writes them.
-GAIN_MATRIX_ALIASES = {"K1": ("k1p", "k1v"), "K2": ("k2p", "k2v")}
-
-_positive = number(strictly_positive=True)
-_positive_vector = vector((3,), element=_positive)
-VEHICLE_PARAMETER_PARSERS = {
-    "mass": number("kg", strictly_positive=True),
-    "wheelbase": number("m", strictly_positive=True),
-    "inertia": vector((3,), "kg m^2", element=_positive),
-    "thrust_coefficient": number("N/(rad/s)^2", strictly_positive=True),
-    "drag_torque_coefficient": number("N m/(rad/s)^2", strictly_positive=True),
-    "motor_time_constant": number("s", strictly_positive=True),
-    "min_motor_speed": number("rad/s", minimum=0.0),
-    "max_motor_speed": number("rad/s", strictly_positive=True),
-    "linear_drag": vector((3,), "N/(m/s)", element=number(minimum=0.0)),
-    "body_radius": number("m", strictly_positive=True),
-}
-VEHICLE_PARAMETER_NAMES = tuple(VEHICLE_PARAMETER_PARSERS)
-
-_non_negative = number(minimum=0.0)
-SENSOR_FIELDS = {
-    "noise": boolean(),
-    "position_stddev": number("m", minimum=0.0),
-    "velocity_stddev": number("m/s", minimum=0.0),
-    "attitude_stddev": number("rad", minimum=0.0),
-    "rate_stddev": number("rad/s", minimum=0.0),
-    "rate_bias_random_walk": number("rad/s/sqrt(s)", minimum=0.0),
-}
-WIND_FIELDS = {
-    "steady": vector((2, 3), "m/s"),
-    "gust_stddev": number("m/s", minimum=0.0),
-    "gust_time_constant": number("s", strictly_positive=True),
-}
-_probability = number(minimum=0.0, maximum=1.0)
-NETWORK_FIELDS = ("latency_ms", "jitter_ms", "loss", "burst_enter_probability", "burst_exit_probability",
-                  "burst_loss_probability", "range_m", "neighbour_timeout_s")
-OBSTACLE_FIELDS = ("shape", "center", "radius", "height", "half_extents", "velocity", "waypoints", "speed",
-                   "loop", "start_time_s", "quadrotor")
-OBSTACLE_SHAPES = ("cylinder", "sphere", "box")
-TOPOLOGIES = ("complete", "ring")
-TOP_LEVEL_FIELDS = ("name", "description", "duration_s", "physics_rate_hz", "record_rate_hz", "seed",
-                    "vehicles", "formation", "topology", "obstacles", "gains", "gains_tuned", "controller", "vehicle",
-                    "sensors", "wind", "network")
-
-# The controller in each vehicle's 20 Hz slot: the paper's law (its parameters are `gains`) or a
-# baseline with its own parameters (cpp/include/pigeon/artificial_potential_field.hpp and
-# model_predictive_controller.hpp; docs/experiments.md).
-CONTROLLER_KINDS = ("paper", "apf", "mpc")
-_non_negative_gain = number(minimum=0.0)
-CONTROLLER_PARAMETER_PARSERS: Dict[str, Dict[str, Any]] = {
-    "paper": {},
-    "apf": {
-        "attractive_gain": number("1/s^2", strictly_positive=True),
-        "conic_distance": number("m", strictly_positive=True),
-        "damping_gain": _non_negative_gain,
-        "obstacle_gain": _non_negative_gain,
-        "obstacle_influence": number("m", strictly_positive=True),
-        "rotational_ratio": _non_negative_gain,
-        "neighbour_gain": _non_negative_gain,
-        "neighbour_influence": number("m", strictly_positive=True),
-        "vehicle_radius": number("m", minimum=0.0),
-        "v_max": number("m/s", strictly_positive=True),
-        "a_max": number("m/s^2", strictly_positive=True),
-    },
-    "mpc": {
-        "horizon_steps": integer(minimum=2, maximum=200),
-        "prediction_step": number("s", strictly_positive=True),
-        "position_weight": _non_negative_gain,
-        "velocity_weight": _non_negative_gain,
-        "acceleration_weight": number(strictly_positive=True),
-        "acceleration_rate_weight": _non_negative_gain,
-        "obstacle_weight": _non_negative_gain,
-        "obstacle_margin": number("m", minimum=0.0),
-        "vehicle_radius": number("m", minimum=0.0),
-        "neighbour_weight": _non_negative_gain,
-        "neighbour_safe_distance": number("m", minimum=0.0),
-        "sensing_range": number("m", strictly_positive=True),
-        "limit_weight": _non_negative_gain,
-        "v_max": number("m/s", strictly_positive=True),
-        "a_max": number("m/s^2", strictly_positive=True),
-        "iterations": integer(minimum=1, maximum=50),
-        "obstacle_report_distance": number("m", minimum=0.0),
-        "neighbour_report_distance": number("m", minimum=0.0),
-    },
-}
-_NAME_PATTERN = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._-]*$")
+from pigeonlcm.scenario.schema import MISSING, MappingReader, ScenarioError, boolean, choice, integer, list_of, matrix_rows, number, text, vector
+from pigeonlcm.scenario.shapes import SHAPE_SIZE_FIELD, SHAPES, shape_offsets
+from pigeonlcm.scenario.specs import ControllerSpec, FormationSpec, NetworkSpec, ObstacleSpec
 
 
-@dataclass
-class FormationSpec:
-    """c_i(t): offsets about a centre that holds at center_start until center_start_time_s, then
-    moves at center_velocity; the offsets rotate about +z at rotation_rate_rad_s."""
-
-    offsets: List[Vector3]
-    center_start: Vector3
-    center_velocity: Vector3 = (0.0, 0.0, 0.0)
-    center_start_time_s: float = 0.0
-    rotation_rate_rad_s: float = 0.0
-    shape: Optional[str] = None    # when the offsets come from a named shape
-    size_m: Optional[float] = None  # its radius_m or spacing_m
-
-    def slot_positions(self) -> np.ndarray:
-        """Desired positions at t = 0 (N x 3)."""
-        return np.asarray(self.center_start)[None, :] + np.asarray(self.offsets, dtype=float)
-
-
-@dataclass
-class ObstacleSpec:
-    shape: str
-    center: Vector3                      # m, at time 0 (the first waypoint when there are waypoints)
-    radius: Optional[float] = None       # m (cylinder, sphere)
-    height: Optional[float] = None       # m (cylinder; the core's default when None)
-    half_extents: Optional[Vector3] = None  # m (box)
-    velocity: Optional[Vector3] = None   # m/s, constant-velocity motion
-    waypoints: Optional[List[Vector3]] = None
-    speed: Optional[float] = None        # m/s along the waypoints
-    loop: bool = False
-    start_time_s: float = 0.0
-    quadrotor: bool = False
-
-    @property
-    def motion(self) -> str:
-        if self.waypoints is not None:
-            return "waypoints"
-        if self.velocity is not None:
-            return "constant_velocity"
-        return "static"
-
-    def footprint_radius(self) -> float:
-        """Radius of the horizontal footprint (circumscribed for boxes), m."""
-        if self.shape == "box":
-            assert self.half_extents is not None
-            return math.hypot(self.half_extents[0], self.half_extents[1])
-        assert self.radius is not None
-        return self.radius
-
-
-@dataclass
-class NetworkSpec:
-    latency_ms: float = 0.0
-    jitter_ms: float = 0.0
-    loss: float = 0.0
-    burst_enter_probability: float = 0.0
-    burst_exit_probability: float = 1.0
-    burst_loss_probability: float = 1.0
-    range_m: Optional[float] = None  # None: unlimited
-    neighbour_timeout_s: Optional[float] = None  # None: the core's default (0.5 s)
-
-
-@dataclass
-class ControllerSpec:
-    """kind: paper (the law, tuned by `gains`), apf or mpc; parameters: the baseline's overrides."""
-
-    kind: str = "paper"
-    parameters: Dict[str, float] = field(default_factory=dict)
-
-
-@dataclass
-class Scenario:
-    name: str
-    duration_s: float
-    vehicle_count: int
-    formation: FormationSpec
-    topology: Union[str, List[Tuple[int, int]]] = "complete"
-    initial_positions: Optional[List[Vector3]] = None  # None: seeded spread about the slots
-    initial_yaws_rad: Optional[List[float]] = None
-    obstacles: List[ObstacleSpec] = field(default_factory=list)
-    gains: Dict[str, float] = field(default_factory=dict)      # overrides of the law's paper defaults
-    # A tuned set beside the paper's gains, for where these do not give the paper's outcome under
-    # our reading (docs/experiments.md): not flown unless asked for with tuned().
-    gains_tuned: Optional[Dict[str, float]] = None
-    controller: ControllerSpec = field(default_factory=ControllerSpec)
-    vehicle: Dict[str, Any] = field(default_factory=dict)      # overrides of QuadrotorParameters
-    sensors: Dict[str, Any] = field(default_factory=dict)
-    wind: Dict[str, Any] = field(default_factory=dict)
-    network: NetworkSpec = field(default_factory=NetworkSpec)
-    physics_rate_hz: int = DEFAULT_PHYSICS_RATE_HZ
-    record_rate_hz: int = DEFAULT_RECORD_RATE_HZ
-    seed: int = DEFAULT_SEED
-    description: str = ""
-
-    # ----------------------------------------------------------------------------------------
-    @classmethod
-    def from_file(cls, path: Union[str, os.PathLike]) -> "Scenario":
-        """Reads a YAML scenario; the name defaults to the file's stem. OSError when unreadable."""
-        with open(path, encoding="utf-8") as stream:
-            source = stream.read()
-        try:
-            data = yaml.load(source, Loader=_StrictLoader)  # noqa: S506 (a SafeLoader subclass)
-        except yaml.YAMLError as error:
-            mark = getattr(error, "problem_mark", None)
-            where = f"line {mark.line + 1}, column {mark.column + 1}: " if mark is not None else ""
-            problem = getattr(error, "problem", None) or str(error)
-            raise ScenarioError("", os.fspath(path), "a YAML scenario", f"{where}{problem}") from None
-        if data is None:
-            raise ScenarioError("", os.fspath(path), "a YAML mapping of scenario fields", "the file is empty")
-        stem = os.path.splitext(os.path.basename(os.fspath(path)))[0]
-        return cls.from_dict(data, default_name=_NAME_PATTERN.match(stem) and stem or "scenario")
-
-    @classmethod
-    def from_dict(cls, data: Mapping[str, Any], default_name: str = "scenario") -> "Scenario":
-        return _parse_scenario(data, default_name)
-
-    def to_dict(self) -> Dict[str, Any]:
-        """Plain types only (YAML/JSON ready); from_dict(to_dict()) gives an equal Scenario."""
-        return _scenario_to_dict(self)
-
-    # ----------------------------------------------------------------------------------------
-    @property
-    def edges(self) -> List[Tuple[int, int]]:
-        """Directed edges (j, i): vehicle i hears vehicle j."""
-        return topology_edges(self.topology, self.vehicle_count)
-
-    def tuned(self) -> "Scenario":
-        """The scenario flown with its gains_tuned over its gains, named NAME-tuned (ScenarioError
-        when it has no tuned set)."""
-        if self.gains_tuned is None:
-            raise ScenarioError("gains_tuned", MISSING, "a tuned set of gains in the scenario")
-        gains = {**self.gains, **self.gains_tuned}  # K1/K2 are stored as k1p, k1v, k2p, k2v
-        return dataclasses.replace(self, name=f"{self.name}-tuned", gains=gains, gains_tuned=None)
-
-    def vehicle_radius(self) -> float:
-        return float(self.vehicle.get("body_radius", 0.25))
-
-    def starting_positions(self, seed: Optional[int] = None) -> np.ndarray:
-        """The vehicles' positions at t = 0 (N x 3): the given ones, or the seeded spread."""
-        if self.initial_positions is not None:
-            return np.asarray(self.initial_positions, dtype=float).reshape(self.vehicle_count, 3)
-        return seeded_spread(self.formation.slot_positions(), self.seed if seed is None else seed)
-
-
-def seeded_spread(slots: np.ndarray, seed: int) -> np.ndarray:
-    """Each vehicle near its slot: a seeded uniform random horizontal offset within SPREAD_RADIUS,
-    at the slot's altitude. Draws are repeated (same seed, same sequence) until no two starts are
-    closer than SPREAD_MINIMUM_SEPARATION, or than the closest two slots when those are closer;
-    after SPREAD_ATTEMPTS failures the slots themselves are used."""
-    slots = np.asarray(slots, dtype=float)
-    count = len(slots)
-    generator = np.random.default_rng(seed)
-    required = SPREAD_MINIMUM_SEPARATION
-    if count > 1:
-        required = min(required, float(_minimum_pair_distance(slots)))
-    for _ in range(SPREAD_ATTEMPTS):
-        radius = SPREAD_RADIUS * np.sqrt(generator.uniform(0.0, 1.0, count))
-        angle = generator.uniform(0.0, 2.0 * math.pi, count)
-        starts = slots.copy()
-        starts[:, 0] += radius * np.cos(angle)
-        starts[:, 1] += radius * np.sin(angle)
-        if count < 2 or _minimum_pair_distance(starts) >= required:
-            return starts
-    return slots.copy()
-
-
-def _minimum_pair_distance(points: np.ndarray) -> float:
-    differences = points[:, None, :] - points[None, :, :]
-    distances = np.linalg.norm(differences, axis=-1)
-    distances[np.diag_indices(len(points))] = np.inf
-    return float(distances.min())
-
-
-def topology_edges(topology: Union[str, List[Tuple[int, int]]], vehicle_count: int) -> List[Tuple[int, int]]:
-    """(j, i) edges of 'complete', 'ring' (i hears i-1 and i+1) or an explicit list."""
-    if topology == "complete":
-        return [(j, i) for i in range(vehicle_count) for j in range(vehicle_count) if j != i]
-    if topology == "ring":
-        edges: List[Tuple[int, int]] = []
-        for i in range(vehicle_count):
-            for j in ((i - 1) % vehicle_count, (i + 1) % vehicle_count):
-                if j != i and (j, i) not in edges:
-                    edges.append((j, i))
-        return edges
-    return [tuple(edge) for edge in topology]  # type: ignore[misc]
-
-
-class _StrictLoader(yaml.SafeLoader):
+class StrictLoader(yaml.SafeLoader):
     """SafeLoader that rejects a key given twice in one mapping (PyYAML keeps the last silently)."""
 
 
@@ -348,17 +53,19 @@ def _construct_mapping_without_duplicates(loader: yaml.SafeLoader, node: yaml.Ma
     return loader.construct_mapping(node)
 
 
-_StrictLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_mapping_without_duplicates)
+StrictLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_mapping_without_duplicates)
 
 
 # -------------------------------------------------------------------------------------------------
 # Parsing
 
 
-def _parse_scenario(data: Any, default_name: str) -> Scenario:
+def scenario_fields(data: Any, default_name: str) -> Dict[str, Any]:
+    """The keyword arguments of Scenario for a scenario mapping (ScenarioError naming the first bad
+    field)."""
     top = MappingReader(data, "", TOP_LEVEL_FIELDS)
     name = top.take("name", text("a name of letters, digits, '.', '_' or '-' (used as a directory name)",
-                                 lambda value: bool(_NAME_PATTERN.match(value))), default_name)
+                                 lambda value: bool(NAME_PATTERN.match(value))), default_name)
     description = top.take("description", text(), "")
     duration = top.take("duration_s", number("s", strictly_positive=True))
     physics_rate = top.take("physics_rate_hz", integer(minimum=1, unit="Hz"), DEFAULT_PHYSICS_RATE_HZ)
@@ -396,7 +103,7 @@ def _parse_scenario(data: Any, default_name: str) -> Scenario:
     sensors = _parse_fields(top.take("sensors", _identity("a mapping"), {}), "sensors", SENSOR_FIELDS)
     wind = _parse_fields(top.take("wind", _identity("a mapping"), {}), "wind", WIND_FIELDS)
     network = _parse_network(top.take("network", _identity("a mapping"), {}))
-    return Scenario(
+    return dict(
         name=name, description=description, duration_s=duration, vehicle_count=count, formation=formation,
         topology=topology, initial_positions=initial_positions, initial_yaws_rad=initial_yaws,
         obstacles=obstacles, gains=gains, gains_tuned=gains_tuned, controller=controller, vehicle=vehicle, sensors=sensors, wind=wind, network=network,
@@ -512,7 +219,7 @@ def _parse_obstacle(data: Any, path: str) -> ObstacleSpec:
         for key in ("radius", "height"):
             if reader.has(key):
                 raise ScenarioError(f"{path}.{key}", reader.data[key], "half_extents for a box, not radius or height")
-        half_extents = reader.take("half_extents", vector((3,), "m", element=_positive))
+        half_extents = reader.take("half_extents", vector((3,), "m", element=positive_number))
     else:
         if reader.has("half_extents"):
             raise ScenarioError(f"{path}.half_extents", reader.data["half_extents"], f"radius for a {shape}")
@@ -538,7 +245,7 @@ def _parse_gains(data: Any, path: str = "gains") -> Dict[str, float]:
         for component in (position_gain, velocity_gain):
             if component in gains:
                 raise ScenarioError(f"{path}.{component}", gains[component], f"either {alias} or {component}, not both")
-        pair = reader.take(alias, vector((2,), element=_finite, pad_to=2))
+        pair = reader.take(alias, vector((2,), element=finite_number, pad_to=2))
         gains[position_gain], gains[velocity_gain] = pair
     return gains
 
@@ -571,11 +278,11 @@ def _parse_network(data: Any) -> NetworkSpec:
     return NetworkSpec(
         latency_ms=reader.take("latency_ms", number("ms", minimum=0.0), defaults.latency_ms),
         jitter_ms=reader.take("jitter_ms", number("ms", minimum=0.0), defaults.jitter_ms),
-        loss=reader.take("loss", _probability, defaults.loss),
-        burst_enter_probability=reader.take("burst_enter_probability", _probability,
+        loss=reader.take("loss", probability, defaults.loss),
+        burst_enter_probability=reader.take("burst_enter_probability", probability,
                                             defaults.burst_enter_probability),
-        burst_exit_probability=reader.take("burst_exit_probability", _probability, defaults.burst_exit_probability),
-        burst_loss_probability=reader.take("burst_loss_probability", _probability, defaults.burst_loss_probability),
+        burst_exit_probability=reader.take("burst_exit_probability", probability, defaults.burst_exit_probability),
+        burst_loss_probability=reader.take("burst_loss_probability", probability, defaults.burst_loss_probability),
         range_m=reader.take("range_m", number("m, or null for unlimited", strictly_positive=True), None),
         neighbour_timeout_s=reader.take("neighbour_timeout_s", number("s", strictly_positive=True), None),
     )
@@ -597,7 +304,8 @@ def _plain(value: Any) -> Any:
     return value
 
 
-def _scenario_to_dict(scenario: Scenario) -> Dict[str, Any]:
+def scenario_to_dict(scenario: Any) -> Dict[str, Any]:
+    """A Scenario in plain types; scenario_fields() of it gives the same fields back."""
     formation = scenario.formation
     formation_dict: Dict[str, Any] = {}
     if formation.shape is not None:

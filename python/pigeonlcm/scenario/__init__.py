@@ -1,0 +1,24 @@
+"""Scenarios: the YAML description of one experiment (vehicles, formation, topology, obstacles,
+gains, vehicle, sensors, wind, network) read into checked dataclasses (model, parsing, schema,
+fields, specs), the formation shapes, whole-scenario transforms, and the scenarios that ship with
+the package (packaged). The format is documented in docs/scenarios.md."""
+
+from pigeonlcm.scenario.model import (
+    CONTROLLER_KINDS,
+    LAW_PARAMETER_NAMES,
+    SENSOR_FIELDS,
+    VEHICLE_PARAMETER_NAMES,
+    WIND_FIELDS,
+    ControllerSpec,
+    FormationSpec,
+    NetworkSpec,
+    ObstacleSpec,
+    Scenario,
+    ScenarioError,
+    seeded_spread,
+    topology_edges,
+)
+
+__all__ = ["Scenario", "ScenarioError", "FormationSpec", "ObstacleSpec", "NetworkSpec", "ControllerSpec",
+           "LAW_PARAMETER_NAMES", "VEHICLE_PARAMETER_NAMES", "SENSOR_FIELDS", "WIND_FIELDS", "CONTROLLER_KINDS",
+           "seeded_spread", "topology_edges"]

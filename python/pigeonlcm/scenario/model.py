@@ -1,0 +1,110 @@
+"""Scenarios: the YAML description of one lockstep experiment (vehicles, formation, topology,
+obstacles, gains, vehicle, sensors, wind, network), parsed into plain dataclasses with every field
+checked. The format is documented in docs/scenarios.md; the conversion to the C++ core's
+SimulationConfig lives in simulation.py."""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+from dataclasses import dataclass, field
+from typing import Any, Dict, List, Mapping, Optional, Tuple, Union
+
+import numpy as np
+import yaml
+
+from pigeonlcm.scenario.fields import (
+    CONTROLLER_KINDS,
+    DEFAULT_PHYSICS_RATE_HZ,
+    DEFAULT_RECORD_RATE_HZ,
+    DEFAULT_SEED,
+    LAW_PARAMETER_NAMES,
+    NAME_PATTERN,
+    SENSOR_FIELDS,
+    VEHICLE_PARAMETER_NAMES,
+    WIND_FIELDS,
+)
+from pigeonlcm.scenario.parsing import StrictLoader, scenario_fields, scenario_to_dict
+from pigeonlcm.scenario.schema import MISSING, ScenarioError
+from pigeonlcm.scenario.specs import ControllerSpec, FormationSpec, NetworkSpec, ObstacleSpec, Vector3, seeded_spread, topology_edges
+
+__all__ = ["Scenario", "ScenarioError", "FormationSpec", "ObstacleSpec", "NetworkSpec", "ControllerSpec",
+           "LAW_PARAMETER_NAMES", "VEHICLE_PARAMETER_NAMES", "SENSOR_FIELDS", "WIND_FIELDS", "CONTROLLER_KINDS"]
+
+
+
+
+@dataclass
+class Scenario:
+    name: str
+    duration_s: float
+    vehicle_count: int
+    formation: FormationSpec
+    topology: Union[str, List[Tuple[int, int]]] = "complete"
+    initial_positions: Optional[List[Vector3]] = None  # None: seeded spread about the slots
+    initial_yaws_rad: Optional[List[float]] = None
+    obstacles: List[ObstacleSpec] = field(default_factory=list)
+    gains: Dict[str, float] = field(default_factory=dict)      # overrides of the law's paper defaults
+    # A tuned set beside the paper's gains, for where these do not give the paper's outcome under
+    # our reading (docs/experiments.md): not flown unless asked for with tuned().
+    gains_tuned: Optional[Dict[str, float]] = None
+    controller: ControllerSpec = field(default_factory=ControllerSpec)
+    vehicle: Dict[str, Any] = field(default_factory=dict)      # overrides of QuadrotorParameters
+    sensors: Dict[str, Any] = field(default_factory=dict)
+    wind: Dict[str, Any] = field(default_factory=dict)
+    network: NetworkSpec = field(default_factory=NetworkSpec)
+    physics_rate_hz: int = DEFAULT_PHYSICS_RATE_HZ
+    record_rate_hz: int = DEFAULT_RECORD_RATE_HZ
+    seed: int = DEFAULT_SEED
+    description: str = ""
+
+    # ----------------------------------------------------------------------------------------
+    @classmethod
+    def from_file(cls, path: Union[str, os.PathLike]) -> "Scenario":
+        """Reads a YAML scenario; the name defaults to the file's stem. OSError when unreadable."""
+        with open(path, encoding="utf-8") as stream:
+            source = stream.read()
+        try:
+            data = yaml.load(source, Loader=StrictLoader)  # noqa: S506 (a SafeLoader subclass)
+        except yaml.YAMLError as error:
+            mark = getattr(error, "problem_mark", None)
+            where = f"line {mark.line + 1}, column {mark.column + 1}: " if mark is not None else ""
+            problem = getattr(error, "problem", None) or str(error)
+            raise ScenarioError("", os.fspath(path), "a YAML scenario", f"{where}{problem}") from None
+        if data is None:
+            raise ScenarioError("", os.fspath(path), "a YAML mapping of scenario fields", "the file is empty")
+        stem = os.path.splitext(os.path.basename(os.fspath(path)))[0]
+        return cls.from_dict(data, default_name=NAME_PATTERN.match(stem) and stem or "scenario")
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any], default_name: str = "scenario") -> "Scenario":
+        return cls(**scenario_fields(data, default_name))
+
+    def to_dict(self) -> Dict[str, Any]:
+        """Plain types only (YAML/JSON ready); from_dict(to_dict()) gives an equal Scenario."""
+        return scenario_to_dict(self)
+
+    # ----------------------------------------------------------------------------------------
+    @property
+    def edges(self) -> List[Tuple[int, int]]:
+        """Directed edges (j, i): vehicle i hears vehicle j."""
+        return topology_edges(self.topology, self.vehicle_count)
+
+    def tuned(self) -> "Scenario":
+        """The scenario flown with its gains_tuned over its gains, named NAME-tuned (ScenarioError
+        when it has no tuned set)."""
+        if self.gains_tuned is None:
+            raise ScenarioError("gains_tuned", MISSING, "a tuned set of gains in the scenario")
+        gains = {**self.gains, **self.gains_tuned}  # K1/K2 are stored as k1p, k1v, k2p, k2v
+        return dataclasses.replace(self, name=f"{self.name}-tuned", gains=gains, gains_tuned=None)
+
+    def vehicle_radius(self) -> float:
+        return float(self.vehicle.get("body_radius", 0.25))
+
+    def starting_positions(self, seed: Optional[int] = None) -> np.ndarray:
+        """The vehicles' positions at t = 0 (N x 3): the given ones, or the seeded spread."""
+        if self.initial_positions is not None:
+            return np.asarray(self.initial_positions, dtype=float).reshape(self.vehicle_count, 3)
+        return seeded_spread(self.formation.slot_positions(), self.seed if seed is None else seed)
+
+
