@@ -39,9 +39,10 @@ import time
 
 import numpy as np
 
-from pigeonlcm.launcher import DEFAULT_LCM_URL
-from pigeonlcm.netns import NetworkNamespace, namespace_unavailable_reason
-from pigeonlcm.summary import LOG_FILE_NAME, percentiles
+from pigeonlcm.runtime.bus import DEFAULT_LCM_URL
+from pigeonlcm.runtime.netns import NetworkNamespace, namespace_unavailable_reason
+from pigeonlcm.runtime.flight_log import LOG_FILE_NAME
+from pigeonlcm.runtime.flight_summary import percentiles
 
 OVERRUN_BUDGET = 0.001
 WALL_TIME_SLACK = 0.02
@@ -76,7 +77,7 @@ def python_path() -> str:
 def probe_latencies(log_path: str) -> np.ndarray:
     import pigeon_msgs
 
-    from pigeonlcm.lcm_log import read_log
+    from pigeonlcm.messages.event_log import read_log
 
     latencies = []
     for event in read_log(log_path):

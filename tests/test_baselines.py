@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from pigeonlcm import Scenario, ScenarioError, _core, simulate
-from pigeonlcm.experiment_metrics import extra_metrics, integrated_squared_jerk, regain_time
+from pigeonlcm.experiments.run_metrics import extra_metrics, integrated_squared_jerk, regain_time
 
 # One vehicle flying along -Y at 1 m/s straight at a parked quadrotor 0.1 m off its line.
 HEAD_ON = {

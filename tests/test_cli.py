@@ -17,10 +17,11 @@ import pytest
 import yaml
 
 from pigeonlcm import cli
-from pigeonlcm.metrics import compute_metrics
-from pigeonlcm.progress import ProgressBar
+from pigeonlcm.analysis.metrics import compute_metrics
+from pigeonlcm.cli.arguments import staged_output_directory
+from pigeonlcm.cli.progress import ProgressBar
 from pigeonlcm.scenario import Scenario
-from pigeonlcm.simulation import SimulationResult
+from pigeonlcm.sim.lockstep import SimulationResult
 
 OUTPUT_FILES = {"metrics.json", "run.json", "scenario.yaml", "trajectories.npz", "top_view.png",
                 "inter_vehicle_distance.png", "formation_error.png", "obstacle_clearance.png"}
@@ -140,16 +141,16 @@ def test_absent_command_modules_are_skipped_and_broken_ones_are_not(monkeypatch)
     real_import = importlib.import_module
 
     def fake_import(name, *args):
-        if name == "pigeonlcm.log_cli":
+        if name == "pigeonlcm.cli.log":
             raise ModuleNotFoundError(f"No module named {name!r}", name=name)
-        if name == "pigeonlcm.experiment_cli":
+        if name == "pigeonlcm.cli.experiment":
             raise ModuleNotFoundError("No module named 'scipy'", name="scipy")
         return real_import(name, *args)
 
     monkeypatch.setattr(importlib, "import_module", fake_import)
-    assert cli._import_command_module("log_cli") is None
+    assert cli.import_command_module("log") is None
     with pytest.raises(ModuleNotFoundError, match="scipy"):
-        cli._import_command_module("experiment_cli")
+        cli.import_command_module("experiment")
 
 
 # ------------------------------------------------------------------------------------------------
@@ -159,7 +160,7 @@ def test_absent_command_modules_are_skipped_and_broken_ones_are_not(monkeypatch)
 def test_staged_output_leaves_nothing_on_failure(tmp_path):
     target = tmp_path / "results" / "run"
     with pytest.raises(RuntimeError):
-        with cli.staged_output_directory(str(target)) as staging:
+        with staged_output_directory(str(target)) as staging:
             (pathlib.Path(staging) / "metrics.json").write_text("{}")
             raise RuntimeError("plotting failed")
     assert not target.exists()
@@ -171,7 +172,7 @@ def test_staged_output_replaces_its_files_and_keeps_others(tmp_path):
     target.mkdir()
     (target / "notes.txt").write_text("mine")
     (target / "metrics.json").write_text("old")
-    with cli.staged_output_directory(str(target)) as staging:
+    with staged_output_directory(str(target)) as staging:
         (pathlib.Path(staging) / "metrics.json").write_text("new")
     assert (target / "metrics.json").read_text() == "new"
     assert (target / "notes.txt").read_text() == "mine"
@@ -233,7 +234,7 @@ def synthetic_result(small_scenario_dict) -> SimulationResult:
 
 
 def test_outputs_of_a_synthetic_run(tmp_path, small_scenario_dict):
-    from pigeonlcm.simulate_cli import write_outputs
+    from pigeonlcm.cli.simulate import write_outputs
 
     result = synthetic_result(small_scenario_dict)
     write_outputs(result, str(tmp_path))

@@ -16,8 +16,8 @@ import pytest
 from conftest import SCENARIOS
 from pigeonlcm import Scenario, simulate
 from pigeonlcm.cli import main
-from pigeonlcm.experiments import (BASELINE, CLAIM, EXPERIMENTS, get_experiment, run_experiment, check_claim,
-                                   variant_scenario)
+from pigeonlcm.experiments.registry import BASELINE, CLAIM, EXPERIMENTS, get_experiment, variant_scenario
+from pigeonlcm.experiments.runner import check_claim, run_experiment
 
 DEFAULT_SEEDS = 2
 
@@ -162,9 +162,9 @@ def test_experiment_command_list_and_errors(capsys):
 
 
 def test_launch_runtime_says_when_it_is_not_available(monkeypatch, tmp_path, capsys):
-    import pigeonlcm.launcher
+    import pigeonlcm.runtime.launcher
 
-    monkeypatch.delattr(pigeonlcm.launcher, "launch")
+    monkeypatch.delattr(pigeonlcm.runtime.launcher, "launch")
     code = main(["experiment", "run", "fig07-two-vehicles", "--runtime", "launch", "--quiet",
                  "--out", str(tmp_path / "x")])
     assert code == 2
@@ -175,8 +175,8 @@ def test_launch_runtime_says_when_it_is_not_available(monkeypatch, tmp_path, cap
 def test_launch_runtime_skips_the_baselines(monkeypatch, tmp_path):
     """Through the launcher (a stand-in here: the real one flies in real time) the paper's law flies
     and the baselines, which the vehicle processes do not run, are skipped with the reason."""
-    import pigeonlcm.launcher
-    from pigeonlcm.launcher import LaunchResult
+    import pigeonlcm.runtime.launcher
+    from pigeonlcm.runtime.launcher import LaunchResult
 
     launched = []
 
@@ -189,7 +189,7 @@ def test_launch_runtime_skips_the_baselines(monkeypatch, tmp_path):
         return LaunchResult(exit_code=0, end_reason="end", completed=True, children=[],
                             summary={"metrics": flown.metrics}, directory=directory)
 
-    monkeypatch.setattr(pigeonlcm.launcher, "launch", fake_launch)
+    monkeypatch.setattr(pigeonlcm.runtime.launcher, "launch", fake_launch)
     result = run_experiment(get_experiment("fig19-21-comparison"), [1], runtime="launch",
                             launch_directory=str(tmp_path))
     skipped = [variant for variant in result.variants if variant.skipped]

@@ -4,7 +4,7 @@ and the real distributed runtime: four vehicles for 30 s within the timing budge
 killed mid-flight, forged neighbour messages, and `launch` against `simulate`.
 
 Everything that sends multicast runs inside a private network namespace created by the test
-(pigeonlcm.netns), so nothing reaches another host or another run; without root those tests skip.
+(pigeonlcm.runtime.netns), so nothing reaches another host or another run; without root those tests skip.
 The real-runtime tests also skip while the C++ executables are not built. Timing budgets are the
 issue's, which are generous for a 2-core VM; tight figures are in benchmarks/runtime_scaling.py."""
 
@@ -30,12 +30,11 @@ import pytest
 import pigeonlcm
 from conftest import REPOSITORY
 from pigeonlcm import cli
-from pigeonlcm.launch_cli import default_scenario_path, load_launch_scenario
-from pigeonlcm.launcher import (BIN_DIR_VARIABLE, EXECUTABLES, LaunchError, describe_exit, find_executable,
-                                find_executables)
-from pigeonlcm.machine_stalls import describe_machine_stalls
-from pigeonlcm.netns import NetworkNamespace, namespace_unavailable_reason
-from pigeonlcm.runtime_config import RUNTIME_CONFIG_FIELDS, plain, resized_scenario, runtime_config
+from pigeonlcm.cli.launch import default_scenario_path, load_launch_scenario
+from pigeonlcm.runtime.processes import BIN_DIR_VARIABLE, EXECUTABLES, LaunchError, describe_exit, find_executable, find_executables
+from pigeonlcm.runtime.machine_stalls import describe_machine_stalls
+from pigeonlcm.runtime.netns import NetworkNamespace, namespace_unavailable_reason
+from pigeonlcm.runtime.config import RUNTIME_CONFIG_FIELDS, plain, resized_scenario, runtime_config
 from pigeonlcm.scenario import Scenario, ScenarioError
 
 TESTS = pathlib.Path(__file__).resolve().parent
@@ -306,13 +305,14 @@ def _synthetic_scenario(**extra):
 
 @needs_messages
 def test_summary_from_a_synthetic_log(tmp_path):
-    from pigeonlcm.summary import LOG_FILE_NAME, summarise
+    from pigeonlcm.runtime.flight_log import LOG_FILE_NAME
+    from pigeonlcm.runtime.flight_summary import summarise_flight
 
     log_path = tmp_path / LOG_FILE_NAME
     _synthetic_log(log_path)
     scenario = _synthetic_scenario(obstacles=[{"shape": "cylinder", "center": [0.0, -20.0], "radius": 0.5}])
     processes = [{"name": "vehicle 2", "role": "vehicle", "vehicle": 2, "died_during_flight": True}]
-    summary = summarise(str(log_path), scenario, str(tmp_path), processes=processes, end_reason="test")
+    summary = summarise_flight(str(log_path), scenario, str(tmp_path), processes=processes, end_reason="test")
     written = json.loads((tmp_path / "summary.json").read_text())
     assert written == json.loads(json.dumps(summary))
     for name in ("metrics.json", "trajectories.npz", "top_view.png", "formation_error.png",
@@ -370,12 +370,13 @@ def _failsafe_mode(vehicle, time_s):
 
 @needs_messages
 def test_summary_of_a_vehicle_in_failsafe_is_no_success(tmp_path):
-    from pigeonlcm.summary import LOG_FILE_NAME, summarise
+    from pigeonlcm.runtime.flight_log import LOG_FILE_NAME
+    from pigeonlcm.runtime.flight_summary import summarise_flight
 
     log_path = tmp_path / LOG_FILE_NAME
     _synthetic_log(log_path, mode=_failsafe_mode,
                    height=lambda vehicle, time_s: 0.0 if vehicle == 1 and time_s >= 3.8 else 2.0)
-    summary = summarise(str(log_path), _synthetic_scenario(), str(tmp_path), end_reason="test", plots=False)
+    summary = summarise_flight(str(log_path), _synthetic_scenario(), str(tmp_path), end_reason="test", plots=False)
     written = json.loads((tmp_path / "summary.json").read_text())
     assert written["success"] is False and written["failsafe_vehicles"] == [1]
     assert json.loads((tmp_path / "metrics.json").read_text())["success"] is False
@@ -391,11 +392,12 @@ def test_summary_of_a_vehicle_in_failsafe_is_no_success(tmp_path):
 
 @needs_messages
 def test_summary_of_a_nominal_flight_is_a_success(tmp_path):
-    from pigeonlcm.summary import LOG_FILE_NAME, summarise
+    from pigeonlcm.runtime.flight_log import LOG_FILE_NAME
+    from pigeonlcm.runtime.flight_summary import summarise_flight
 
     log_path = tmp_path / LOG_FILE_NAME
     _synthetic_log(log_path)
-    summary = summarise(str(log_path), _synthetic_scenario(), str(tmp_path), end_reason="test", plots=False)
+    summary = summarise_flight(str(log_path), _synthetic_scenario(), str(tmp_path), end_reason="test", plots=False)
     assert summary["nominal_vehicles"] == [0, 1, 2] and summary["not_nominal"] == {}
     # Only the contact between 0 and 1 is left to fail it.
     assert summary["metrics"]["collisions"]["vehicle_vehicle"] == 1 and summary["success"] is False
@@ -818,7 +820,7 @@ INJECTOR = textwrap.dedent("""
 
 @needs_runtime
 def test_forged_neighbour_messages_change_nothing_but_a_counter(namespace, tmp_path):
-    from pigeonlcm.launcher import DEFAULT_LCM_URL
+    from pigeonlcm.runtime.bus import DEFAULT_LCM_URL
 
     repeats = 40
 
@@ -863,7 +865,7 @@ def test_forged_neighbour_messages_change_nothing_but_a_counter(namespace, tmp_p
 
 @needs_runtime
 def test_launch_and_simulate_agree_on_the_papers_square(namespace, tmp_path):
-    from pigeonlcm.simulation import simulate
+    from pigeonlcm.sim.lockstep import simulate
 
     def fly(attempt):
         out = tmp_path / f"out-{attempt}"
@@ -888,7 +890,7 @@ def test_launch_and_simulate_agree_on_the_papers_square(namespace, tmp_path):
 
 def test_launch_refuses_a_baseline_controller_before_anything_is_written(tmp_path):
     from pigeonlcm.cli import UsageError
-    from pigeonlcm.launch_cli import load_launch_scenario
+    from pigeonlcm.cli.launch import load_launch_scenario
 
     scenario = tmp_path / "apf.yaml"
     source = (REPOSITORY / "scenarios" / "two-vehicle-static.yaml").read_text()

@@ -24,9 +24,11 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from pigeonlcm import log_tools
-from pigeonlcm.lcm_log import HEADER_SIZE, SYNC_BYTES, LogEvent, LogReader, LogWriter, read_log
-from pigeonlcm.message_types import (
+from pigeonlcm.logs import check as log_check
+from pigeonlcm.logs import events as log_events
+from pigeonlcm.logs import info as log_info
+from pigeonlcm.messages.event_log import HEADER_SIZE, SYNC_BYTES, LogEvent, LogReader, LogWriter, read_log
+from pigeonlcm.messages.types import (
     MessageType,
     TypeRegistry,
     default_registry,
@@ -235,7 +237,7 @@ def test_round_trip_of_every_message_type_through_a_log(tmp_path, message_type: 
                 ("OTHER/CHANNEL é", second.encode(), START_US + 1)]
     write_events(path, payloads)
     with LogReader(path) as reader:
-        decoded = [log_tools.decode_event(event, registry()) for event in reader]
+        decoded = [log_events.decode_event(event, registry()) for event in reader]
     assert [item.type_name for item in decoded] == [message_type.name] * 2
     assert [item.event.channel for item in decoded] == [channel for channel, _, _ in payloads]
     assert decoded[0].message == filled and decoded[1].message == message_to_dict(second)
@@ -379,12 +381,12 @@ def test_unknown_fingerprints_are_listed_not_fatal(tmp_path):
     write_events(path, simple_events(3) + [("FOREIGN", foreign, START_US + 100_000),
                                            ("FOREIGN_B", foreign, START_US + 200_000),
                                            ("LCM_SELF_TEST", b"lcm self test", START_US + 300_000)])
-    summary = log_tools.summarise_log(str(path), registry())
+    summary = log_info.read_log_info(str(path), registry())
     assert summary.unknown_fingerprints == {"0123456789abcdef": {"count": 2, "channels": ["FOREIGN", "FOREIGN_B"]}}
     assert summary.channels["FOREIGN"].types == {"unknown:0123456789abcdef": 1}
     assert summary.channels["NEIGHBOUR_STATE"].types == {"pigeon_msgs.neighbour_state_t": 3}
     assert summary.channels["LCM_SELF_TEST"].types == {"(lcm self-test)": 1}   # LCM's own, not a warning
-    report = log_tools.check_log(str(path), registry())
+    report = log_check.check_log(str(path), registry())
     assert not report.damaged and report.warnings == 1 and report.events == 6
     assert list(report.unknown_fingerprints) == ["0123456789abcdef"]
 
@@ -408,14 +410,14 @@ def test_a_foreign_lcm_gen_package_is_recognised_with_types(tmp_path):
         message.utime, message.ticks, message.frame = 5, [1.5, -2.5], "odom"
         path = tmp_path / "foreign.lcmlog"
         write_events(path, [("ODOMETRY", message.encode(), START_US)])
-        assert log_tools.summarise_log(str(path), registry()).unknown_fingerprints
+        assert log_info.read_log_info(str(path), registry()).unknown_fingerprints
         extended = TypeRegistry.from_packages(["pigeon_msgs", str(tmp_path / "generated" / "foreign_msgs")])
         assert extended.problems == []
-        summary = log_tools.summarise_log(str(path), extended)
+        summary = log_info.read_log_info(str(path), extended)
         assert summary.unknown_fingerprints == {}
         assert summary.channels["ODOMETRY"].types == {"foreign_msgs.wheel_odometry_t": 1}
         with LogReader(path) as reader:
-            decoded = log_tools.decode_event(next(iter(reader)), extended)
+            decoded = log_events.decode_event(next(iter(reader)), extended)
         assert decoded.message == {"utime": 5, "ticks": [1.5, -2.5], "frame": "odom"}
     finally:
         sys.path.remove(str(tmp_path / "generated"))
@@ -443,7 +445,7 @@ def test_check_finds_sequence_gaps_per_sender_timestamps_backwards_and_bad_messa
     events.append(("NEIGHBOUR_STATE", valid[:-10], timestamp + 1))                  # cut message
     events.append(("NEIGHBOUR_STATE", valid + b"\x00\x00", timestamp + 2))          # trailing bytes
     write_events(path, events)
-    report = log_tools.check_log(str(path), registry())
+    report = log_check.check_log(str(path), registry())
     streams = {key: stream for key, stream in report.streams.items()}
     assert (streams[("NEIGHBOUR_STATE", 1)].gaps, streams[("NEIGHBOUR_STATE", 1)].missing) == (1, 2)
     assert (streams[("NEIGHBOUR_STATE", 0)].gaps, streams[("NEIGHBOUR_STATE", 0)].repeated_or_old) == (0, 1)
@@ -451,7 +453,7 @@ def test_check_finds_sequence_gaps_per_sender_timestamps_backwards_and_bad_messa
     assert report.decode_errors == 2 and report.damaged
     assert "2 bytes after the message" in report.decode_error_examples[1]["error"]
     assert report.event_number_gaps == 0
-    text = log_tools.format_check(report)
+    text = log_check.format_check(report)
     assert "sequence on NEIGHBOUR_STATE sender 1: 1 gap(s), 2 missing" in text
     assert "verdict: DAMAGED" in text
 
@@ -459,7 +461,7 @@ def test_check_finds_sequence_gaps_per_sender_timestamps_backwards_and_bad_messa
 def test_check_of_a_clean_flight_log(tmp_path):
     path = tmp_path / "flight.lcmlog"
     expected = write_flight_log(path)
-    report = log_tools.check_log(str(path), registry())
+    report = log_check.check_log(str(path), registry())
     assert not report.damaged and report.warnings == 0
     assert report.events == sum(len(messages) for messages in expected.values())
     assert ("NEIGHBOUR_STATE", 2) in report.streams and ("SENSORS_0", 0) in report.streams
@@ -471,7 +473,7 @@ def test_event_numbers_that_skip_are_reported(tmp_path):
     with LogWriter(path) as writer:
         for number in (0, 1, 2, 7, 8):
             writer.write("NEIGHBOUR_STATE", neighbour_state(0, number), START_US + number, event_number=number)
-    report = log_tools.check_log(str(path), registry())
+    report = log_check.check_log(str(path), registry())
     assert (report.event_number_gaps, report.event_numbers_missing) == (1, 4)
     assert not report.damaged
 
@@ -536,7 +538,7 @@ print(json.dumps(received), flush=True)
 PUBLISHER = r"""
 import os, sys, time, lcm
 url, ready_file, log_file = sys.argv[1], sys.argv[2], sys.argv[3]
-from pigeonlcm.lcm_log import LogReader
+from pigeonlcm.messages.event_log import LogReader
 instance = lcm.LCM(url)
 deadline = time.monotonic() + 20
 while os.path.getsize(ready_file) == 0 and time.monotonic() < deadline:
@@ -550,7 +552,7 @@ with LogReader(log_file) as reader:
 
 
 def namespace_or_skip():
-    netns = pytest.importorskip("pigeonlcm.netns")
+    netns = pytest.importorskip("pigeonlcm.runtime.netns")
     reason = netns.namespace_unavailable_reason()
     if reason is not None:
         pytest.skip(reason)
@@ -625,10 +627,10 @@ def test_a_log_written_by_lcm_logger_reads_with_our_tools(tmp_path):
         events = [event for event in reader if event.channel != "WARMUP"]
     assert not reader.integrity.damaged
     assert [(event.channel, event.data) for event in events] == [(channel, data) for channel, data, _ in payloads]
-    report = log_tools.check_log(str(recorded), registry())
+    report = log_check.check_log(str(recorded), registry())
     assert not report.damaged and list(report.unknown_fingerprints) == [b"warmup!!".hex()]
     assert report.timestamp_regressions == 0
     assert report.event_number_gaps == 0
-    summary = log_tools.summarise_log(str(recorded), registry())
+    summary = log_info.read_log_info(str(recorded), registry())
     assert {name for statistics in summary.channels.values() if statistics.channel != "WARMUP"
             for name in statistics.types} == {message_type.name for message_type in registry().types}

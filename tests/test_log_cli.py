@@ -13,9 +13,13 @@ import time
 
 import pytest
 
-from pigeonlcm import cli, log_cli, log_tools
-from pigeonlcm.lcm_log import LogWriter
-from pigeonlcm.message_types import default_registry, json_compatible
+from pigeonlcm import cli
+from pigeonlcm.cli import log as log_cli
+from pigeonlcm.logs import events as log_events
+from pigeonlcm.logs import plot as log_plot
+from pigeonlcm.logs import replay as log_replay
+from pigeonlcm.messages.event_log import LogWriter
+from pigeonlcm.messages.types import default_registry, json_compatible
 from test_cli import run_cli
 from test_lcm_log import FLIGHT_SPACING, START_US, neighbour_state, write_events, write_flight_log
 
@@ -42,7 +46,7 @@ def flight(tmp_path_factory):
 
 
 def test_the_cli_registers_the_log_command():
-    assert "log_cli" in cli.COMMAND_MODULES
+    assert ("log", "log") in cli.COMMANDS
     arguments = cli.build_parser().parse_args(["log", "show", "x.lcmlog", "--channel", "A.*", "--json"])
     assert arguments.func is log_cli.run_show and arguments.channel == "A.*" and arguments.json
 
@@ -255,14 +259,14 @@ def test_plot_writes_the_pngs_from_ground_truth_and_loop_timing(tmp_path, capsys
     code, out, err = run_cli(["log", "plot", path, "--out", out_directory], capsys)
     assert code == 0 and err == ""
     names = sorted(os.listdir(out_directory))
-    assert names == sorted(log_tools.PLOT_FILES)
-    assert out.split() == [str(out_directory / name) for name in log_tools.PLOT_FILES]
+    assert names == sorted(log_plot.PLOT_FILES)
+    assert out.split() == [str(out_directory / name) for name in log_plot.PLOT_FILES]
     for name in names:
         data = (out_directory / name).read_bytes()
         assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 10_000
-    record = log_tools.gather_flight(str(path), default_registry())
+    record = log_plot.gather_flight(str(path), default_registry())
     assert len(record.times) == 101 and record.positions[0].shape == (3, 3)
-    from pigeonlcm.metrics import pairwise_distances
+    from pigeonlcm.analysis.metrics import pairwise_distances
     import numpy as np
 
     distances = pairwise_distances(np.stack(record.positions))
@@ -355,8 +359,8 @@ def test_replay_keeps_the_original_timing_scaled():
         path = os.path.join(directory, "timed.lcmlog")
         offsets_us = [0, 100_000, 100_000, 350_000, 200_000, 1_000_000]   # one step backwards
         write_events(path, [(f"C{index}", b"d", START_US + offset) for index, offset in enumerate(offsets_us)])
-        result = log_tools.replay_log(path, lambda channel, data: published.append((channel, clock())), speed=2.0,
-                                      channel_pattern=log_tools.compile_channel_pattern("C[0-4]|C5"),
+        result = log_replay.replay_log(path, lambda channel, data: published.append((channel, clock())), speed=2.0,
+                                      channel_pattern=log_events.compile_channel_pattern("C[0-4]|C5"),
                                       clock=clock, sleep=clock.sleep)
     assert [channel for channel, _ in published] == [f"C{index}" for index in range(6)]
     assert [round(at - 100.0, 9) for _, at in published] == [0.0, 0.05, 0.05, 0.175, 0.175, 0.5]

@@ -13,8 +13,8 @@ import time
 
 import pytest
 
-from pigeonlcm.launcher import LaunchError, WITNESS_EXECUTABLE, find_executables
-from pigeonlcm.machine_stalls import (DISTURBING_RATE_PERIOD_SHARE, DISTURBING_STALL_MS, WITNESS_FILE_NAME,
+from pigeonlcm.runtime.processes import LaunchError, WITNESS_EXECUTABLE, find_executables
+from pigeonlcm.runtime.machine_stalls import (DISTURBING_RATE_PERIOD_SHARE, DISTURBING_STALL_MS, WITNESS_FILE_NAME,
                                       describe_machine_stalls, read_machine_stalls)
 
 

@@ -12,7 +12,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from pigeonlcm.metrics import (
+from pigeonlcm.analysis.metrics import (
     METRIC_KEYS,
     compute_metrics,
     count_episodes,

@@ -1,4 +1,4 @@
-"""The private network namespace helper (pigeonlcm.netns): loopback up with multicast and the
+"""The private network namespace helper (pigeonlcm.runtime.netns): loopback up with multicast and the
 multicast route, LCM udpm:// works inside, nothing leaks to another namespace, and deleting it ends
 what still runs inside. Tests that create namespaces need root and skip otherwise, saying so."""
 
@@ -12,8 +12,8 @@ import time
 
 import pytest
 
-from pigeonlcm import netns
-from pigeonlcm.netns import NamespaceError, NetworkNamespace, namespace_unavailable_reason
+from pigeonlcm.runtime import netns
+from pigeonlcm.runtime.netns import NamespaceError, NetworkNamespace, namespace_unavailable_reason
 
 UNAVAILABLE = namespace_unavailable_reason()
 needs_namespace = pytest.mark.skipif(UNAVAILABLE is not None, reason=UNAVAILABLE or "")
@@ -138,7 +138,7 @@ def test_ip_is_found():
 
 @needs_namespace
 def test_the_module_runs_a_command_in_a_fresh_namespace_and_passes_its_status_on():
-    result = subprocess.run([sys.executable, "-m", "pigeonlcm.netns", "--", "sh", "-c", "ip -o link show; exit 3"],
+    result = subprocess.run([sys.executable, "-m", "pigeonlcm.runtime.netns", "--", "sh", "-c", "ip -o link show; exit 3"],
                             capture_output=True, text=True, timeout=60,
                             env=dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path)))
     assert result.returncode == 3, result.stderr

@@ -14,10 +14,11 @@ import numpy as np
 import pytest
 
 from pigeonlcm import cli
-from pigeonlcm.launcher import DEFAULT_LCM_URL, DEFAULT_MONITOR_URL, find_executable
-from pigeonlcm.metrics import pairwise_distances
-from pigeonlcm.netns import NetworkNamespace
-from pigeonlcm.summary import read_flight_log
+from pigeonlcm.runtime.bus import DEFAULT_LCM_URL, DEFAULT_MONITOR_URL
+from pigeonlcm.runtime.processes import find_executable
+from pigeonlcm.analysis.metrics import pairwise_distances
+from pigeonlcm.runtime.netns import NetworkNamespace
+from pigeonlcm.runtime.flight_log import read_flight_log
 from test_launch import _python_path, needs_runtime
 
 
@@ -30,7 +31,7 @@ def _environment():
 
 
 def test_vehicle_and_plant_are_commands_of_pigeon_swarm():
-    assert "node_cli" in cli.COMMAND_MODULES
+    assert ("vehicle", "node") in cli.COMMANDS and ("plant", "node") in cli.COMMANDS
     vehicle = cli.build_parser().parse_args(["vehicle", "--id", "2", "--realtime", "--monitor-url", "memq://"])
     assert vehicle.role == "vehicle" and vehicle.id == 2 and vehicle.realtime and vehicle.monitor_url == "memq://"
     plant = cli.build_parser().parse_args(["plant", "--autostart", "--vehicles", "8"])

@@ -389,7 +389,7 @@ def test_given_initial_positions_are_used(small_scenario_dict):
 
 
 def test_simulate_rejects_wrong_shapes_before_running(small_scenario_dict):
-    from pigeonlcm.simulation import simulate
+    from pigeonlcm.sim.lockstep import simulate
 
     small_scenario_dict["vehicles"]["initial_positions"] = [[0, 0], [1, 0], [2, 0]]
     with pytest.raises(ValueError, match=r"vehicles\.initial_positions\[0\]"):
@@ -406,7 +406,7 @@ def test_simulate_rejects_wrong_shapes_before_running(small_scenario_dict):
 
 def test_conversion_to_simulation_config(small_scenario_dict):
     from pigeonlcm import _core
-    from pigeonlcm.simulation import to_simulation_config
+    from pigeonlcm.sim.lockstep import to_simulation_config
 
     small_scenario_dict.update(gains={"K1": [-2.0, -2.5], "k_y_v": -1.5},
                                network={"latency_ms": 20, "range_m": 30, "neighbour_timeout_s": 0.8})
@@ -433,7 +433,7 @@ def test_conversion_to_simulation_config(small_scenario_dict):
 
 def test_conversion_of_vehicle_sensor_and_wind_overrides(small_scenario_dict):
     from pigeonlcm import _core
-    from pigeonlcm.simulation import to_simulation_config
+    from pigeonlcm.sim.lockstep import to_simulation_config
 
     small_scenario_dict.update(sensors={"noise": False, "position_stddev": 0.01},
                                vehicle={"mass": 1.5, "inertia": [0.02, 0.02, 0.03]}, wind={"steady": [1, 2]})
@@ -446,7 +446,7 @@ def test_conversion_of_vehicle_sensor_and_wind_overrides(small_scenario_dict):
 
 
 def test_core_validation_errors_are_named_as_the_scenario_names_them():
-    from pigeonlcm.simulation import scenario_error_from_core
+    from pigeonlcm.sim.lockstep import scenario_error_from_core
 
     error = scenario_error_from_core("law.k1c: -1: expected a non-negative number")
     assert isinstance(error, ScenarioError) and error.path == "gains.k1c"
@@ -463,7 +463,7 @@ def test_core_validation_errors_are_named_as_the_scenario_names_them():
 
 
 def test_four_square_crosses_the_parked_quadrotors_split_and_without_collision():
-    from pigeonlcm.simulation import simulate
+    from pigeonlcm.sim.lockstep import simulate
 
     result = simulate(SCENARIOS / "four-square-static.yaml")
     metrics = result.metrics
@@ -476,7 +476,7 @@ def test_four_square_crosses_the_parked_quadrotors_split_and_without_collision()
 
 
 def test_two_vehicles_pass_the_parked_quadrotors_without_collision():
-    from pigeonlcm.simulation import simulate
+    from pigeonlcm.sim.lockstep import simulate
 
     result = simulate(SCENARIOS / "two-vehicle-static.yaml")
     metrics = result.metrics
@@ -487,7 +487,7 @@ def test_two_vehicles_pass_the_parked_quadrotors_without_collision():
 
 
 def test_simulate_is_deterministic_and_can_be_stopped(small_scenario_dict):
-    from pigeonlcm.simulation import simulate
+    from pigeonlcm.sim.lockstep import simulate
 
     first, second = simulate(small_scenario_dict, seed=3), simulate(small_scenario_dict, seed=3)
     np.testing.assert_array_equal(first.positions, second.positions)

@@ -23,10 +23,13 @@ import time
 
 import pytest
 
-from pigeonlcm import cli, spy_cli
-from pigeonlcm.message_types import default_registry, filled_example, message_to_dict
-from pigeonlcm.spy import ChannelTraffic, LcmListener, ListenError, MessageStream, Traffic
-from pigeonlcm.spy_view import SpyView, channel_table
+from pigeonlcm import cli
+from pigeonlcm.cli import spy as spy_cli
+from pigeonlcm.messages.types import default_registry, filled_example, message_to_dict
+from pigeonlcm.spy.channels import ChannelTraffic, MessageStream
+from pigeonlcm.spy.listener import LcmListener, ListenError
+from pigeonlcm.spy.model import Traffic
+from pigeonlcm.spy.view import SpyView, channel_table
 
 try:
     import pigeon_msgs
@@ -452,7 +455,7 @@ def test_the_table_formats_unknown_types_and_missing_rates():
 
 
 def test_spy_is_a_command_and_its_options_are_checked(capsys):
-    assert "spy_cli" in cli.COMMAND_MODULES
+    assert ("spy", "spy") in cli.COMMANDS
     arguments = cli.build_parser().parse_args(["spy", "--once", "--json", "--duration", "3", "--vehicles", "2"])
     assert arguments.func is spy_cli.run and arguments.duration == 3.0 and arguments.vehicles == 2
     assert spy_cli.watched_urls(arguments) == ["udpm://239.255.76.67:7667?ttl=0", "udpm://239.255.76.67:7668?ttl=0",
@@ -548,8 +551,8 @@ def test_lcm_spys_type_database_decodes_our_messages_with_the_jar(tmp_path):
 # Against a real launch, inside a network namespace
 
 def _namespace_or_runtime_missing():
-    from pigeonlcm.launcher import LaunchError, find_executables
-    from pigeonlcm.netns import namespace_unavailable_reason
+    from pigeonlcm.runtime.processes import LaunchError, find_executables
+    from pigeonlcm.runtime.netns import namespace_unavailable_reason
 
     reason = namespace_unavailable_reason()
     if reason is not None:
@@ -589,7 +592,7 @@ def live_launch(tmp_path_factory):
     """`pigeon-swarm launch --vehicles 4` flying in a fresh namespace; yields once it has started."""
     if LIVE_REASON is not None:
         pytest.skip(LIVE_REASON)
-    from pigeonlcm.netns import NetworkNamespace
+    from pigeonlcm.runtime.netns import NetworkNamespace
 
     out = tmp_path_factory.mktemp("spy-launch")
     with NetworkNamespace() as namespace:
@@ -649,7 +652,7 @@ def _expected_type(channel):
 def test_spy_once_json_reports_every_shared_channel_at_its_true_rate(live_launch):
     """Over 8 s each 1 Hz sender has sent 8 messages, so its 7 intervals measure it well; those
     channels are held to 10% like the others. COMMAND has no rate (two starts sent by the test)."""
-    from pigeonlcm.summary import expected_channels
+    from pigeonlcm.runtime.flight_log import expected_channels
 
     namespace = live_launch
     shared = _run_json_spy(namespace, [])

@@ -7,7 +7,8 @@ import pytest
 
 from pigeonlcm import Scenario, ScenarioError
 from pigeonlcm.cli import main
-from pigeonlcm.sweep import GridAxis, apply_parameter, deep_merge, parameter_path, parse_grid, sweep
+from pigeonlcm.experiments.sweep import GridAxis, apply_parameter, parameter_path, parse_grid, sweep
+from pigeonlcm.experiments.tasks import deep_merge
 
 # One vehicle flying along -Y at 1 m/s at a parked quadrotor 0.1 m off its line, for 12 s.
 TARGET = {

@@ -7,7 +7,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-out/launch-four-square}
-launch=(.venv/bin/python -m pigeonlcm.netns .venv/bin/pigeon-swarm launch --vehicles 4 --realtime --out "$out")
+launch=(.venv/bin/python -m pigeonlcm.runtime.netns .venv/bin/pigeon-swarm launch --vehicles 4 --realtime --out "$out")
 as_root=()
 [ "$(id -u)" -eq 0 ] || as_root=(sudo)
 status=0

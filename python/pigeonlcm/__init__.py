@@ -4,7 +4,7 @@ swarms (Qi et al., IEEE RA-L 2022), with a hard-real-time C++ core (pigeonlcm._c
 from pigeonlcm import _core
 from pigeonlcm.scenario import Scenario
 from pigeonlcm.scenario.schema import ScenarioError
-from pigeonlcm.simulation import SimulationResult, simulate
+from pigeonlcm.sim.lockstep import SimulationResult, simulate
 
 __version__ = "0.1.0"
 

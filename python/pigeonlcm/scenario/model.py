@@ -1,7 +1,7 @@
-"""Scenarios: the YAML description of one lockstep experiment (vehicles, formation, topology,
-obstacles, gains, vehicle, sensors, wind, network), parsed into plain dataclasses with every field
-checked. The format is documented in docs/scenarios.md; the conversion to the C++ core's
-SimulationConfig lives in simulation.py."""
+"""The Scenario dataclass: one experiment (vehicles, formation, topology, obstacles, gains, vehicle,
+sensors, wind, network) read from YAML or a mapping with every field checked (parsing.py) and
+back to plain types. The format is documented in docs/scenarios.md; the conversion to the C++
+core's SimulationConfig lives in sim/lockstep.py."""
 
 from __future__ import annotations
 

@@ -1,0 +1,86 @@
+"""What every command's options share: the one positive-integer parser (and the vehicle count built
+on it), positive durations, the seed, the output-directory checks and staging, and UsageError,
+which the error boundary of pigeon-swarm (cli/__init__.py) prints as one line."""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import os
+import shutil
+import tempfile
+from typing import Iterator, Optional
+
+MAX_VEHICLES = 64  # the messages' fixed arrays hold 64
+
+
+class UsageError(Exception):
+    """Bad input (a missing file, an invalid scenario, a bad option value): main() prints it as one
+    line on stderr and exits with status 2. Raise it before anything is written."""
+
+
+def seed_argument(text: str) -> int:
+    """argparse type of a --seed option: a non-negative integer below 2^63 (0x.. accepted)."""
+    try:
+        value = int(text, 0)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r}: expected a non-negative integer") from None
+    if not 0 <= value < 2**63:
+        raise argparse.ArgumentTypeError(f"{text!r}: expected a non-negative integer below 2^63")
+    return value
+
+
+def check_output_directory(directory: str) -> None:
+    """UsageError when directory exists and is not a directory (call before any work)."""
+    if os.path.exists(directory) and not os.path.isdir(directory):
+        raise UsageError(f"--out: {directory!r}: expected a directory (a file of that name exists)")
+
+
+@contextlib.contextmanager
+def staged_output_directory(directory: str) -> Iterator[str]:
+    """Yields a temporary directory beside `directory` to write into; when the block succeeds its
+    files are moved into `directory` (created if needed; each file replaced atomically, other files
+    there kept), and when it fails nothing of it is left."""
+    check_output_directory(directory)
+    parent = os.path.dirname(os.path.abspath(directory))
+    os.makedirs(parent, exist_ok=True)
+    staging = tempfile.mkdtemp(prefix=f".{os.path.basename(os.path.abspath(directory))}.", dir=parent)
+    try:
+        yield staging
+        if not os.path.exists(directory):
+            os.rename(staging, directory)
+            return
+        for name in sorted(os.listdir(staging)):
+            target = os.path.join(directory, name)
+            if os.path.isdir(target) and not os.path.islink(target):
+                shutil.rmtree(target)
+            os.replace(os.path.join(staging, name), target)
+    finally:
+        shutil.rmtree(staging, ignore_errors=True)
+
+
+def positive_integer(text: str, maximum: Optional[int] = None, expected: str = "a whole number >= 1") -> int:
+    """argparse type of a count option: a whole number >= 1 (and <= maximum when given)."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r}: expected a whole number >= 1") from None
+    if value < 1 or (maximum is not None and value > maximum):
+        raise argparse.ArgumentTypeError(f"{value}: expected {expected}")
+    return value
+
+
+def vehicle_count(text: str) -> int:
+    """argparse type of --vehicles: a positive integer up to MAX_VEHICLES."""
+    return positive_integer(text, MAX_VEHICLES,
+                            f"1 to {MAX_VEHICLES} vehicles (the messages' fixed arrays hold {MAX_VEHICLES})")
+
+
+def positive_seconds(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r}: expected a duration in seconds") from None
+    if not value > 0.0 or value != value or value == float("inf"):
+        raise argparse.ArgumentTypeError(f"{text!r}: expected a positive, finite duration in seconds")
+    return value

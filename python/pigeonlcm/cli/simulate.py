@@ -1,0 +1,92 @@
+"""`pigeon-swarm simulate SCENARIO`: runs a scenario in the lockstep simulator with a progress bar
+on stderr, prints the metrics table and writes metrics.json, run.json, scenario.yaml,
+trajectories.npz and the PNG plots into --out (default ./out/SCENARIO_NAME)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+
+import numpy as np
+import yaml
+
+from pigeonlcm.cli.arguments import UsageError, check_output_directory, seed_argument, staged_output_directory
+from pigeonlcm.analysis.metrics import format_metrics_table
+from pigeonlcm.cli.progress import ProgressBar
+from pigeonlcm.scenario import Scenario, ScenarioError
+
+
+def register(subparsers, name: str) -> None:
+    parser = subparsers.add_parser(
+        name, help="run a scenario in the deterministic lockstep simulator",
+        description="Run a scenario (YAML, see docs/scenarios.md) in the lockstep simulator and write its "
+                    "metrics, trajectories and plots.")
+    parser.add_argument("scenario", metavar="SCENARIO", help="scenario YAML file")
+    parser.add_argument("--seed", type=seed_argument, default=None, help="override the scenario's seed")
+    parser.add_argument("--out", metavar="DIR", default=None, help="output directory (default ./out/SCENARIO_NAME)")
+    parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    parser.add_argument("--check", action="store_true", help="exit with status 1 when the run is not a success")
+    parser.set_defaults(func=run)
+
+
+def load_scenario(path: str) -> Scenario:
+    try:
+        return Scenario.from_file(path)
+    except ScenarioError as error:
+        raise UsageError(f"{path}: {error}") from None
+    except OSError as error:
+        raise UsageError(f"SCENARIO: {path!r}: expected a readable scenario file ({error.strerror})") from None
+
+
+def write_outputs(result, directory: str) -> None:
+    from pigeonlcm.analysis.plots import save_plots
+    from pigeonlcm.sim.lockstep import law_parameter
+
+    with open(os.path.join(directory, "metrics.json"), "w", encoding="utf-8") as stream:
+        json.dump(result.metrics, stream, indent=2)
+        stream.write("\n")
+    run_information = {
+        "scenario": result.scenario.name,
+        "seed": result.seed,
+        "completed": result.completed,
+        "simulated_seconds": result.simulated_seconds,
+        "wall_time_seconds": result.wall_time_seconds,
+        "real_time_factor": result.real_time_factor,
+        "network": result.network,
+        "rejected_law_inputs": result.rejected_law_inputs,
+    }
+    with open(os.path.join(directory, "run.json"), "w", encoding="utf-8") as stream:
+        json.dump(run_information, stream, indent=2)
+        stream.write("\n")
+    scenario_as_run = result.scenario.to_dict()
+    scenario_as_run["seed"] = result.seed
+    with open(os.path.join(directory, "scenario.yaml"), "w", encoding="utf-8") as stream:
+        yaml.safe_dump(scenario_as_run, stream, sort_keys=False, default_flow_style=None)
+    np.savez_compressed(os.path.join(directory, "trajectories.npz"), **result.arrays())
+    save_plots(result, directory, collision_trigger_distance=law_parameter(result.scenario, "R_c"),
+               avoidance_radius=law_parameter(result.scenario, "R_o"))
+
+
+def run(args: argparse.Namespace) -> int:
+    from pigeonlcm.sim.lockstep import simulate
+
+    scenario = load_scenario(args.scenario)
+    directory = args.out if args.out is not None else os.path.join("out", scenario.name)
+    check_output_directory(directory)
+    bar = None if args.quiet else ProgressBar(scenario.duration_s, label=scenario.name)
+    try:
+        result = simulate(scenario, seed=args.seed, progress=bar)
+    except ScenarioError as error:
+        raise UsageError(f"{args.scenario}: {error}") from None
+    if bar is not None:
+        bar.finish(result.simulated_seconds)
+    with staged_output_directory(directory) as staging:
+        write_outputs(result, staging)
+    print(format_metrics_table(result.metrics))
+    print(f"simulated {result.simulated_seconds:.1f} s in {result.wall_time_seconds:.2f} s "
+          f"({result.real_time_factor:.1f}x real time); wrote {directory}", file=sys.stderr)
+    if args.check and not result.metrics.get("success", False):
+        return 1
+    return 0

@@ -1,0 +1,140 @@
+"""The LCM bus of a distributed run: its default URLs (shared, monitor, one per vehicle) and the
+launcher's live view of the shared channels (SharedBus decoding into LiveState)."""
+
+from __future__ import annotations
+
+import select
+import time
+from collections import defaultdict
+from dataclasses import dataclass, field
+from typing import Any, Dict, Optional
+
+import numpy as np
+
+from pigeonlcm.analysis.metrics import pairwise_distances
+from pigeonlcm.runtime.flight_log import COMMAND_STOP, Decoder, FAILSAFE_MODES, FLIGHT_WAITING, LAUNCHER_SENDER_ID
+
+
+DEFAULT_LCM_URL = "udpm://239.255.76.67:7667?ttl=0"
+# GROUND_TRUTH, HEARTBEAT, TELEMETRY_<I>, LOOP_TIMING_*: read by the launcher, logger and spy, by no
+# vehicle, so kept off the group that every vehicle joins (and wakes for).
+DEFAULT_MONITOR_URL = "udpm://239.255.76.67:7668?ttl=0"
+DEFAULT_VEHICLE_URL_TEMPLATE = "udpm://239.255.76.67:{port}?ttl=0"
+VEHICLE_PORT_BASE = 7700
+
+
+def vehicle_url(template: str, vehicle: int) -> str:
+    return template.format(port=VEHICLE_PORT_BASE + vehicle, id=vehicle)
+
+
+# -------------------------------------------------------------------------------------------------
+# Live view of the shared channels
+
+
+@dataclass
+class LiveState:
+    flight_time: Optional[float] = None
+    separation: Optional[float] = None          # m, now
+    smallest_separation: Optional[float] = None  # m, since the start
+    stop_seen: bool = False
+    heartbeats: Dict[int, float] = field(default_factory=dict)  # sender's process id -> monotonic time
+    modes: Dict[int, int] = field(default_factory=dict)  # a vehicle's process id -> its heartbeat's MODE_*
+    failsafe_seen: Dict[int, float] = field(default_factory=dict)  # process id -> flight time of its first failsafe
+    loop_timing: Dict[int, Any] = field(default_factory=dict)
+
+    def loop_health(self) -> str:
+        """The vehicles' loops at a glance: worst wake-up p99 and total overruns of each loop."""
+        worst: Dict[str, float] = {}
+        overruns: Dict[str, int] = defaultdict(int)
+        periods: Dict[str, int] = defaultdict(int)
+        for sender, message in self.loop_timing.items():
+            if sender < 0:
+                continue
+            for statistics in message.loops[:int(message.loop_count)]:
+                name = str(statistics.name)
+                worst[name] = max(worst.get(name, 0.0), float(statistics.wake_latency_p99_us))
+                overruns[name] += int(statistics.overruns)
+                periods[name] += int(statistics.periods)
+        if not worst:
+            return "loops: -"
+        return "loops wake p99, overruns: " + ", ".join(
+            f"{name} {worst[name] / 1000.0:.2f} ms {overruns[name]}/{periods[name]}" for name in worst)
+
+
+class SharedBus:
+    """The launcher's LCM: COMMAND on the shared URL (it publishes commands and hears the plant's
+    stop), GROUND_TRUTH, LOOP_TIMING_<I> and HEARTBEAT on the monitor URL, decoded into a LiveState."""
+
+    def __init__(self, url: str, vehicle_count: int, monitor_url: Optional[str] = None) -> None:
+        import lcm
+
+        self.lcm = lcm.LCM(url)
+        self.monitor = self.lcm if monitor_url in (None, url) else lcm.LCM(monitor_url)
+        self.vehicle_count = vehicle_count
+        self.state = LiveState()
+        self.decoder = Decoder()
+        self.sequence = 0
+        self._next_truth = 0.0
+        self.lcm.subscribe("COMMAND", self._on_message)
+        for channel in ("GROUND_TRUTH", "LOOP_TIMING_.*", "HEARTBEAT"):
+            self.monitor.subscribe(channel, self._on_message)
+        self._instances = {instance.fileno(): instance for instance in (self.lcm, self.monitor)}
+
+    def _on_message(self, channel: str, data: bytes) -> None:
+        if channel == "GROUND_TRUTH":
+            now = time.monotonic()
+            if now < self._next_truth:  # 10 Hz is plenty for the progress line; the summary has every sample
+                return
+            self._next_truth = now + 0.1
+        message = self.decoder.decode(data)
+        if message is None:
+            return
+        kind = type(message).__name__
+        state = self.state
+        if kind == "ground_truth_t":
+            count = min(int(message.vehicle_count), self.vehicle_count)
+            if int(message.flight_state) != FLIGHT_WAITING:
+                state.flight_time = float(message.flight_time)
+            positions = np.asarray(message.position, dtype=float)[:count]
+            if count >= 2 and np.isfinite(positions).all():
+                state.separation = float(pairwise_distances(positions[None])[0].min())
+                state.smallest_separation = (state.separation if state.smallest_separation is None
+                                             else min(state.smallest_separation, state.separation))
+        elif kind == "loop_timing_t":
+            state.loop_timing[int(message.sender_id)] = message
+        elif kind == "heartbeat_t":
+            process_id = int(message.process_id)
+            state.heartbeats[process_id] = time.monotonic()
+            if str(message.process_name) == "pigeon-vehicle-node":
+                mode = int(message.mode)
+                state.modes[process_id] = mode
+                if mode in FAILSAFE_MODES:
+                    state.failsafe_seen.setdefault(process_id, float(message.flight_time))
+        elif kind == "command_t" and int(message.command) == COMMAND_STOP \
+                and int(message.sender_id) != LAUNCHER_SENDER_ID:
+            state.stop_seen = True
+
+    def handle(self, timeout_seconds: float) -> None:
+        """Handles every message that arrives within timeout_seconds (at least one wait)."""
+        deadline = time.monotonic() + max(timeout_seconds, 0.0)
+        while True:
+            remaining = deadline - time.monotonic()
+            readable, _, _ = select.select(list(self._instances), [], [], max(remaining, 0.0))
+            if not readable:
+                return
+            for descriptor in readable:
+                self._instances[descriptor].handle()
+            if time.monotonic() >= deadline:
+                return
+
+    def publish_command(self, code: int, target: int = -1) -> None:
+        import pigeon_msgs
+
+        message = pigeon_msgs.command_t()
+        message.utime = int(time.time() * 1e6)
+        message.sender_id = LAUNCHER_SENDER_ID
+        message.sequence = self.sequence
+        message.command = code
+        message.target_id = target
+        self.sequence += 1
+        self.lcm.publish("COMMAND", message.encode())

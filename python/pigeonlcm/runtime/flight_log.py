@@ -1,0 +1,325 @@
+"""A distributed run's LCM event log read back (`pigeon-swarm launch`): every message decoded by its
+fingerprint (messages/types.py) and counted per channel and sender, a malformed or foreign message
+counted, never fatal, a log cut short read up to its last complete event (messages/event_log.py);
+and the plant's GROUND_TRUTH turned into the SimulationResult that `simulate` would give. This
+module, flight_summary.py and launcher.py are the places of the Python runtime side that know the
+messages' fields."""
+
+from __future__ import annotations
+
+import math
+import re
+from collections import defaultdict
+from dataclasses import dataclass, field
+from typing import Any, Dict, List, Optional, Tuple
+
+import numpy as np
+
+from pigeonlcm.messages.event_log import read_log
+from pigeonlcm.messages.sender import sender_id
+from pigeonlcm.analysis.metrics import compute_metrics
+from pigeonlcm.scenario import Scenario
+
+SUMMARY_FILE_NAME = "summary.json"
+LOG_FILE_NAME = "flight.lcmlog"
+LOOP_RATES_HZ = {"rate": 250, "attitude": 50, "law": 20, "physics": 1000}
+VEHICLE_LOOPS = ("rate", "attitude", "law")
+PER_VEHICLE_CHANNEL = re.compile(r"^[A-Z_]+?_(?P<id>\d+)$")
+# command_t's codes (lcmtypes/command_t.lcm); ids of the senders that are not vehicles.
+COMMAND_START, COMMAND_LAND, COMMAND_STOP = 1, 2, 3
+COMMAND_NAMES = {COMMAND_START: "start", COMMAND_LAND: "land", COMMAND_STOP: "stop"}
+LAUNCHER_SENDER_ID = -1
+FLIGHT_WAITING = 0  # sensor_sample_t.FLIGHT_WAITING: the plant's physics frozen before COMMAND start
+NO_OBSTACLE_CLEARANCE = 1e8  # ground_truth_t.obstacle_clearance is 1e9 when there are no obstacles
+TELEMETRY_COUNTERS = ("neighbour_messages_accepted", "rejected_non_finite", "rejected_unknown_sender",
+                      "rejected_duplicate", "rejected_older_sequence", "rejected_malformed", "law_inputs_rejected",
+                      "sensor_samples_received", "sensor_samples_rejected", "sensor_silence_episodes",
+                      "obstacle_lists_received")
+REJECTION_COUNTERS = ("rejected_non_finite", "rejected_unknown_sender", "rejected_duplicate",
+                      "rejected_older_sequence", "rejected_malformed")
+# controller_telemetry_t.MODE_*: the failsafe's two modes, and the one a vehicle flies normally in.
+MODE_FORMATION, FAILSAFE_MODES = 1, (2, 3)
+ON_GROUND_HEIGHT = 0.1  # m: a vehicle lower than this at the end is on the ground (the vehicles' landed height)
+
+
+def expected_channels(vehicle_count: int, vehicle_urls: bool = True) -> List[str]:
+    """Every channel a complete run puts in its log (vehicle_urls: with each vehicle's own URL)."""
+    channels = ["NEIGHBOUR_STATE", "OBSTACLES", "GROUND_TRUTH", "COMMAND", "HEARTBEAT", "LOOP_TIMING_PLANT"]
+    for vehicle in range(vehicle_count):
+        channels += [f"TELEMETRY_{vehicle}", f"LOOP_TIMING_{vehicle}"]
+        if vehicle_urls:
+            channels += [f"SENSORS_{vehicle}", f"MOTORS_{vehicle}"]
+    return channels
+
+
+# -------------------------------------------------------------------------------------------------
+# Decoding
+
+
+class Decoder:
+    """Decodes an LCM payload into its generated object (the registry of messages/types.py, of pigeon_msgs),
+    or None: an unknown fingerprint or bytes that do not decode as the type."""
+
+    def __init__(self) -> None:
+        from pigeonlcm.messages.types import default_registry
+
+        self.registry = default_registry()
+
+    def decode(self, data: bytes) -> Optional[Any]:
+        from pigeonlcm.messages.types import MessageDecodeError
+
+        message_type = self.registry.lookup(data)
+        if message_type is None:
+            return None
+        try:
+            return message_type.decode_object(data)
+        except MessageDecodeError:
+            return None
+
+
+def mode_names() -> Dict[int, str]:
+    """controller_telemetry_t's MODE_* constants by value ("formation", "failsafe_hold", ...)."""
+    try:
+        from pigeon_msgs import controller_telemetry_t
+    except ImportError:
+        return {}
+    return {int(getattr(controller_telemetry_t, name)): name[len("MODE_"):].lower()
+            for name in dir(controller_telemetry_t) if name.startswith("MODE_")}
+
+
+# The hot-path inputs that the vehicles and the plant screen for non-finite values.
+SCREENED_TYPES = ("neighbour_state_t", "sensor_sample_t", "motor_command_t")
+
+
+def _finite(message: Any) -> bool:
+    for name in message.__slots__:
+        value = getattr(message, name)
+        if isinstance(value, float) and not math.isfinite(value):
+            return False
+        if isinstance(value, (list, tuple)) and value and isinstance(value[0], float):
+            if not all(math.isfinite(item) for item in value):
+                return False
+    return True
+
+
+# -------------------------------------------------------------------------------------------------
+# Reading a log
+
+
+@dataclass
+class ChannelCounter:
+    """Messages of one channel: decoded, undecodable, and per sender the sequence numbers seen."""
+
+    type_name: Optional[str] = None
+    events: int = 0
+    undecodable: int = 0
+    non_finite: int = 0  # screened messages (SCREENED_TYPES) with a NaN or infinity: not the sender's
+    sequences: Dict[Any, List[int]] = field(default_factory=lambda: defaultdict(list))
+
+    def statistics(self) -> Dict[str, Any]:
+        """sent: per sender, the last sequence number seen minus the first plus one; received: the
+        distinct sequence numbers in the log; lost: the difference. Losses before a sender's first
+        logged message cannot be seen. Without sequence numbers only what was logged is known."""
+        result: Dict[str, Any] = {"type": self.type_name, "logged": self.events, "undecodable": self.undecodable,
+                                  "non_finite": self.non_finite}
+        if not self.sequences:
+            result.update(sent=None, received=self.events - self.undecodable - self.non_finite, lost=None,
+                          duplicates=0, senders=0)
+            return result
+        sent = received = duplicates = 0
+        for numbers in self.sequences.values():
+            distinct = len(set(numbers))
+            sent += max(numbers) - min(numbers) + 1
+            received += distinct
+            duplicates += len(numbers) - distinct
+        result.update(sent=sent, received=received, lost=sent - received, duplicates=duplicates,
+                      senders=len(self.sequences))
+        return result
+
+
+@dataclass
+class FlightLog:
+    """What one log holds; the arrays are over the ground-truth samples of the flight."""
+
+    times: np.ndarray                       # (T,) s, the plant's flight clock (the scenario's t)
+    positions: np.ndarray                   # (T, N, 3) m
+    velocities: np.ndarray                  # (T, N, 3) m/s
+    roll_pitch_yaw: np.ndarray              # (T, N, 3) rad
+    reference_positions: np.ndarray         # (T, N, 3) m, c_i(t) as the plant evaluates it
+    obstacle_clearances: np.ndarray         # (T, N) m (FCL, by the plant); +inf without obstacles
+    obstacle_times: np.ndarray              # (S,) s
+    obstacle_centres: np.ndarray            # (S, K, 3) m
+    last_truth: Optional[Any]               # the last ground_truth_t (its cumulative motor counters)
+    telemetry: Dict[int, List[Any]]         # vehicle -> its controller_telemetry_t, in log order
+    loop_timing: Dict[int, Any]             # sender id (-1 the plant) -> its last loop_timing_t
+    channels: Dict[str, ChannelCounter]
+    neighbour_latencies: np.ndarray         # s, NEIGHBOUR_STATE's arrival at the logger minus its utime
+    commands: List[Tuple[int, int, str]]    # (log timestamp us, sender id, command)
+    heartbeats: Dict[Tuple[str, int], int]  # (process name, sender id) -> count
+    realtime: Dict[int, Dict[str, Any]]     # sender id (-1 the plant) -> real-time settings by its last heartbeat
+
+    @property
+    def vehicle_count(self) -> int:
+        return int(self.positions.shape[1])
+
+
+def read_flight_log(path: str, vehicle_count: Optional[int] = None) -> FlightLog:
+    """Reads an LCM event log of a run. vehicle_count: how many vehicles to take from the ground
+    truth (default: as many as the plant published)."""
+    decoder = Decoder()
+    channels: Dict[str, ChannelCounter] = defaultdict(ChannelCounter)
+    truth: List[Any] = []
+    obstacles: List[Any] = []
+    telemetry: Dict[int, List[Any]] = defaultdict(list)
+    loop_timing: Dict[int, Any] = {}
+    latencies: List[float] = []
+    commands: List[Tuple[int, int, str]] = []
+    heartbeats: Dict[Tuple[str, int], int] = defaultdict(int)
+    realtime: Dict[int, Dict[str, Any]] = {}
+
+    for event in read_log(path):  # complete events; a torn last one (an unclean stop) is left out
+        counter = channels[event.channel]
+        counter.events += 1
+        message = decoder.decode(event.data)
+        if message is None:
+            counter.undecodable += 1
+            continue
+        kind = type(message).__name__
+        counter.type_name = counter.type_name or kind
+        if kind in SCREENED_TYPES and not _finite(message):
+            counter.non_finite += 1  # a forged or corrupted input: the vehicles drop it too
+            continue
+        sequence = getattr(message, "sequence", None)
+        if sequence is not None:
+            counter.sequences[sender_id(message)].append(int(sequence))
+        if kind == "ground_truth_t":
+            truth.append(message)
+        elif kind == "obstacle_list_t":
+            obstacles.append(message)
+        elif kind == "controller_telemetry_t":
+            telemetry[int(message.vehicle_id)].append(message)
+        elif kind == "loop_timing_t":
+            loop_timing[int(message.sender_id)] = message
+        elif kind == "neighbour_state_t" and event.channel == "NEIGHBOUR_STATE":
+            # utime is when the sender's sensor sample arrived; the logger stamps the arrival here.
+            latency = (event.timestamp - int(message.utime)) * 1e-6
+            if 0.0 <= latency < 10.0:  # both CLOCK_REALTIME on one host; else another host's clock
+                latencies.append(latency)
+        elif kind == "command_t":
+            commands.append((int(event.timestamp), int(message.sender_id),
+                             COMMAND_NAMES.get(int(message.command), str(message.command))))
+        elif kind == "heartbeat_t":
+            heartbeats[(str(message.process_name), int(message.sender_id))] += 1
+            realtime[int(message.sender_id)] = realtime_settings(message)
+
+    arrays = _ground_truth_arrays(truth, vehicle_count)
+    obstacle_times, obstacle_centres = _obstacle_arrays(obstacles)
+    return FlightLog(*arrays, obstacle_times=obstacle_times, obstacle_centres=obstacle_centres,
+                     last_truth=truth[-1] if truth else None, telemetry=dict(telemetry), loop_timing=loop_timing,
+                     channels=dict(channels), neighbour_latencies=np.asarray(latencies, dtype=float),
+                     commands=commands, heartbeats=dict(heartbeats), realtime=realtime)
+
+
+def realtime_settings(heartbeat: Any) -> Dict[str, Any]:
+    """What of --realtime took effect in the process that sent this heartbeat_t."""
+    return {"sched_fifo_priority": int(heartbeat.sched_priority), "memory_locked": bool(heartbeat.memory_locked),
+            "cpu": int(heartbeat.cpu), "cpu_dma_latency_us": int(heartbeat.cpu_dma_latency_us)}
+
+
+def _flight_samples(messages: List[Any]) -> List[Any]:
+    """Samples of the flight in time order, one per time: the waiting phase before COMMAND start
+    (physics frozen, flight_time 0) contributes only its last sample, as t = 0."""
+    flying = [m for m in messages if int(m.flight_state) != FLIGHT_WAITING and math.isfinite(m.flight_time)]
+    waiting = [m for m in messages if int(m.flight_state) == FLIGHT_WAITING]
+    samples = ([waiting[-1]] if waiting else []) + sorted(flying, key=lambda m: m.flight_time)
+    kept: List[Any] = []
+    for message in samples:
+        if not kept or message.flight_time > kept[-1].flight_time:
+            kept.append(message)
+    return kept
+
+
+def _ground_truth_arrays(messages: List[Any], vehicle_count: Optional[int]):
+    kept = _flight_samples(messages)
+    count = vehicle_count if vehicle_count is not None else (int(kept[0].vehicle_count) if kept else 0)
+    if not kept:
+        empty = np.zeros((0, count, 3))
+        return np.zeros(0), empty, empty.copy(), empty.copy(), empty.copy(), np.zeros((0, count))
+
+    def stack(name: str) -> np.ndarray:
+        return np.stack([np.asarray(getattr(message, name), dtype=float)[:count] for message in kept])
+
+    clearances = stack("obstacle_clearance")
+    clearances[clearances >= NO_OBSTACLE_CLEARANCE] = np.inf
+    return (np.array([message.flight_time for message in kept], dtype=float), stack("position"), stack("velocity"),
+            stack("roll_pitch_yaw"), stack("reference_position"), clearances)
+
+
+def _obstacle_arrays(messages: List[Any]):
+    kept = sorted((m for m in messages if math.isfinite(m.flight_time)), key=lambda m: m.flight_time)
+    if not kept:
+        return np.zeros(0), np.zeros((0, 0, 3))
+    count = int(kept[0].obstacle_count)
+    return (np.array([message.flight_time for message in kept], dtype=float),
+            np.stack([np.asarray(message.centre, dtype=float)[:count].reshape(count, 3) for message in kept]))
+
+
+def _hold(sample_times: np.ndarray, times: np.ndarray, values: np.ndarray, before: float) -> np.ndarray:
+    """values (S, ...) at sample_times, held (zero-order) at times (T,); `before` where none came yet."""
+    values = np.asarray(values, dtype=float)
+    if len(values) == 0:
+        return np.full((len(times),) + values.shape[1:], before)
+    indices = np.searchsorted(sample_times, times, side="right") - 1
+    held = values[np.clip(indices, 0, len(values) - 1)].copy()
+    held[indices < 0] = before
+    return held
+
+
+# -------------------------------------------------------------------------------------------------
+# Metrics and plots, as simulate's
+
+
+def flight_result(flight: FlightLog, scenario: Scenario, seed: Optional[int] = None,
+                  vehicles: Optional[List[int]] = None):
+    """A SimulationResult of the flown run, so that analysis/metrics.py and analysis/plots.py apply unchanged.
+    vehicles: only these (ids, ascending). The law's avoidance telemetry (detected obstacles,
+    neighbours within R_c) comes from TELEMETRY_<I>, held between its 20 Hz samples."""
+    from pigeonlcm.sim.lockstep import SimulationResult
+
+    times = flight.times
+    count = flight.vehicle_count
+    obstacle_count = len(scenario.obstacles)
+    static_centres = np.array([tuple(spec.center) + (0.0,) * (3 - len(spec.center)) for spec in scenario.obstacles],
+                              dtype=float).reshape(obstacle_count, 3)
+    if flight.obstacle_centres.ndim == 3 and flight.obstacle_centres.shape[1] == obstacle_count and obstacle_count:
+        centres = _hold(flight.obstacle_times, times, flight.obstacle_centres, np.nan)
+        centres = np.where(np.isnan(centres), static_centres[None], centres)
+    else:
+        centres = np.repeat(static_centres[None], len(times), axis=0)
+
+    detected = np.zeros((len(times), count), dtype=np.int64)
+    collision = np.zeros((len(times), count), dtype=np.int64)
+    accelerations = np.zeros((len(times), count, 3))
+    for vehicle, messages in flight.telemetry.items():
+        if not 0 <= vehicle < count or not messages:
+            continue
+        ordered = sorted(messages, key=lambda message: message.flight_time)
+        sample_times = np.array([message.flight_time for message in ordered], dtype=float)
+        detected[:, vehicle] = _hold(sample_times, times, [m.detected_obstacle_count for m in ordered], 0.0)
+        collision[:, vehicle] = _hold(sample_times, times, [m.collision_active_count for m in ordered], 0.0)
+        accelerations[:, vehicle] = _hold(sample_times, times, [m.acceleration for m in ordered], 0.0)
+
+    selected = list(range(count)) if vehicles is None else list(vehicles)
+    result = SimulationResult(
+        scenario=scenario, seed=scenario.seed if seed is None else seed, times=times,
+        positions=flight.positions[:, selected], velocities=flight.velocities[:, selected],
+        roll_pitch_yaw=flight.roll_pitch_yaw[:, selected], reference_positions=flight.reference_positions[:, selected],
+        obstacle_centres=centres, obstacle_clearances=flight.obstacle_clearances[:, selected],
+        detected_obstacles=detected[:, selected], collision_active=collision[:, selected],
+        commanded_accelerations=accelerations[:, selected])
+    if len(times):
+        result.metrics = compute_metrics(
+            result.times, result.positions, result.velocities, result.reference_positions,
+            result.obstacle_clearances if obstacle_count else None, result.detected_obstacles,
+            result.collision_active, vehicle_radius=scenario.vehicle_radius())
+    return result

@@ -1,0 +1,241 @@
+"""The flight summary of a distributed run (`pigeon-swarm launch`), written to DIR/summary.json
+(docs/launch.md describes every key) from its log (flight_log.py): the same metrics as `simulate`
+(analysis/metrics.py, on the plant's GROUND_TRUTH), the same plots and trajectories.npz, and the
+runtime's own figures: per vehicle and loop the wake-up latency and compute time percentiles and
+the overruns (LOOP_TIMING_<I>), neighbour-state ages and rejected messages (TELEMETRY_<I>), stale
+motor commands (GROUND_TRUTH), and per channel the messages sent, received and lost, counted from
+the senders' sequence numbers. Not a log's info (logs/info.py), which any LCM log has."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from collections import defaultdict
+from typing import Any, Dict, List, Optional
+
+import numpy as np
+
+from pigeonlcm.runtime.machine_stalls import read_machine_stalls
+from pigeonlcm.scenario import Scenario
+from pigeonlcm.runtime.flight_log import FAILSAFE_MODES, FlightLog, MODE_FORMATION, ON_GROUND_HEIGHT, REJECTION_COUNTERS, SUMMARY_FILE_NAME, TELEMETRY_COUNTERS, expected_channels, flight_result, mode_names, read_flight_log
+
+
+# -------------------------------------------------------------------------------------------------
+# The runtime's own figures
+
+
+def percentiles(values: Any, scale: float = 1.0) -> Dict[str, Optional[float]]:
+    """p50, p99 and max of the finite values, times scale (None without any)."""
+    values = np.asarray(values, dtype=float).ravel()
+    values = values[np.isfinite(values)]
+    if values.size == 0:
+        return {"p50": None, "p99": None, "max": None, "samples": 0}
+    return {"p50": float(np.percentile(values, 50)) * scale, "p99": float(np.percentile(values, 99)) * scale,
+            "max": float(values.max()) * scale, "samples": int(values.size)}
+
+
+def loop_statistics(message: Any) -> Dict[str, Dict[str, Any]]:
+    """Per loop of one loop_timing_t (cumulative since the process started): wake-up latency and
+    compute time p50/p99/max in microseconds, periods, overruns, skipped deadlines and the
+    overrun fraction."""
+    result = {}
+    for statistics in message.loops[:int(message.loop_count)]:
+        periods, overruns = int(statistics.periods), int(statistics.overruns)
+        result[str(statistics.name)] = {
+            "period_us": float(statistics.period_us),
+            "wakeup_latency_us": {"p50": statistics.wake_latency_p50_us, "p99": statistics.wake_latency_p99_us,
+                                  "max": statistics.wake_latency_max_us},
+            "compute_us": {"p50": statistics.compute_p50_us, "p99": statistics.compute_p99_us,
+                           "max": statistics.compute_max_us},
+            "periods": periods,
+            "overruns": overruns,
+            "skipped": int(statistics.skipped),
+            "overrun_fraction": overruns / periods if periods else None,
+        }
+    return result
+
+
+def telemetry_statistics(messages: List[Any], vehicle: int) -> Dict[str, Any]:
+    """Of one vehicle's telemetry: the ages of its neighbours' states over the flight (ms; ages of
+    neighbours never heard are left out), the modes it flew in (ticks per mode) and its final
+    counters (accepted and rejected messages, sensor health)."""
+    names = mode_names()
+    ages = []
+    modes: Dict[str, int] = defaultdict(int)
+    failsafe_times: List[float] = []
+    in_failsafe = False
+    for message in messages:
+        count = int(message.vehicle_count)
+        age = np.asarray(message.neighbour_age, dtype=float)[:count]
+        age = np.delete(age, vehicle) if 0 <= vehicle < count else age
+        ages.append(age[age >= 0.0])
+        mode = int(message.mode)
+        modes[names.get(mode, str(mode))] += 1
+        if mode in FAILSAFE_MODES and not in_failsafe:
+            failsafe_times.append(float(message.flight_time))
+        in_failsafe = mode in FAILSAFE_MODES
+    last = messages[-1] if messages else None
+    return {
+        "telemetry_samples": len(messages),
+        "neighbour_age_ms": percentiles(np.concatenate(ages) if ages else np.zeros(0), 1000.0),
+        "modes": dict(modes),
+        # Entries into the failsafe (hold or descend) seen at the law's 20 Hz ticks, the first one's
+        # flight time, and the mode of the last telemetry (None without any).
+        "failsafe": {"episodes": len(failsafe_times), "first_time_s": failsafe_times[0] if failsafe_times else None},
+        "final_mode": names.get(int(last.mode), str(last.mode)) if last is not None else None,
+        "counters": {name: int(getattr(last, name)) for name in TELEMETRY_COUNTERS} if last is not None else {},
+        "rejected_messages": sum(int(getattr(last, name)) for name in REJECTION_COUNTERS) if last is not None else None,
+    }
+
+
+def summarise_flight(log_path: str, scenario: Scenario, directory: str, seed: Optional[int] = None,
+              processes: Optional[List[Dict[str, Any]]] = None, completed: bool = True,
+              end_reason: str = "", plots: bool = True, vehicle_urls_logged: bool = True) -> Dict[str, Any]:
+    """Reads the log; writes summary.json, metrics.json, trajectories.npz and the plots into
+    directory; returns the summary. processes: what the launcher knows of its children (name, role,
+    vehicle, exit status, died_during_flight); vehicles whose process died during the flight are
+    left out of `surviving_metrics`."""
+    from pigeonlcm.analysis.plots import save_plots
+    from pigeonlcm.sim.lockstep import law_parameter
+
+    flight = read_flight_log(log_path, scenario.vehicle_count)
+    processes = list(processes or [])
+    failed = sorted({int(process["vehicle"]) for process in processes
+                     if process.get("vehicle") is not None and process.get("died_during_flight")})
+    plant_timing = flight.loop_timing.get(-1)
+    summary: Dict[str, Any] = {
+        "scenario": scenario.name,
+        "vehicle_count": scenario.vehicle_count,
+        "duration_s": scenario.duration_s,
+        "seed": scenario.seed if seed is None else seed,
+        "completed": bool(completed),
+        "end_reason": end_reason,
+        "flown_seconds": float(flight.times[-1]) if len(flight.times) else 0.0,
+        "ground_truth_samples": int(len(flight.times)),
+        "metrics": None,
+        "failed_vehicles": failed,
+        "surviving_metrics": None,
+        "vehicles": {},
+        "plant": {"loops": loop_statistics(plant_timing) if plant_timing is not None else None,
+                  "realtime": flight.realtime.get(-1)},
+        "channels": {name: counter.statistics() for name, counter in sorted(flight.channels.items())},
+        "missing_channels": sorted(set(expected_channels(scenario.vehicle_count, vehicle_urls_logged))
+                                   - set(flight.channels)),
+        "neighbour_state_latency_ms": percentiles(flight.neighbour_latencies, 1000.0),
+        "commands": [{"log_utime": utime, "sender_id": sender, "command": name}
+                     for utime, sender, name in flight.commands],
+        "processes": processes,
+        "machine_stalls": read_machine_stalls(directory),
+    }
+    truth = flight.last_truth
+    for vehicle in range(scenario.vehicle_count):
+        timing = flight.loop_timing.get(vehicle)
+        entry = {"loops": loop_statistics(timing) if timing is not None else None,
+                 "realtime": flight.realtime.get(vehicle),
+                 **telemetry_statistics(flight.telemetry.get(vehicle, []), vehicle)}
+        if truth is not None and vehicle < int(truth.vehicle_count):
+            entry["plant"] = {"stale_motor_episodes": int(truth.stale_motor_episodes[vehicle]),
+                              "motor_commands_received": int(truth.motor_commands_received[vehicle]),
+                              "motor_commands_rejected": int(truth.motor_commands_rejected[vehicle]),
+                              "final_motor_state": int(truth.motor_state[vehicle])}
+        summary["vehicles"][str(vehicle)] = entry
+    summary.update(flight_health(summary["vehicles"], flight, failed))
+    if len(flight.times):
+        result = flight_result(flight, scenario, seed)
+        if not summary["success_conditions"]["every_vehicle_nominal"]:
+            result.metrics["success"] = False  # metrics.json too: a grounded swarm is no success
+        summary["metrics"] = result.metrics
+        surviving = [vehicle for vehicle in range(flight.vehicle_count) if vehicle not in failed]
+        if failed and surviving:
+            summary["surviving_metrics"] = flight_result(flight, scenario, seed, surviving).metrics
+        write_json(os.path.join(directory, "metrics.json"), result.metrics)
+        np.savez_compressed(os.path.join(directory, "trajectories.npz"), **result.arrays())
+        if plots:
+            save_plots(result, directory, collision_trigger_distance=law_parameter(scenario, "R_c"),
+                       avoidance_radius=law_parameter(scenario, "R_o"))
+    metrics_success = bool(summary["metrics"] and summary["metrics"].get("success"))
+    summary["success_conditions"]["metrics"] = metrics_success
+    summary["success"] = bool(completed) and metrics_success and summary["success_conditions"]["every_vehicle_nominal"]
+    write_json(os.path.join(directory, SUMMARY_FILE_NAME), summary)
+    return summary
+
+
+def flight_health(vehicles: Dict[str, Dict[str, Any]], flight: FlightLog, failed: List[int]) -> Dict[str, Any]:
+    """Which vehicles flew the whole flight normally. Adds to each vehicle entry `final_height_m`
+    (ground truth), `on_ground_at_end` and `nominal`: no failsafe episode, last telemetry in
+    MODE_FORMATION, airborne at the end and its process alive. Returns the summary's
+    `nominal_vehicles`, `failsafe_vehicles`, `not_nominal` (vehicle -> reasons) and
+    `success_conditions`."""
+    nominal, failsafe, not_nominal = [], [], {}
+    for key, entry in vehicles.items():
+        vehicle = int(key)
+        height = (float(flight.positions[-1, vehicle, 2])
+                  if len(flight.times) and vehicle < flight.vehicle_count else None)
+        entry["final_height_m"] = height
+        entry["on_ground_at_end"] = height is not None and height < ON_GROUND_HEIGHT
+        reasons = []
+        if entry["failsafe"]["episodes"]:
+            failsafe.append(vehicle)
+            reasons.append(f"failsafe {entry['failsafe']['episodes']}x from t = {entry['failsafe']['first_time_s']:.1f} s")
+        if entry["final_mode"] is None:
+            reasons.append("no telemetry")
+        elif entry["final_mode"] != mode_names().get(MODE_FORMATION, str(MODE_FORMATION)):
+            reasons.append(f"final mode {entry['final_mode']}")
+        if entry["on_ground_at_end"]:
+            reasons.append(f"on the ground at the end (z = {height:.2f} m)")
+        if vehicle in failed:
+            reasons.append("process died")
+        entry["nominal"] = not reasons
+        if reasons:
+            not_nominal[key] = reasons
+        else:
+            nominal.append(vehicle)
+    return {"nominal_vehicles": nominal, "failsafe_vehicles": failsafe, "not_nominal": not_nominal,
+            "success_conditions": {"every_vehicle_nominal": not not_nominal}}
+
+
+def write_json(path: str, data: Any) -> None:
+    """data as indented JSON, written atomically; non-finite numbers become null."""
+    temporary = f"{path}.tmp{os.getpid()}"
+    with open(temporary, "w", encoding="utf-8") as stream:
+        json.dump(_json_ready(data), stream, indent=2, allow_nan=False)
+        stream.write("\n")
+    os.replace(temporary, path)
+
+
+def _json_ready(value: Any) -> Any:
+    if isinstance(value, dict):
+        return {str(key): _json_ready(item) for key, item in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_json_ready(item) for item in value]
+    if isinstance(value, (bool, np.bool_)):
+        return bool(value)
+    if isinstance(value, np.integer):
+        return int(value)
+    if isinstance(value, (float, np.floating)):
+        return float(value) if math.isfinite(value) else None
+    return value
+
+
+def format_runtime_table(summary: Dict[str, Any]) -> str:
+    """The loop health of a summary as a text table, one row per vehicle and loop."""
+    rows = [("vehicle", "loop", "wake p50/p99/max us", "compute p50/p99/max us", "overruns/periods",
+             "neighbour age p99 ms", "rejected")]
+
+    def show(value: Optional[float]) -> str:
+        return "-" if value is None else f"{value:.0f}"
+
+    for vehicle, data in summary.get("vehicles", {}).items():
+        for loop, stats in (data.get("loops") or {}).items():
+            wake, compute = stats["wakeup_latency_us"], stats["compute_us"]
+            age = data.get("neighbour_age_ms", {}).get("p99")
+            last = loop == "law"
+            rows.append((vehicle, f"{loop} {1e6 / stats['period_us']:.0f} Hz" if stats["period_us"] else loop,
+                         "/".join(show(wake[key]) for key in ("p50", "p99", "max")),
+                         "/".join(show(compute[key]) for key in ("p50", "p99", "max")),
+                         f"{stats['overruns']}/{stats['periods']}",
+                         f"{age:.1f}" if last and age is not None else "",
+                         "" if not last or data.get("rejected_messages") is None else str(data["rejected_messages"])))
+    widths = [max(len(row[column]) for row in rows) for column in range(len(rows[0]))]
+    return "\n".join("  ".join(cell.ljust(width) for cell, width in zip(row, widths)).rstrip() for row in rows)

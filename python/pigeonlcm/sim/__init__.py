@@ -1,0 +1,2 @@
+"""The deterministic lockstep simulator: a scenario through the C++ core (`simulate`) into a
+SimulationResult (lockstep)."""
