@@ -7,7 +7,8 @@ import pathlib
 
 import pytest
 
-REPOSITORY = pathlib.Path(__file__).resolve().parent.parent
+TESTS = pathlib.Path(__file__).resolve().parent
+REPOSITORY = TESTS.parent
 SCENARIOS = REPOSITORY / "scenarios"
 
 

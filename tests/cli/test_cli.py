@@ -7,14 +7,12 @@ from __future__ import annotations
 
 import io
 import json
-import os
 import pathlib
 import subprocess
 import sys
 
 import numpy as np
 import pytest
-import yaml
 
 from pigeonlcm import cli
 from pigeonlcm.analysis.metrics import compute_metrics
@@ -22,21 +20,10 @@ from pigeonlcm.cli.arguments import staged_output_directory
 from pigeonlcm.cli.progress import ProgressBar
 from pigeonlcm.scenario import Scenario
 from pigeonlcm.sim.lockstep import SimulationResult
+from cli_runner import run_cli, write_scenario
 
 OUTPUT_FILES = {"metrics.json", "run.json", "scenario.yaml", "trajectories.npz", "top_view.png",
                 "inter_vehicle_distance.png", "formation_error.png", "obstacle_clearance.png"}
-
-
-def write_scenario(directory: pathlib.Path, data, name: str = "scenario.yaml") -> pathlib.Path:
-    path = directory / name
-    path.write_text(yaml.safe_dump(data))
-    return path
-
-
-def run_cli(arguments, capsys):
-    code = cli.main([str(argument) for argument in arguments])
-    captured = capsys.readouterr()
-    return code, captured.out, captured.err
 
 
 def assert_one_error_line(err: str, *fragments: str) -> None:

@@ -20,8 +20,8 @@ from pigeonlcm.logs import plot as log_plot
 from pigeonlcm.logs import replay as log_replay
 from pigeonlcm.messages.event_log import LogWriter
 from pigeonlcm.messages.types import default_registry, json_compatible
-from test_cli import run_cli
-from test_lcm_log import FLIGHT_SPACING, START_US, neighbour_state, write_events, write_flight_log
+from cli_runner import run_cli
+from synthetic_logs import FLIGHT_SPACING, START_US, neighbour_state, write_events, write_flight_log
 
 SUBCOMMANDS = ("info", "show", "plot", "export", "replay", "check")
 

@@ -11,7 +11,6 @@ import sys
 import time
 
 import numpy as np
-import pytest
 
 from pigeonlcm import cli
 from pigeonlcm.runtime.bus import DEFAULT_LCM_URL, DEFAULT_MONITOR_URL
@@ -19,7 +18,7 @@ from pigeonlcm.runtime.processes import find_executable
 from pigeonlcm.analysis.metrics import pairwise_distances
 from pigeonlcm.runtime.netns import NetworkNamespace
 from pigeonlcm.runtime.flight_log import read_flight_log
-from test_launch import _python_path, needs_runtime
+from runtime_availability import needs_runtime, runtime_python_path
 
 
 def _command(*arguments):
@@ -27,7 +26,7 @@ def _command(*arguments):
 
 
 def _environment():
-    return dict(os.environ, PYTHONPATH=_python_path())
+    return dict(os.environ, PYTHONPATH=runtime_python_path())
 
 
 def test_vehicle_and_plant_are_commands_of_pigeon_swarm():
