@@ -63,3 +63,10 @@ endif()
 if(NOT SKBUILD)
   include(cmake/install_package.cmake)
 endif()
+
+# The shipped scenarios: scenarios/ is their one copy in the repository; the wheel carries them as
+# package data of pigeonlcm.scenario (read with importlib.resources, scenario/packaged.py).
+if(SKBUILD)
+  install(DIRECTORY ${CMAKE_SOURCE_DIR}/scenarios/ DESTINATION pigeonlcm/scenario/data
+          FILES_MATCHING PATTERN "*.yaml")
+endif()

@@ -13,6 +13,10 @@ cmake --build "$build"
 layout=$build/pythonpath
 rm -rf "$layout"; mkdir -p "$layout/pigeonlcm"
 for entry in "$root"/python/pigeonlcm/*; do ln -s "$entry" "$layout/pigeonlcm/"; done
+# pigeonlcm.scenario gets its package data as the wheel does: scenarios/ as scenario/data.
+rm "$layout/pigeonlcm/scenario"; mkdir "$layout/pigeonlcm/scenario"
+for entry in "$root"/python/pigeonlcm/scenario/*; do ln -s "$entry" "$layout/pigeonlcm/scenario/"; done
+ln -s "$root/scenarios" "$layout/pigeonlcm/scenario/data"
 ln -s "$build"/bindings/_core*.so "$layout/pigeonlcm/"
 ln -s "$build/lcmtypes/python/pigeon_msgs" "$layout/pigeon_msgs"
 echo "PYTHONPATH=$layout"

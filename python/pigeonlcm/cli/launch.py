@@ -3,23 +3,23 @@
 process per vehicle, a logger; runtime/launcher.py), then prints the metrics and the loop health and
 writes summary.json, metrics.json, trajectories.npz, the plots and the LCM log into --out (default
 ./out/launch-SCENARIO_NAME). Without --scenario it flies the paper's four-vehicle square through
-its two parked quadrotors (a copy of scenarios/four-square-static.yaml ships in the package)."""
+its two parked quadrotors (scenarios/four-square-static.yaml, shipped in the package)."""
 
 from __future__ import annotations
 
 import argparse
-import importlib.resources
 import os
 import sys
 
 from pigeonlcm.cli.arguments import UsageError, check_output_directory, positive_seconds, seed_argument, vehicle_count
 from pigeonlcm.scenario import Scenario, ScenarioError
+from pigeonlcm.scenario.packaged import packaged_scenario_path
 
 DEFAULT_SCENARIO = "four-square-static.yaml"
 
 
 def default_scenario_path() -> str:
-    return str(importlib.resources.files("pigeonlcm") / "scenarios" / DEFAULT_SCENARIO)
+    return packaged_scenario_path(DEFAULT_SCENARIO)
 
 
 def register(subparsers, name: str) -> None:

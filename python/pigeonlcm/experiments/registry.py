@@ -16,6 +16,7 @@ from dataclasses import dataclass, field
 from typing import Any, Dict, List, Mapping, Optional, Tuple
 
 from pigeonlcm.scenario import Scenario
+from pigeonlcm.scenario.packaged import packaged_scenario_directory
 from pigeonlcm.experiments.tasks import deep_merge
 
 SCENARIO_DIRECTORY_VARIABLE = "PIGEONLCM_SCENARIOS"
@@ -227,14 +228,14 @@ def get_experiment(name: str) -> Experiment:
 
 
 def scenario_directory() -> pathlib.Path:
-    """Where the experiments' scenario files are: $PIGEONLCM_SCENARIOS, else the scenarios/ of the
-    source tree this package is in, else ./scenarios."""
+    """Where the experiments' scenario files are: $PIGEONLCM_SCENARIOS, else the scenarios shipped
+    in the package (the repository's scenarios/), else ./scenarios."""
     configured = os.environ.get(SCENARIO_DIRECTORY_VARIABLE)
     if configured:
         return pathlib.Path(configured)
-    source_tree = pathlib.Path(__file__).resolve().parent.parent.parent / "scenarios"
-    if source_tree.is_dir():
-        return source_tree
+    packaged = packaged_scenario_directory()
+    if packaged.is_dir():
+        return packaged
     return pathlib.Path.cwd() / "scenarios"
 
 
