@@ -5,7 +5,7 @@ SHELL := /bin/bash
 VENV := .venv
 CPP_TEST_BUILD := build/cpp-tests
 
-.PHONY: setup demo test cpp-test python-test bench
+.PHONY: setup demo test cpp-test python-test lint-python bench
 
 setup:
 	tools/setup.sh
@@ -22,7 +22,12 @@ cpp-test: setup
 python-test: setup
 	$(VENV)/bin/python -m pytest
 
-test: cpp-test python-test
+# Ruff's lint rules and formatting (pyproject.toml [tool.ruff]) over the Python sources.
+lint-python: setup
+	$(VENV)/bin/ruff check python tests benchmarks/*.py
+	$(VENV)/bin/ruff format --check python tests benchmarks/*.py
+
+test: lint-python cpp-test python-test
 
 # Benchmarks: reported, not asserted (see benchmarks/).
 bench: setup

@@ -40,9 +40,9 @@ import time
 import numpy as np
 
 from pigeonlcm.runtime.bus import DEFAULT_LCM_URL
-from pigeonlcm.runtime.netns import NetworkNamespace, namespace_unavailable_reason
 from pigeonlcm.runtime.flight_log import LOG_FILE_NAME
 from pigeonlcm.runtime.flight_summary import percentiles
+from pigeonlcm.runtime.netns import NetworkNamespace, namespace_unavailable_reason
 
 OVERRUN_BUDGET = 0.001
 WALL_TIME_SLACK = 0.02
@@ -65,8 +65,8 @@ PROBE = textwrap.dedent("""
 
 
 def python_path() -> str:
-    import pigeonlcm
     import pigeon_msgs
+    import pigeonlcm
 
     entries = [os.path.dirname(os.path.dirname(module.__file__)) for module in (pigeonlcm, pigeon_msgs)]
     if os.environ.get("PYTHONPATH"):
@@ -76,7 +76,6 @@ def python_path() -> str:
 
 def probe_latencies(log_path: str) -> np.ndarray:
     import pigeon_msgs
-
     from pigeonlcm.messages.event_log import read_log
 
     latencies = []

@@ -24,6 +24,7 @@ import sys
 import time
 
 import lcm
+
 import pigeon_msgs
 
 STOP = {"requested": False}

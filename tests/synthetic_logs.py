@@ -3,12 +3,10 @@ three-vehicle flight with the channels of a launch (write_flight_log), with what
 
 from __future__ import annotations
 
-
 import pytest
 
 from pigeonlcm.messages.event_log import HEADER_SIZE, LogEvent, LogWriter
 from pigeonlcm.messages.types import TypeRegistry, default_registry
-
 
 START_US = 1_700_000_000_000_000
 

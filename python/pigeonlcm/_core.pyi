@@ -6,10 +6,13 @@
 C++ core of pigeonlcm: control law, cascade, plant, obstacles, network, simulator
 """
 from __future__ import annotations
+
 import collections.abc
+import typing
+
 import numpy
 import numpy.typing
-import typing
+
 __all__: list[str] = ['ArtificialPotentialField', 'ArtificialPotentialFieldParameters', 'AttitudeController', 'AttitudeControllerParameters', 'AttitudeSetpoint', 'CascadeParameters', 'FormationAvoidanceLaw', 'FormationController', 'FormationDescription', 'FormationReference', 'KinematicState', 'LawOutput', 'LawParameters', 'LockstepSimulator', 'MAX_TRACKED_OBSTACLES', 'MixerOutput', 'ModelPredictiveController', 'ModelPredictiveParameters', 'MotorMixer', 'NeighbourInput', 'NeighbourMessage', 'NetworkCounters', 'NetworkModel', 'NetworkParameters', 'ObstacleDescription', 'ObstacleField', 'ObstacleInput', 'ObstacleMotionKind', 'ObstacleShape', 'QuadrotorParameters', 'QuadrotorPlant', 'QuadrotorState', 'RateController', 'RateControllerParameters', 'SensorModel', 'SensorNoiseParameters', 'SensorSample', 'SimulationConfig', 'VehicleCascade', 'WindModel', 'WindParameters', 'attitude_from_acceleration', 'collision_repulsion', 'euler_angles_from_quaternion', 'obstacle_in_field_of_view', 'quaternion_from_euler_angles', 'validate_law_parameters', 'validate_model_predictive_parameters', 'validate_network', 'validate_obstacle', 'validate_potential_field_parameters', 'validate_quadrotor_parameters', 'validate_simulation_config']
 class KinematicState:
     @typing.overload

@@ -14,13 +14,13 @@ import sys
 import numpy as np
 import pytest
 
+from cli_runner import run_cli, write_scenario
 from pigeonlcm import cli
 from pigeonlcm.analysis.metrics import compute_metrics
 from pigeonlcm.cli.arguments import staged_output_directory
 from pigeonlcm.cli.progress import ProgressBar
 from pigeonlcm.scenario import Scenario
 from pigeonlcm.sim.lockstep import SimulationResult
-from cli_runner import run_cli, write_scenario
 
 OUTPUT_FILES = {"metrics.json", "run.json", "scenario.yaml", "trajectories.npz", "top_view.png",
                 "inter_vehicle_distance.png", "formation_error.png", "obstacle_clearance.png"}

@@ -13,11 +13,11 @@ import time
 import numpy as np
 
 from pigeonlcm import cli
-from pigeonlcm.runtime.bus import DEFAULT_LCM_URL, DEFAULT_MONITOR_URL
-from pigeonlcm.runtime.processes import find_executable
 from pigeonlcm.analysis.metrics import pairwise_distances
-from pigeonlcm.runtime.netns import NetworkNamespace
+from pigeonlcm.runtime.bus import DEFAULT_LCM_URL, DEFAULT_MONITOR_URL
 from pigeonlcm.runtime.flight_log import read_flight_log
+from pigeonlcm.runtime.netns import NetworkNamespace
+from pigeonlcm.runtime.processes import find_executable
 from runtime_availability import needs_runtime, runtime_python_path
 
 

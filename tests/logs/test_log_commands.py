@@ -13,6 +13,7 @@ import time
 
 import pytest
 
+from cli_runner import run_cli
 from pigeonlcm import cli
 from pigeonlcm.cli import log as log_cli
 from pigeonlcm.logs import events as log_events
@@ -20,7 +21,6 @@ from pigeonlcm.logs import plot as log_plot
 from pigeonlcm.logs import replay as log_replay
 from pigeonlcm.messages.event_log import LogWriter
 from pigeonlcm.messages.types import default_registry, json_compatible
-from cli_runner import run_cli
 from synthetic_logs import FLIGHT_SPACING, START_US, neighbour_state, write_events, write_flight_log
 
 SUBCOMMANDS = ("info", "show", "plot", "export", "replay", "check")
@@ -266,8 +266,9 @@ def test_plot_writes_the_pngs_from_ground_truth_and_loop_timing(tmp_path, capsys
         assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 10_000
     record = log_plot.gather_flight(str(path), default_registry())
     assert len(record.times) == 101 and record.positions[0].shape == (3, 3)
-    from pigeonlcm.analysis.metrics import pairwise_distances
     import numpy as np
+
+    from pigeonlcm.analysis.metrics import pairwise_distances
 
     distances = pairwise_distances(np.stack(record.positions))
     assert distances.min() == pytest.approx(FLIGHT_SPACING) and distances.max() == pytest.approx(2 * FLIGHT_SPACING)

@@ -23,6 +23,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from conftest import REPOSITORY
 from pigeonlcm.logs import check as log_check
 from pigeonlcm.logs import events as log_events
 from pigeonlcm.logs import info as log_info
@@ -34,8 +35,15 @@ from pigeonlcm.messages.types import (
     json_compatible,
     message_to_dict,
 )
-from conftest import REPOSITORY
-from synthetic_logs import START_US, neighbour_state, registry, same_events, simple_events, write_events, write_flight_log
+from synthetic_logs import (
+    START_US,
+    neighbour_state,
+    registry,
+    same_events,
+    simple_events,
+    write_events,
+    write_flight_log,
+)
 
 LCM_LOGGER = "/usr/bin/lcm-logger"
 LCM_LOGPLAYER = "/usr/bin/lcm-logplayer"
@@ -371,7 +379,7 @@ def test_memory_does_not_grow_with_the_log(tmp_path):
         try:
             events = 0
             with LogReader(path) as reader:
-                for event in reader:
+                for _event in reader:
                     events += 1
                     if events == limit:
                         break

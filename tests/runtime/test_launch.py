@@ -30,12 +30,27 @@ import pytest
 from conftest import REPOSITORY, TESTS
 from pigeonlcm import cli
 from pigeonlcm.cli.launch import default_scenario_path, load_launch_scenario
-from pigeonlcm.runtime.processes import BIN_DIR_VARIABLE, EXECUTABLES, LaunchError, describe_exit, find_executable, find_executables
+from pigeonlcm.runtime.config import RUNTIME_CONFIG_FIELDS, plain, resized_scenario, runtime_config
 from pigeonlcm.runtime.machine_stalls import describe_machine_stalls
 from pigeonlcm.runtime.netns import NetworkNamespace
-from pigeonlcm.runtime.config import RUNTIME_CONFIG_FIELDS, plain, resized_scenario, runtime_config
+from pigeonlcm.runtime.processes import (
+    BIN_DIR_VARIABLE,
+    EXECUTABLES,
+    LaunchError,
+    describe_exit,
+    find_executable,
+    find_executables,
+)
 from pigeonlcm.scenario import Scenario, ScenarioError
-from runtime_availability import MESSAGES_REASON, RUNTIME_REASON, UNAVAILABLE, needs_messages, needs_namespace, needs_runtime, runtime_python_path
+from runtime_availability import (
+    MESSAGES_REASON,
+    RUNTIME_REASON,
+    UNAVAILABLE,
+    needs_messages,
+    needs_namespace,
+    needs_runtime,
+    runtime_python_path,
+)
 
 FOUR_SQUARE = REPOSITORY / "scenarios" / "four-square-static.yaml"
 
@@ -653,7 +668,7 @@ def fly_on_an_undisturbed_machine(fly):
         reports.append(describe_machine_stalls(stalls))
         if not (stalls and stalls.get("disturbed")):
             break
-        warnings.warn(f"flight {attempt + 1} of {FLIGHTS_BEFORE_GIVING_UP} flown again: {reports[-1]}")
+        warnings.warn(f"flight {attempt + 1} of {FLIGHTS_BEFORE_GIVING_UP} flown again: {reports[-1]}", stacklevel=2)
     return result, reports
 
 

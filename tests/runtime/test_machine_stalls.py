@@ -13,9 +13,14 @@ import time
 
 import pytest
 
-from pigeonlcm.runtime.processes import LaunchError, WITNESS_EXECUTABLE, find_executables
-from pigeonlcm.runtime.machine_stalls import (DISTURBING_RATE_PERIOD_SHARE, DISTURBING_STALL_MS, WITNESS_FILE_NAME,
-                                      describe_machine_stalls, read_machine_stalls)
+from pigeonlcm.runtime.machine_stalls import (
+    DISTURBING_RATE_PERIOD_SHARE,
+    DISTURBING_STALL_MS,
+    WITNESS_FILE_NAME,
+    describe_machine_stalls,
+    read_machine_stalls,
+)
+from pigeonlcm.runtime.processes import WITNESS_EXECUTABLE, LaunchError, find_executables
 
 
 def _report(stalls_per_cpu, largest):

@@ -11,8 +11,8 @@ import pytest
 import yaml
 
 from conftest import SCENARIOS
-from pigeonlcm.scenario.shapes import circle_offsets, line_offsets, polygon_offsets, triangle_offsets
 from pigeonlcm.scenario import Scenario, ScenarioError, seeded_spread, topology_edges
+from pigeonlcm.scenario.shapes import circle_offsets, line_offsets, polygon_offsets, triangle_offsets
 
 
 def parse_error(data) -> ScenarioError:

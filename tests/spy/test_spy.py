@@ -551,8 +551,8 @@ def test_lcm_spys_type_database_decodes_our_messages_with_the_jar(tmp_path):
 # Against a real launch, inside a network namespace
 
 def _namespace_or_runtime_missing():
-    from pigeonlcm.runtime.processes import LaunchError, find_executables
     from pigeonlcm.runtime.netns import namespace_unavailable_reason
+    from pigeonlcm.runtime.processes import LaunchError, find_executables
 
     reason = namespace_unavailable_reason()
     if reason is not None:

@@ -97,8 +97,13 @@ def _run(experiments, args: argparse.Namespace, directory: str, nested: bool,
     """Flies the experiments into a staged copy of directory (each in its own subdirectory when
     nested), calls finish(results, staging directory) before the files are moved into place, and
     returns the results."""
-    from pigeonlcm.experiments.runner import RuntimeUnavailable, run_experiment, total_simulated_seconds, write_experiment
     from pigeonlcm.cli.progress import ProgressBar
+    from pigeonlcm.experiments.runner import (
+        RuntimeUnavailable,
+        run_experiment,
+        total_simulated_seconds,
+        write_experiment,
+    )
     from pigeonlcm.scenario import ScenarioError
 
     seeds = list(range(1, args.seeds + 1))
@@ -134,8 +139,8 @@ def _run(experiments, args: argparse.Namespace, directory: str, nested: bool,
 
 
 def _print_summary(results) -> bool:
-    from pigeonlcm.experiments.report import claim_sentence
     from pigeonlcm.experiments.registry import CLAIM
+    from pigeonlcm.experiments.report import claim_sentence
     from pigeonlcm.experiments.runner import check_claim
 
     all_met = True

@@ -132,9 +132,9 @@ def run_info(args) -> int:
 
 
 def run_show(args) -> int:
-    from pigeonlcm.messages.event_log import LogReader
     from pigeonlcm.logs.events import decode_event, format_integrity
     from pigeonlcm.logs.show import MessageTable, event_as_json
+    from pigeonlcm.messages.event_log import LogReader
 
     path = _log_file(args.file)
     pattern = _channel_pattern(args)
@@ -215,9 +215,9 @@ def run_export(args) -> int:
 
 
 def run_replay(args) -> int:
-    from pigeonlcm.messages.event_log import LogIntegrity
     from pigeonlcm.logs.events import format_integrity
     from pigeonlcm.logs.replay import replay_log
+    from pigeonlcm.messages.event_log import LogIntegrity
 
     path = _log_file(args.file)
     pattern = _channel_pattern(args)

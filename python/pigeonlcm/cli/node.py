@@ -15,7 +15,6 @@ from typing import List
 
 from pigeonlcm.cli.arguments import UsageError, positive_seconds, seed_argument, vehicle_count
 
-
 HELP = {"vehicle": "run one vehicle process of the distributed runtime (pigeon-vehicle-node)",
         "plant": "run the plant process of the distributed runtime (pigeon-plant-node)"}
 

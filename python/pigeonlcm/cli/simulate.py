@@ -12,8 +12,8 @@ import sys
 import numpy as np
 import yaml
 
-from pigeonlcm.cli.arguments import UsageError, check_output_directory, seed_argument, staged_output_directory
 from pigeonlcm.analysis.metrics import format_metrics_table
+from pigeonlcm.cli.arguments import UsageError, check_output_directory, seed_argument, staged_output_directory
 from pigeonlcm.cli.progress import ProgressBar
 from pigeonlcm.scenario import Scenario, ScenarioError
 

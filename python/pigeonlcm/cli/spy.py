@@ -12,6 +12,7 @@ import time
 from typing import List
 
 from pigeonlcm.cli.arguments import UsageError, positive_seconds, vehicle_count
+
 # the same checks as launch's --vehicles and --duration
 
 DEFAULT_ONCE_SECONDS = 2.0

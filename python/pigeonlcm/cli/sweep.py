@@ -37,10 +37,10 @@ def register(subparsers, name: str) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from pigeonlcm.cli.progress import ProgressBar
-    from pigeonlcm.scenario import ScenarioError
     from pigeonlcm.cli.simulate import load_scenario
     from pigeonlcm.experiments.sweep import parse_grid, sweep
     from pigeonlcm.experiments.sweep_output import format_sweep_table, write_sweep
+    from pigeonlcm.scenario import ScenarioError
 
     scenario = load_scenario(args.scenario)
     try:

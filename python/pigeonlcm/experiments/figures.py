@@ -17,12 +17,12 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle
 
-from pigeonlcm.analysis.metrics import FORMATION_ERROR_THRESHOLD, avoidance_active, minimum_pair_distances
 from pigeonlcm.analysis.figures import avoidance_spans, compact_png, obstacle_patch, vehicle_colours
+from pigeonlcm.analysis.metrics import FORMATION_ERROR_THRESHOLD, avoidance_active, minimum_pair_distances
 
 if TYPE_CHECKING:
-    from pigeonlcm.sim.lockstep import SimulationResult
     from pigeonlcm.experiments.sweep import SweepResult
+    from pigeonlcm.sim.lockstep import SimulationResult
 
 Labelled = Tuple[str, "SimulationResult"]
 DEFAULT_DPI = 100

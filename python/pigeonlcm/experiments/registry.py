@@ -15,9 +15,9 @@ import pathlib
 from dataclasses import dataclass, field
 from typing import Any, Dict, List, Mapping, Optional, Tuple
 
+from pigeonlcm.experiments.tasks import deep_merge
 from pigeonlcm.scenario import Scenario
 from pigeonlcm.scenario.packaged import packaged_scenario_directory
-from pigeonlcm.experiments.tasks import deep_merge
 
 SCENARIO_DIRECTORY_VARIABLE = "PIGEONLCM_SCENARIOS"
 

@@ -12,6 +12,7 @@ from typing import Any, Dict, List, Optional, Sequence
 from pigeonlcm.experiments.registry import BASELINE, CLAIM, get_experiment
 from pigeonlcm.experiments.runner import ExperimentResult, VariantResult, check_claim
 
+
 def _cell(text: str) -> str:
     """Text safe in a Markdown table cell (|k_y_v| would end the cell)."""
     return str(text).replace("|", "\\|")
@@ -52,7 +53,6 @@ def _gains_text(gains: Dict[str, float]) -> str:
 
 
 def _tuned_description(result: VariantResult) -> str:
-    scenario = result.scenario
     if not result.variant.tuned:
         return ""
     from pigeonlcm.experiments.registry import scenario_directory

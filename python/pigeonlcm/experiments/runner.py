@@ -11,11 +11,10 @@ import pathlib
 from dataclasses import dataclass, field
 from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 
-from pigeonlcm.experiments.run_metrics import aggregate_runs
-from pigeonlcm.scenario import Scenario
-from pigeonlcm.experiments.tasks import run_tasks
 from pigeonlcm.experiments.registry import CLAIM, Experiment, Variant, variant_scenario
-
+from pigeonlcm.experiments.run_metrics import aggregate_runs
+from pigeonlcm.experiments.tasks import run_tasks
+from pigeonlcm.scenario import Scenario
 
 # -------------------------------------------------------------------------------------------------
 # Running
@@ -169,8 +168,13 @@ def total_simulated_seconds(experiments: Sequence[Experiment], seed_count: int,
 
 def draw_figures(result: ExperimentResult, directory: str) -> Dict[str, str]:
     """The experiment's figures from the first seed of each variant (lockstep runs only)."""
-    from pigeonlcm.experiments.figures import compact_png, plot_comparison_traces, plot_positions_and_velocities, plot_top_views
     from pigeonlcm.analysis.plots import plot_formation_error, plot_inter_vehicle_distance
+    from pigeonlcm.experiments.figures import (
+        compact_png,
+        plot_comparison_traces,
+        plot_positions_and_velocities,
+        plot_top_views,
+    )
     from pigeonlcm.sim.lockstep import law_parameter
 
     written: Dict[str, str] = {}

@@ -7,7 +7,6 @@ import json
 import os
 from typing import List, Optional
 
-
 from pigeonlcm.experiments.figures import save_sweep_plots
 from pigeonlcm.experiments.sweep import SweepResult
 

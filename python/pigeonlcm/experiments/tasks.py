@@ -9,8 +9,6 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple
 
 
-
-
 def deep_merge(data: Dict[str, Any], overrides: Mapping[str, Any]) -> Dict[str, Any]:
     """data (changed in place) with overrides merged in: mappings merge key by key, anything else
     replaces."""

@@ -6,7 +6,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any, Dict, List, Optional, Tuple
 
-
+from pigeonlcm.logs.events import MAX_EXAMPLES, format_integrity, note_unknown_fingerprint
 from pigeonlcm.messages.event_log import LogEvent, LogIntegrity, LogReader
 from pigeonlcm.messages.formatting import format_size
 from pigeonlcm.messages.sender import sender_id, sequence_number
@@ -15,8 +15,6 @@ from pigeonlcm.messages.types import (
     TypeRegistry,
     is_lcm_self_test,
 )
-from pigeonlcm.logs.events import MAX_EXAMPLES, format_integrity, note_unknown_fingerprint
-
 
 # --------------------------------------------------------------------------------------------- check
 

@@ -8,7 +8,6 @@ import re
 from dataclasses import dataclass
 from typing import Any, Dict, Iterator, List, Optional
 
-
 from pigeonlcm.messages.event_log import LogEvent, LogIntegrity, LogReader
 from pigeonlcm.messages.types import (
     MessageDecodeError,
@@ -17,7 +16,6 @@ from pigeonlcm.messages.types import (
     fingerprint_hex,
     is_lcm_self_test,
 )
-
 
 # Examples kept per kind of finding in a check report (all are counted).
 MAX_EXAMPLES = 10

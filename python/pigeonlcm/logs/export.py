@@ -10,14 +10,12 @@ import re
 from dataclasses import dataclass, field
 from typing import Any, Dict, List, Optional, Tuple
 
-
+from pigeonlcm.logs.events import decoded_events
 from pigeonlcm.messages.event_log import LogReader
 from pigeonlcm.messages.types import (
     MessageType,
     TypeRegistry,
 )
-from pigeonlcm.logs.events import decoded_events
-
 
 # -------------------------------------------------------------------------------------------- export
 

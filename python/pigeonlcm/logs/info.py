@@ -9,7 +9,7 @@ from collections import Counter
 from dataclasses import dataclass, field
 from typing import Any, Dict, List, Optional
 
-
+from pigeonlcm.logs.events import format_integrity, note_unknown_fingerprint
 from pigeonlcm.messages.event_log import LogEvent, LogIntegrity, LogReader
 from pigeonlcm.messages.formatting import format_rows, format_size
 from pigeonlcm.messages.types import (
@@ -18,8 +18,6 @@ from pigeonlcm.messages.types import (
     fingerprint_hex,
     is_lcm_self_test,
 )
-from pigeonlcm.logs.events import format_integrity, note_unknown_fingerprint
-
 
 # ---------------------------------------------------------------------------------------------- info
 

@@ -12,13 +12,12 @@ from typing import Dict, List, Optional, Tuple
 
 import numpy as np
 
+from pigeonlcm.analysis.figures import finish_plot, vehicle_colours
+from pigeonlcm.logs.events import decode_event
 from pigeonlcm.messages.event_log import LogReader
 from pigeonlcm.messages.types import (
     TypeRegistry,
 )
-from pigeonlcm.analysis.figures import finish_plot, vehicle_colours
-from pigeonlcm.logs.events import decode_event
-
 
 # ---------------------------------------------------------------------------------------------- plot
 

@@ -9,10 +9,8 @@ import time
 from dataclasses import dataclass
 from typing import Callable, List, Optional
 
-
-from pigeonlcm.messages.event_log import LogIntegrity, LogReader
 from pigeonlcm.logs.events import channel_matches
-
+from pigeonlcm.messages.event_log import LogIntegrity, LogReader
 
 # -------------------------------------------------------------------------------------------- replay
 

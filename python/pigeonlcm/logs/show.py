@@ -5,14 +5,13 @@ from __future__ import annotations
 import json
 from typing import Any, Dict, List, Optional, Sequence, TextIO
 
-
+from pigeonlcm.logs.events import DecodedEvent
 from pigeonlcm.messages.formatting import format_value
 from pigeonlcm.messages.types import (
     LCM_SELF_TEST_LABEL,
     fingerprint_hex,
     json_compatible,
 )
-from pigeonlcm.logs.events import DecodedEvent
 
 
 class MessageTable:

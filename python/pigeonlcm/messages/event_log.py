@@ -12,8 +12,8 @@ and the truncation is reported. What was found is in `LogReader.integrity` as re
 from __future__ import annotations
 
 import os
-import time
 import struct
+import time
 from dataclasses import dataclass, field
 from typing import BinaryIO, Dict, Iterator, List, Optional, Tuple, Union
 

@@ -18,7 +18,7 @@ import os
 import pkgutil
 import struct
 import sys
-from functools import lru_cache
+from functools import cache
 from typing import Any, Dict, Iterable, Iterator, List, Optional, Sequence, Tuple
 
 DEFAULT_PACKAGES = ("pigeon_msgs",)
@@ -289,7 +289,7 @@ class TypeRegistry:
         return None
 
 
-@lru_cache(maxsize=None)
+@cache
 def _cached_registry(packages: Tuple[str, ...]) -> TypeRegistry:
     return TypeRegistry.from_packages(packages)
 
@@ -331,7 +331,7 @@ def filled_example(message_class: type, variant: int = 0) -> Any:
                     fill_object(item, f"{path}[{index}]")
                 continue
             counter[0] += 1
-            setattr(target, name, _filled_like(current, path, counter[0], lambda value: _probe(target, name, value)))
+            setattr(target, name, _filled_like(current, path, counter[0], lambda value, name=name: _probe(target, name, value)))
 
     def _probe(target: Any, name: str, value: Any) -> bool:
         previous = getattr(target, name)
@@ -368,7 +368,7 @@ def _filled_like(template: Any, path: str, number: int, probe) -> Any:
                                                          for position in range(len(_first_leaf(template)))))
     if leaves is int:
         for limit in _INTEGER_LIMITS:
-            value = _map_leaves(template, lambda index: _integer_near(limit, number + index))
+            value = _map_leaves(template, lambda index, limit=limit: _integer_near(limit, number + index))
             if probe(value):
                 return value
         raise ValueError(f"{path}: no integer width encodes")

@@ -12,8 +12,7 @@ from typing import Any, Dict, Optional
 import numpy as np
 
 from pigeonlcm.analysis.metrics import pairwise_distances
-from pigeonlcm.runtime.flight_log import COMMAND_STOP, Decoder, FAILSAFE_MODES, FLIGHT_WAITING, LAUNCHER_SENDER_ID
-
+from pigeonlcm.runtime.flight_log import COMMAND_STOP, FAILSAFE_MODES, FLIGHT_WAITING, LAUNCHER_SENDER_ID, Decoder
 
 DEFAULT_LCM_URL = "udpm://239.255.76.67:7667?ttl=0"
 # GROUND_TRUTH, HEARTBEAT, TELEMETRY_<I>, LOOP_TIMING_*: read by the launcher, logger and spy, by no

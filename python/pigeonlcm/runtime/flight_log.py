@@ -15,9 +15,9 @@ from typing import Any, Dict, List, Optional, Tuple
 
 import numpy as np
 
+from pigeonlcm.analysis.metrics import compute_metrics
 from pigeonlcm.messages.event_log import read_log
 from pigeonlcm.messages.sender import sender_id
-from pigeonlcm.analysis.metrics import compute_metrics
 from pigeonlcm.scenario import Scenario
 
 SUMMARY_FILE_NAME = "summary.json"

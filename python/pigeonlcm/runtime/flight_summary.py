@@ -16,10 +16,21 @@ from typing import Any, Dict, List, Optional
 
 import numpy as np
 
+from pigeonlcm.runtime.flight_log import (
+    FAILSAFE_MODES,
+    MODE_FORMATION,
+    ON_GROUND_HEIGHT,
+    REJECTION_COUNTERS,
+    SUMMARY_FILE_NAME,
+    TELEMETRY_COUNTERS,
+    FlightLog,
+    expected_channels,
+    flight_result,
+    mode_names,
+    read_flight_log,
+)
 from pigeonlcm.runtime.machine_stalls import read_machine_stalls
 from pigeonlcm.scenario import Scenario
-from pigeonlcm.runtime.flight_log import FAILSAFE_MODES, FlightLog, MODE_FORMATION, ON_GROUND_HEIGHT, REJECTION_COUNTERS, SUMMARY_FILE_NAME, TELEMETRY_COUNTERS, expected_channels, flight_result, mode_names, read_flight_log
-
 
 # -------------------------------------------------------------------------------------------------
 # The runtime's own figures

@@ -23,14 +23,37 @@ from collections import defaultdict
 from dataclasses import dataclass, field
 from typing import Any, Dict, List, Optional, TextIO
 
-
-from pigeonlcm.runtime.machine_stalls import STALL_THRESHOLD_MS, WITNESS_FILE_NAME, describe_machine_stalls
+from pigeonlcm.runtime.bus import (
+    DEFAULT_LCM_URL,
+    DEFAULT_MONITOR_URL,
+    DEFAULT_VEHICLE_URL_TEMPLATE,
+    LiveState,
+    SharedBus,
+    vehicle_url,
+)
 from pigeonlcm.runtime.config import CONFIG_FILE_NAME, write_runtime_config
-from pigeonlcm.scenario import Scenario
-from pigeonlcm.runtime.flight_log import COMMAND_START, COMMAND_STOP, FAILSAFE_MODES, LOG_FILE_NAME, MODE_FORMATION, mode_names
+from pigeonlcm.runtime.flight_log import (
+    COMMAND_START,
+    COMMAND_STOP,
+    FAILSAFE_MODES,
+    LOG_FILE_NAME,
+    MODE_FORMATION,
+    mode_names,
+)
 from pigeonlcm.runtime.flight_summary import format_runtime_table, summarise_flight
-from pigeonlcm.runtime.bus import DEFAULT_LCM_URL, DEFAULT_MONITOR_URL, DEFAULT_VEHICLE_URL_TEMPLATE, LiveState, SharedBus, vehicle_url
-from pigeonlcm.runtime.processes import Child, EXIT_FAILURE, EXIT_INTERRUPTED, EXIT_OK, LaunchError, OBSERVER_ROLES, WITNESS_EXECUTABLE, describe_exit, find_executables
+from pigeonlcm.runtime.machine_stalls import STALL_THRESHOLD_MS, WITNESS_FILE_NAME, describe_machine_stalls
+from pigeonlcm.runtime.processes import (
+    EXIT_FAILURE,
+    EXIT_INTERRUPTED,
+    EXIT_OK,
+    OBSERVER_ROLES,
+    WITNESS_EXECUTABLE,
+    Child,
+    LaunchError,
+    describe_exit,
+    find_executables,
+)
+from pigeonlcm.scenario import Scenario
 
 # -------------------------------------------------------------------------------------------------
 # The run

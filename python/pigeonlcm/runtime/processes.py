@@ -12,9 +12,6 @@ import subprocess
 from dataclasses import dataclass
 from typing import Any, Dict, List, Optional, Sequence
 
-
-
-
 BIN_DIR_VARIABLE = "PIGEONLCM_BIN_DIR"
 EXECUTABLES = {"plant": "pigeon-plant-node", "vehicle": "pigeon-vehicle-node", "logger": "pigeon-logger"}
 # Beside them, run with --realtime when present: it measures the machine's own stalls.

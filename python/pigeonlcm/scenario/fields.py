@@ -7,7 +7,6 @@ import math
 import re
 from typing import Any, Dict
 
-
 from pigeonlcm.scenario.schema import boolean, integer, number, vector
 
 DEFAULT_PHYSICS_RATE_HZ = 1000

@@ -26,7 +26,15 @@ from pigeonlcm.scenario.fields import (
 )
 from pigeonlcm.scenario.parsing import StrictLoader, scenario_fields, scenario_to_dict
 from pigeonlcm.scenario.schema import MISSING, ScenarioError
-from pigeonlcm.scenario.specs import ControllerSpec, FormationSpec, NetworkSpec, ObstacleSpec, Vector3, seeded_spread, topology_edges
+from pigeonlcm.scenario.specs import (
+    ControllerSpec,
+    FormationSpec,
+    NetworkSpec,
+    ObstacleSpec,
+    Vector3,
+    seeded_spread,
+    topology_edges,
+)
 
 __all__ = ["Scenario", "ScenarioError", "FormationSpec", "ObstacleSpec", "NetworkSpec", "ControllerSpec",
            "LAW_PARAMETER_NAMES", "VEHICLE_PARAMETER_NAMES", "SENSOR_FIELDS", "WIND_FIELDS", "CONTROLLER_KINDS"]

@@ -32,7 +32,19 @@ from pigeonlcm.scenario.fields import (
     positive_number,
     probability,
 )
-from pigeonlcm.scenario.schema import MISSING, MappingReader, ScenarioError, boolean, choice, integer, list_of, matrix_rows, number, text, vector
+from pigeonlcm.scenario.schema import (
+    MISSING,
+    MappingReader,
+    ScenarioError,
+    boolean,
+    choice,
+    integer,
+    list_of,
+    matrix_rows,
+    number,
+    text,
+    vector,
+)
 from pigeonlcm.scenario.shapes import SHAPE_SIZE_FIELD, SHAPES, shape_offsets
 from pigeonlcm.scenario.specs import ControllerSpec, FormationSpec, NetworkSpec, ObstacleSpec
 

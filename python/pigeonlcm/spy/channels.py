@@ -8,7 +8,7 @@ import math
 from collections import Counter, deque
 from typing import Any, Deque, Dict, Optional, Tuple
 
-from pigeonlcm.messages.types import (MessageDecodeError, MessageType, fingerprint_hex)
+from pigeonlcm.messages.types import MessageDecodeError, MessageType, fingerprint_hex
 
 DEFAULT_WINDOW_SECONDS = 2.0
 # A message this old no longer gives a vehicle's position when a fresher source exists.

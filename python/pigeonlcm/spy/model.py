@@ -14,8 +14,7 @@ from __future__ import annotations
 from typing import Any, Dict, List
 
 from pigeonlcm.messages.sender import sender_id
-from pigeonlcm.messages.types import (MessageDecodeError, TypeRegistry,
-                                     is_lcm_self_test, json_compatible)
+from pigeonlcm.messages.types import MessageDecodeError, TypeRegistry, is_lcm_self_test, json_compatible
 from pigeonlcm.spy.channels import DEFAULT_WINDOW_SECONDS, SENDER_DECODE_MAX_BYTES, ChannelTraffic, checked_window
 from pigeonlcm.spy.swarm import SwarmModel
 

@@ -7,8 +7,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any, Dict, List, Optional, Sequence, Tuple
 
-from pigeonlcm.messages.types import (MessageDecodeError, MessageType, TypeRegistry,
-                                     json_compatible)
+from pigeonlcm.messages.types import MessageDecodeError, MessageType, TypeRegistry, json_compatible
 from pigeonlcm.spy.channels import STALE_SECONDS
 
 
