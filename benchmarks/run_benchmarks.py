@@ -38,8 +38,17 @@ def numpy_law_nanoseconds() -> float:
     neighbours[:, 2] = np.c_[0.5 * k - 2.0, np.zeros(10), np.full(10, 2.0)]
     consensus = k % 2 == 0
     obstacles = np.c_[1.0 + 0.3 * k, 0.8 * (k % 5) - 1.6, np.zeros(10), np.full(10, 0.25)]
-    arguments = (parameters, np.array([0.0, 0.0, 2.0]), np.array([1.2, 0.0, 0.0]), np.array([0.1, 0.1, 2.0]),
-                 np.array([1.0, 0.0, 0.0]), np.zeros(3), neighbours, consensus, obstacles)
+    arguments = (
+        parameters,
+        np.array([0.0, 0.0, 2.0]),
+        np.array([1.2, 0.0, 0.0]),
+        np.array([0.1, 0.1, 2.0]),
+        np.array([1.0, 0.0, 0.0]),
+        np.zeros(3),
+        neighbours,
+        consensus,
+        obstacles,
+    )
     best = float("inf")
     for _ in range(5):
         start = time.process_time_ns()
@@ -51,17 +60,23 @@ def numpy_law_nanoseconds() -> float:
 
 def main() -> int:
     build = pathlib.Path(sys.argv[1] if len(sys.argv) > 1 else "build/bench")
-    print(f"machine: {platform.machine()}, {platform.processor() or 'cpu'}, "
-          f"{subprocess.run(['nproc'], capture_output=True, text=True).stdout.strip()} cores")
+    print(
+        f"machine: {platform.machine()}, {platform.processor() or 'cpu'}, "
+        f"{subprocess.run(['nproc'], capture_output=True, text=True).stdout.strip()} cores"
+    )
     law = run_cpp(build, "law_step_benchmark")[0]
     numpy_ns = numpy_law_nanoseconds()
-    print(f"law step, 10 neighbours + 10 obstacles: C++ {law['best_ns'] / 1000:.2f} us (median "
-          f"{law['median_ns'] / 1000:.2f}), plain numpy {numpy_ns / 1000:.1f} us: "
-          f"{numpy_ns / law['best_ns']:.0f}x faster (budget 5 us)")
+    print(
+        f"law step, 10 neighbours + 10 obstacles: C++ {law['best_ns'] / 1000:.2f} us (median "
+        f"{law['median_ns'] / 1000:.2f}), plain numpy {numpy_ns / 1000:.1f} us: "
+        f"{numpy_ns / law['best_ns']:.0f}x faster (budget 5 us)"
+    )
     for row in run_cpp(build, "lockstep_benchmark"):
-        print(f"lockstep, {row['vehicles']:4d} vehicles, 10 obstacles, full cascade, 1 kHz: "
-              f"{row['real_time_factor']:8.1f}x real time on one core "
-              f"({row['vehicle_steps_per_s']:.3g} vehicle-steps/s)")
+        print(
+            f"lockstep, {row['vehicles']:4d} vehicles, 10 obstacles, full cascade, 1 kHz: "
+            f"{row['real_time_factor']:8.1f}x real time on one core "
+            f"({row['vehicle_steps_per_s']:.3g} vehicle-steps/s)"
+        )
     for name in ("plant_step_benchmark", "geometry_benchmark"):
         if (build / "benchmarks" / name).exists():
             print(subprocess.run([str(build / "benchmarks" / name)], capture_output=True, text=True).stdout.strip())

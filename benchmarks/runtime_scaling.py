@@ -87,14 +87,28 @@ def probe_latencies(log_path: str) -> np.ndarray:
 
 def fly(count: int, duration: float, realtime: bool, log: str, directory: str) -> dict:
     environment = dict(os.environ, PYTHONPATH=python_path())
-    arguments = [sys.executable, "-m", "pigeonlcm.cli", "launch", "--vehicles", str(count), "--duration",
-                 str(duration), "--no-plots", "--log", log, "--out", directory]
+    arguments = [
+        sys.executable,
+        "-m",
+        "pigeonlcm.cli",
+        "launch",
+        "--vehicles",
+        str(count),
+        "--duration",
+        str(duration),
+        "--no-plots",
+        "--log",
+        log,
+        "--out",
+        directory,
+    ]
     if realtime:
         arguments.append("--realtime")
     flight_wall_time = None
     with NetworkNamespace() as namespace:
-        launcher = namespace.popen(arguments, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
-                                   env=environment)
+        launcher = namespace.popen(
+            arguments, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, env=environment
+        )
         flight_started = None
         probe = None
         lines = []
@@ -102,8 +116,7 @@ def fly(count: int, duration: float, realtime: bool, log: str, directory: str) -
             lines.append(line)
             if "every process is up: start" in line and probe is None:
                 flight_started = time.monotonic()
-                probe = namespace.popen([sys.executable, "-c", PROBE, DEFAULT_LCM_URL, str(duration)],
-                                        env=environment)
+                probe = namespace.popen([sys.executable, "-c", PROBE, DEFAULT_LCM_URL, str(duration)], env=environment)
             if "ended:" in line and flight_started is not None:
                 flight_wall_time = time.monotonic() - flight_started
         code = launcher.wait()
@@ -122,8 +135,11 @@ def fly(count: int, duration: float, realtime: bool, log: str, directory: str) -
             worst_wake_p99 = max(worst_wake_p99, loop["wakeup_latency_us"]["p99"] or 0.0)
             worst_compute_p99 = max(worst_compute_p99, loop["compute_us"]["p99"] or 0.0)
     physics = (summary["plant"]["loops"] or {}).get("physics", {})
-    ages = [data["neighbour_age_ms"]["p99"] for data in summary["vehicles"].values()
-            if data["neighbour_age_ms"]["p99"] is not None]
+    ages = [
+        data["neighbour_age_ms"]["p99"]
+        for data in summary["vehicles"].values()
+        if data["neighbour_age_ms"]["p99"] is not None
+    ]
     lost = sum(channel["lost"] or 0 for channel in summary["channels"].values())
     sent = sum(channel["sent"] or 0 for channel in summary["channels"].values())
     wall = flight_wall_time
@@ -131,31 +147,52 @@ def fly(count: int, duration: float, realtime: bool, log: str, directory: str) -
     cpu_seconds = sum(process["cpu_seconds"] or 0.0 for process in summary["processes"] if process["role"] != "witness")
     in_formation = all(set(data["modes"]) <= {"waiting", "formation"} for data in summary["vehicles"].values())
     fresh = bool(ages) and max(ages) < NEIGHBOUR_AGE_BUDGET_MS
-    reasons = [text for failed, text in (
-        (summary["flown_seconds"] < duration - 0.05,
-         f"flew {summary['flown_seconds']:.1f} s; the launcher said: " + " | ".join(
-             line.strip() for line in lines if line.startswith("pigeon-swarm launch:"))[-600:]),
-        (physics.get("skipped", 1) != 0, f"plant skipped {physics.get('skipped')} physics deadlines"),
-        (wall is None or wall > duration * (1 + WALL_TIME_SLACK) + 1.0, f"took {wall} s of wall time"),
-        (not in_formation, "a vehicle left formation mode: " + ", ".join(
-            f"{vehicle} {sorted(data['modes'])}" for vehicle, data in summary["vehicles"].items()
-            if not set(data["modes"]) <= {"waiting", "formation"})),
-        (not fresh, f"neighbour age p99 {max(ages) if ages else None} ms")) if failed]
+    reasons = [
+        text
+        for failed, text in (
+            (
+                summary["flown_seconds"] < duration - 0.05,
+                f"flew {summary['flown_seconds']:.1f} s; the launcher said: "
+                + " | ".join(line.strip() for line in lines if line.startswith("pigeon-swarm launch:"))[-600:],
+            ),
+            (physics.get("skipped", 1) != 0, f"plant skipped {physics.get('skipped')} physics deadlines"),
+            (wall is None or wall > duration * (1 + WALL_TIME_SLACK) + 1.0, f"took {wall} s of wall time"),
+            (
+                not in_formation,
+                "a vehicle left formation mode: "
+                + ", ".join(
+                    f"{vehicle} {sorted(data['modes'])}"
+                    for vehicle, data in summary["vehicles"].items()
+                    if not set(data["modes"]) <= {"waiting", "formation"}
+                ),
+            ),
+            (not fresh, f"neighbour age p99 {max(ages) if ages else None} ms"),
+        )
+        if failed
+    ]
     real_time = not reasons
     fraction = overruns / periods if periods else None
     probe = percentiles(probe_latencies(os.path.join(directory, LOG_FILE_NAME)), 1000.0)
     return {
-        "vehicles": count, "exit_code": code, "real_time": bool(real_time), "not_real_time_because": reasons,
+        "vehicles": count,
+        "exit_code": code,
+        "real_time": bool(real_time),
+        "not_real_time_because": reasons,
         "cpu_cores_used": cpu_seconds / wall if wall else None,
         "cpu_seconds": {process["name"]: process["cpu_seconds"] for process in summary["processes"]},
-        "flight_wall_time_s": wall, "flown_s": summary["flown_seconds"],
-        "vehicle_loop_overrun_fraction": fraction, "vehicle_loop_overruns": overruns, "vehicle_loop_periods": periods,
-        "worst_wake_p99_us": worst_wake_p99, "worst_compute_p99_us": worst_compute_p99,
+        "flight_wall_time_s": wall,
+        "flown_s": summary["flown_seconds"],
+        "vehicle_loop_overrun_fraction": fraction,
+        "vehicle_loop_overruns": overruns,
+        "vehicle_loop_periods": periods,
+        "worst_wake_p99_us": worst_wake_p99,
+        "worst_compute_p99_us": worst_compute_p99,
         "plant_physics_overrun_fraction": physics.get("overrun_fraction"),
         "plant_physics_wake_p99_us": (physics.get("wakeup_latency_us") or {}).get("p99"),
         "plant_physics_skipped": physics.get("skipped"),
         "neighbour_age_p99_ms": max(ages) if ages else None,
-        "messages_lost": lost, "messages_sent": sent,
+        "messages_lost": lost,
+        "messages_sent": sent,
         "one_hop_latency_ms": probe,
         "neighbour_state_age_on_arrival_ms": summary["neighbour_state_latency_ms"],
         "min_separation_m": (summary["metrics"] or {}).get("min_inter_vehicle_distance_m"),
@@ -175,24 +212,37 @@ def main() -> int:
     parser.add_argument("--counts", type=int, nargs="+", default=[4, 8, 16, 24, 32, 40, 48])
     parser.add_argument("--duration", type=float, default=20.0, help="seconds of flight per count")
     parser.add_argument("--realtime", action="store_true", help="pass --realtime (SCHED_FIFO, mlockall)")
-    parser.add_argument("--log", choices=("all", "shared"), default="all",
-                        help="what the logger records (launch --log): all URLs, or the shared one only")
+    parser.add_argument(
+        "--log",
+        choices=("all", "shared"),
+        default="all",
+        help="what the logger records (launch --log): all URLs, or the shared one only",
+    )
     parser.add_argument("--keep-going", action="store_true", help="try every count even after one fails")
-    parser.add_argument("--flights-when-disturbed", type=int, default=3, metavar="K",
-                        help="with --realtime: fly a count up to K times while the stall witness says the machine "
-                             "itself disturbed (machine_stalls.disturbed; every flight is printed; default 3)")
+    parser.add_argument(
+        "--flights-when-disturbed",
+        type=int,
+        default=3,
+        metavar="K",
+        help="with --realtime: fly a count up to K times while the stall witness says the machine "
+        "itself disturbed (machine_stalls.disturbed; every flight is printed; default 3)",
+    )
     parser.add_argument("--json", metavar="FILE", help="also write the results as JSON")
     arguments = parser.parse_args()
     reason = namespace_unavailable_reason()
     if reason:
         print(f"runtime_scaling: {reason}", file=sys.stderr)
         return 2
-    print(f"{os.cpu_count()} cores, load average {os.getloadavg()[0]:.1f}; {arguments.duration:g} s per run; "
-          f"{'--realtime' if arguments.realtime else 'ordinary scheduling'}; logging {arguments.log}; overrun budget "
-          f"{OVERRUN_BUDGET:.1%} of the vehicles' loop periods")
-    print(f"{'N':>3} {'real time':>9} {'overruns':>9} {'wake p99':>9} {'compute p99':>11} {'plant ovr':>9} "
-          f"{'cores':>5} {'age p99':>8} {'lost':>6} {'hop p50/p99 ms':>15} {'arrival age p50/p99 ms':>22} "
-          f"{'min sep':>7} {'machine stall':>13}")
+    print(
+        f"{os.cpu_count()} cores, load average {os.getloadavg()[0]:.1f}; {arguments.duration:g} s per run; "
+        f"{'--realtime' if arguments.realtime else 'ordinary scheduling'}; logging {arguments.log}; overrun budget "
+        f"{OVERRUN_BUDGET:.1%} of the vehicles' loop periods"
+    )
+    print(
+        f"{'N':>3} {'real time':>9} {'overruns':>9} {'wake p99':>9} {'compute p99':>11} {'plant ovr':>9} "
+        f"{'cores':>5} {'age p99':>8} {'lost':>6} {'hop p50/p99 ms':>15} {'arrival age p50/p99 ms':>22} "
+        f"{'min sep':>7} {'machine stall':>13}"
+    )
     results = []
     largest = None
     for count in sorted(arguments.counts):
@@ -207,8 +257,10 @@ def main() -> int:
             largest = count
         elif not arguments.keep_going:
             break
-    print(f"largest N in real time with < {OVERRUN_BUDGET:.1%} overruns: {largest if largest is not None else 'none'}"
-          " (judged on the last flight of each count)")
+    print(
+        f"largest N in real time with < {OVERRUN_BUDGET:.1%} overruns: {largest if largest is not None else 'none'}"
+        " (judged on the last flight of each count)"
+    )
     if arguments.json:
         with open(arguments.json, "w", encoding="utf-8") as stream:
             json.dump({"duration_s": arguments.duration, "results": results, "largest": largest}, stream, indent=2)
@@ -220,16 +272,19 @@ def report(count: int, result: dict) -> None:
         print(f"{count:>3} {result['error']}")
         return
     hop, arrival = result["one_hop_latency_ms"], result["neighbour_state_age_on_arrival_ms"]
-    print(f"{count:>3} {'yes' if result['real_time'] else 'no':>9} "
-          f"{show(result['vehicle_loop_overrun_fraction'], '{:.3%}'):>9} "
-          f"{show(result['worst_wake_p99_us'], '{:.0f} us'):>9} "
-          f"{show(result['worst_compute_p99_us'], '{:.0f} us'):>11} "
-          f"{show(result['plant_physics_overrun_fraction'], '{:.2%}'):>9} "
-          f"{show(result['cpu_cores_used'], '{:.2f}'):>5} "
-          f"{show(result['neighbour_age_p99_ms'], '{:.1f}'):>8} {result['messages_lost']:>6} "
-          f"{show(hop['p50'])}/{show(hop['p99']):>7} {show(arrival['p50']):>13}/{show(arrival['p99']):>8} "
-          f"{show(result['min_separation_m'], '{:.2f}'):>7} "
-          f"{show((result['machine_stalls'] or {}).get('largest_ms'), '{:.0f} ms'):>13}", flush=True)
+    print(
+        f"{count:>3} {'yes' if result['real_time'] else 'no':>9} "
+        f"{show(result['vehicle_loop_overrun_fraction'], '{:.3%}'):>9} "
+        f"{show(result['worst_wake_p99_us'], '{:.0f} us'):>9} "
+        f"{show(result['worst_compute_p99_us'], '{:.0f} us'):>11} "
+        f"{show(result['plant_physics_overrun_fraction'], '{:.2%}'):>9} "
+        f"{show(result['cpu_cores_used'], '{:.2f}'):>5} "
+        f"{show(result['neighbour_age_p99_ms'], '{:.1f}'):>8} {result['messages_lost']:>6} "
+        f"{show(hop['p50'])}/{show(hop['p99']):>7} {show(arrival['p50']):>13}/{show(arrival['p99']):>8} "
+        f"{show(result['min_separation_m'], '{:.2f}'):>7} "
+        f"{show((result['machine_stalls'] or {}).get('largest_ms'), '{:.0f} ms'):>13}",
+        flush=True,
+    )
     for reason in result["not_real_time_because"]:
         print(f"      not real time: {reason}")
     if result["machine_disturbed"]:

@@ -16,8 +16,11 @@ _SMALL_SCENARIO = {
     "name": "small",
     "duration_s": 4.0,
     "vehicles": {"count": 3},
-    "formation": {"shape": "triangle", "spacing_m": 2.0,
-                  "center": {"start": [0.0, 0.0, 2.0], "velocity": [0.0, -1.0, 0.0], "start_time_s": 1.0}},
+    "formation": {
+        "shape": "triangle",
+        "spacing_m": 2.0,
+        "center": {"start": [0.0, 0.0, 2.0], "velocity": [0.0, -1.0, 0.0], "start_time_s": 1.0},
+    },
     "topology": "complete",
     "obstacles": [
         {"shape": "cylinder", "center": [0.0, -6.0], "radius": 0.3},

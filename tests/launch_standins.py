@@ -61,8 +61,11 @@ def reference(config, vehicle, time_s):
     centre = [formation["centre_start"][axis] + formation["centre_velocity"][axis] * moving for axis in range(3)]
     angle = formation["rotation_rate"] * time_s
     dx, dy, dz = formation["offsets"][vehicle]
-    return [centre[0] + math.cos(angle) * dx - math.sin(angle) * dy,
-            centre[1] + math.sin(angle) * dx + math.cos(angle) * dy, centre[2] + dz]
+    return [
+        centre[0] + math.cos(angle) * dx - math.sin(angle) * dy,
+        centre[1] + math.sin(angle) * dx + math.cos(angle) * dy,
+        centre[2] + dz,
+    ]
 
 
 def plant(arguments):

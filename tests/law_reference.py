@@ -23,9 +23,19 @@ def paper_obstacle_term_flying_minus_y(position, velocity, obstacle_centre, obst
     return -parameters.k3d * u_o
 
 
-def reference_law_step(parameters, position, velocity, reference_position, reference_velocity,
-                       reference_acceleration, neighbours, consensus, obstacles, dt=0.05,
-                       flight_direction=(1.0, 0.0)):
+def reference_law_step(
+    parameters,
+    position,
+    velocity,
+    reference_position,
+    reference_velocity,
+    reference_acceleration,
+    neighbours,
+    consensus,
+    obstacles,
+    dt=0.05,
+    flight_direction=(1.0, 0.0),
+):
     """One step of (4)-(10) for a law that has seen nothing before (no engagement memory), in plain
     numpy, vectorised over neighbours and obstacles. neighbours: (M, 4, 3) array of [position,
     velocity, reference position, reference velocity]; consensus: (M,) bools; obstacles: (K, 4) array
@@ -37,8 +47,10 @@ def reference_law_step(parameters, position, velocity, reference_position, refer
     tracking = parameters.k1p * e_p + parameters.k1v * e_v
     if len(neighbours):
         graph = neighbours[consensus]
-        tracking = tracking + (parameters.k2p * ((graph[:, 0] - graph[:, 2]) - e_p).sum(axis=0)
-                               + parameters.k2v * ((graph[:, 1] - graph[:, 3]) - e_v).sum(axis=0))
+        tracking = tracking + (
+            parameters.k2p * ((graph[:, 0] - graph[:, 2]) - e_p).sum(axis=0)
+            + parameters.k2v * ((graph[:, 1] - graph[:, 3]) - e_v).sum(axis=0)
+        )
     formation = parameters.k1d * (tracking + reference_acceleration)
 
     collision = np.zeros(3)
@@ -72,9 +84,15 @@ def reference_law_step(parameters, position, velocity, reference_position, refer
         seen = (surface <= parameters.R_p) & ((distance <= radii) | (np.abs(bearing) <= parameters.theta_p))
         acting = seen & (surface < parameters.R_o)
         lateral_offset = (p[:2] - centres) @ lateral
-        margins = np.concatenate([surface - parameters.R_o, surface - parameters.R_p,
-                                  np.abs(bearing) - parameters.theta_p, lateral_offset,
-                                  np.abs(lateral_offset) - radii - parameters.pass_half_width])
+        margins = np.concatenate(
+            [
+                surface - parameters.R_o,
+                surface - parameters.R_p,
+                np.abs(bearing) - parameters.theta_p,
+                lateral_offset,
+                np.abs(lateral_offset) - radii - parameters.pass_half_width,
+            ]
+        )
         if np.any(np.abs(margins) < 1e-6):
             return None
         forward = to_obstacle @ direction
@@ -101,7 +119,9 @@ def reference_law_step(parameters, position, velocity, reference_position, refer
                 side[k] = -1.0 if slot < -1e-6 else 1.0
         reach = parameters.R_o + radii
         effect = (-side * parameters.k_x_v * np.maximum(0.0, reach - np.abs(lateral_offset)))[:, None] * lateral
-        effect += np.where(forward > 0.0, abs(parameters.k_y_v) * np.maximum(0.0, reach - forward), 0.0)[:, None] * direction
+        effect += (
+            np.where(forward > 0.0, abs(parameters.k_y_v) * np.maximum(0.0, reach - forward), 0.0)[:, None] * direction
+        )
         effect *= (parameters.R_o - surface)[:, None]
         u_o = parameters.k1o * effect[acting] + parameters.k2o * v[:2]
         steering[:2] = -parameters.k3d * u_o.sum(axis=0)

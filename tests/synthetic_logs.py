@@ -35,8 +35,9 @@ def write_events(path, events):
 
 
 def same_events(read, written):
-    return [(e.offset, e.event_number, e.timestamp, e.channel, e.data) for e in read] == \
-           [(e.offset, e.event_number, e.timestamp, e.channel, e.data) for e in written]
+    return [(e.offset, e.event_number, e.timestamp, e.channel, e.data) for e in read] == [
+        (e.offset, e.event_number, e.timestamp, e.channel, e.data) for e in written
+    ]
 
 
 def neighbour_state(sender: int, sequence: int, position=(0.0, 0.0, 2.0)) -> bytes:
@@ -61,10 +62,18 @@ def simple_events(count: int, channel: str = "NEIGHBOUR_STATE"):
 # A synthetic flight, the way the runtime would log it
 
 
-FLIGHT_RATES = {"GROUND_TRUTH": 50.0, "OBSTACLES": 20.0, "NEIGHBOUR_STATE": 60.0, "HEARTBEAT": 4.0,
-                "LOOP_TIMING_0": 1.0, "LOOP_TIMING_1": 1.0, "LOOP_TIMING_2": 1.0, "SENSORS_0": 250.0}
+FLIGHT_RATES = {
+    "GROUND_TRUTH": 50.0,
+    "OBSTACLES": 20.0,
+    "NEIGHBOUR_STATE": 60.0,
+    "HEARTBEAT": 4.0,
+    "LOOP_TIMING_0": 1.0,
+    "LOOP_TIMING_1": 1.0,
+    "LOOP_TIMING_2": 1.0,
+    "SENSORS_0": 250.0,
+}
 FLIGHT_VEHICLES = 3
-FLIGHT_SPACING = 2.0   # vehicle i flies at x = 2 i: every pair keeps its distance 2 |i - j|
+FLIGHT_SPACING = 2.0  # vehicle i flies at x = 2 i: every pair keeps its distance 2 |i - j|
 
 
 def vehicle_position(vehicle: int, seconds: float):
@@ -86,7 +95,12 @@ def write_flight_log(path, seconds: float = 2.0):
     for index in range(int(seconds * 50) + 1):
         t = index / 50
         message = ground_truth_t()
-        message.utime, message.sequence, message.flight_time, message.vehicle_count = START_US + index * 20_000, index, t, 3
+        message.utime, message.sequence, message.flight_time, message.vehicle_count = (
+            START_US + index * 20_000,
+            index,
+            t,
+            3,
+        )
         for vehicle in range(FLIGHT_VEHICLES):
             message.position[vehicle] = vehicle_position(vehicle, t)
             message.reference_position[vehicle] = vehicle_position(vehicle, t)
@@ -99,13 +113,22 @@ def write_flight_log(path, seconds: float = 2.0):
         message.horizontal_radius[0] = 0.5
         add("OBSTACLES", message, message.utime + 1)
         for vehicle in range(FLIGHT_VEHICLES):
-            events.append((message.utime + 2 + vehicle, "NEIGHBOUR_STATE",
-                           neighbour_state(vehicle, index, vehicle_position(vehicle, index / 20))))
+            events.append(
+                (
+                    message.utime + 2 + vehicle,
+                    "NEIGHBOUR_STATE",
+                    neighbour_state(vehicle, index, vehicle_position(vehicle, index / 20)),
+                )
+            )
     for second in range(int(seconds) + 1):
         for vehicle in range(FLIGHT_VEHICLES):
             message = loop_timing_t()
-            message.utime, message.sender_id, message.sequence, message.loop_count = \
-                START_US + second * 1_000_000 + 3, vehicle, second, 3
+            message.utime, message.sender_id, message.sequence, message.loop_count = (
+                START_US + second * 1_000_000 + 3,
+                vehicle,
+                second,
+                3,
+            )
             for loop, (name, period) in enumerate((("rate", 4000.0), ("attitude", 20000.0), ("law", 50000.0))):
                 statistics = message.loops[loop]
                 statistics.name, statistics.period_us = name, period
@@ -115,13 +138,21 @@ def write_flight_log(path, seconds: float = 2.0):
             add(f"LOOP_TIMING_{vehicle}", message, message.utime + vehicle)
     for index in range(int(seconds * 4) + 1):
         message = heartbeat_t()
-        message.utime, message.process_name, message.sender_id, message.sequence = \
-            START_US + index * 250_000 + 7, "pigeon-plant-node", -1, index
+        message.utime, message.process_name, message.sender_id, message.sequence = (
+            START_US + index * 250_000 + 7,
+            "pigeon-plant-node",
+            -1,
+            index,
+        )
         add("HEARTBEAT", message, message.utime)
     for index in range(int(seconds * 250) + 1):
         message = sensor_sample_t()
-        message.utime, message.vehicle_id, message.sequence, message.flight_time = \
-            START_US + index * 4000 + 9, 0, index, index / 250
+        message.utime, message.vehicle_id, message.sequence, message.flight_time = (
+            START_US + index * 4000 + 9,
+            0,
+            index,
+            index / 250,
+        )
         message.position = vehicle_position(0, index / 250)
         add("SENSORS_0", message, message.utime)
     events.sort(key=lambda item: item[0])

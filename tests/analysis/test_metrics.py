@@ -109,9 +109,9 @@ def test_crafted_obstacle_contacts_are_counted_per_vehicle():
     positions = np.zeros((len(times), 2, 3))
     positions[:, 1, 0] = 5.0
     clearances = np.full((len(times), 2), 3.0)
-    clearances[(times >= 1.0) & (times < 2.0), 0] = 0.1   # vehicle 0 grazes an obstacle once
+    clearances[(times >= 1.0) & (times < 2.0), 0] = 0.1  # vehicle 0 grazes an obstacle once
     clearances[(times >= 1.5) & (times < 1.7), 1] = -0.2  # vehicle 1 goes inside one ...
-    clearances[(times >= 6.0) & (times < 6.1), 1] = 0.2   # ... and later touches again
+    clearances[(times >= 6.0) & (times < 6.1), 1] = 0.2  # ... and later touches again
     metrics = metrics_of(times, positions, np.zeros_like(positions), positions, obstacle_clearances=clearances)
     assert metrics["collisions"] == {"vehicle_vehicle": 0, "vehicle_obstacle": 3}
     assert metrics["min_obstacle_clearance_m"] == pytest.approx(-0.2)

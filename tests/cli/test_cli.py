@@ -22,8 +22,16 @@ from pigeonlcm.cli.progress import ProgressBar
 from pigeonlcm.scenario import Scenario
 from pigeonlcm.sim.lockstep import SimulationResult
 
-OUTPUT_FILES = {"metrics.json", "run.json", "scenario.yaml", "trajectories.npz", "top_view.png",
-                "inter_vehicle_distance.png", "formation_error.png", "obstacle_clearance.png"}
+OUTPUT_FILES = {
+    "metrics.json",
+    "run.json",
+    "scenario.yaml",
+    "trajectories.npz",
+    "top_view.png",
+    "inter_vehicle_distance.png",
+    "formation_error.png",
+    "obstacle_clearance.png",
+}
 
 
 def assert_one_error_line(err: str, *fragments: str) -> None:
@@ -46,14 +54,17 @@ def test_missing_file_exits_2_and_writes_nothing(tmp_path, capsys, monkeypatch):
     "mutate, fragments",
     [
         (lambda d: d["obstacles"][0].update(radius=-0.5), ("obstacles[0].radius", "-0.5", "positive number")),
-        (lambda d: d["obstacles"][0].update(raduis=d["obstacles"][0].pop("radius")),
-         ("obstacles[0].raduis", "did you mean 'radius'?")),
+        (
+            lambda d: d["obstacles"][0].update(raduis=d["obstacles"][0].pop("radius")),
+            ("obstacles[0].raduis", "did you mean 'radius'?"),
+        ),
         (lambda d: d["vehicles"].update(initial_positions=[[0, 0, 2]]), ("vehicles.initial_positions", "3 rows")),
         (lambda d: d.update(physics_rate_hz=300), ("physics_rate_hz", "300", "multiple of 500")),
     ],
 )
-def test_invalid_scenario_exits_2_naming_the_field_and_writes_nothing(tmp_path, capsys, monkeypatch,
-                                                                      small_scenario_dict, mutate, fragments):
+def test_invalid_scenario_exits_2_naming_the_field_and_writes_nothing(
+    tmp_path, capsys, monkeypatch, small_scenario_dict, mutate, fragments
+):
     mutate(small_scenario_dict)
     path = write_scenario(tmp_path, small_scenario_dict)
     monkeypatch.chdir(tmp_path)
@@ -103,8 +114,9 @@ def test_exit_status_of_the_installed_command(tmp_path):
     """The real process: status 2 and one line on stderr, run as pigeon-swarm (or python -m)."""
     script = pathlib.Path(sys.executable).with_name("pigeon-swarm")
     command = [str(script)] if script.exists() else [sys.executable, "-m", "pigeonlcm.cli"]
-    completed = subprocess.run(command + ["simulate", str(tmp_path / "missing.yaml")], cwd=tmp_path,
-                               capture_output=True, text=True, timeout=60)
+    completed = subprocess.run(
+        command + ["simulate", str(tmp_path / "missing.yaml")], cwd=tmp_path, capture_output=True, text=True, timeout=60
+    )
     assert completed.returncode == 2
     assert completed.stdout == ""
     assert len(completed.stderr.strip().splitlines()) == 1 and "missing.yaml" in completed.stderr
@@ -210,11 +222,21 @@ def synthetic_result(small_scenario_dict) -> SimulationResult:
     detected = np.zeros((len(times), count), dtype=np.int32)
     detected[50:80, 0] = 1
     result = SimulationResult(
-        scenario=scenario, seed=1, times=times, positions=positions, velocities=velocities,
-        roll_pitch_yaw=np.zeros_like(positions), reference_positions=reference, obstacle_centres=obstacle_centres,
-        obstacle_clearances=clearances, detected_obstacles=detected, collision_active=np.zeros_like(detected),
-        commanded_accelerations=np.zeros_like(positions), network={"sent": 10, "delivered": 10},
-        wall_time_seconds=0.1)
+        scenario=scenario,
+        seed=1,
+        times=times,
+        positions=positions,
+        velocities=velocities,
+        roll_pitch_yaw=np.zeros_like(positions),
+        reference_positions=reference,
+        obstacle_centres=obstacle_centres,
+        obstacle_clearances=clearances,
+        detected_obstacles=detected,
+        collision_active=np.zeros_like(detected),
+        commanded_accelerations=np.zeros_like(positions),
+        network={"sent": 10, "delivered": 10},
+        wall_time_seconds=0.1,
+    )
     result.metrics = compute_metrics(times, positions, velocities, reference, clearances, detected)
     assert obstacle_centres.shape == (len(times), obstacle_count, 3)
     return result
@@ -248,8 +270,9 @@ def test_simulate_end_to_end_writes_every_output(tmp_path, small_scenario_dict):
     path = write_scenario(tmp_path, small_scenario_dict, "short.yaml")
     script = pathlib.Path(sys.executable).with_name("pigeon-swarm")
     command = [str(script)] if script.exists() else [sys.executable, "-m", "pigeonlcm.cli"]
-    completed = subprocess.run(command + ["simulate", str(path), "--seed", "4"], cwd=tmp_path,
-                               capture_output=True, text=True, timeout=120)
+    completed = subprocess.run(
+        command + ["simulate", str(path), "--seed", "4"], cwd=tmp_path, capture_output=True, text=True, timeout=120
+    )
     assert completed.returncode == 0, completed.stderr
     out = tmp_path / "out" / "small"
     assert {entry.name for entry in out.iterdir()} == OUTPUT_FILES

@@ -39,13 +39,14 @@ def test_vehicle_and_plant_are_commands_of_pigeon_swarm():
 
 @needs_runtime
 def test_bad_input_is_refused_with_a_message_naming_it():
-    cases = ((["vehicle", "--id", "7"], "--id: 7: expected an integer in [0, 3]"),
-             (["plant", "--config", "/nonexistent/config.json"], "--config: '/nonexistent/config.json'"),
-             (["plant", "--config", __file__, "--seed", "3"], "--config: cannot be combined with --seed"),
-             (["vehicle", "--id", "0", "--scenario", "/nonexistent.yaml"], "--scenario: '/nonexistent.yaml'"))
+    cases = (
+        (["vehicle", "--id", "7"], "--id: 7: expected an integer in [0, 3]"),
+        (["plant", "--config", "/nonexistent/config.json"], "--config: '/nonexistent/config.json'"),
+        (["plant", "--config", __file__, "--seed", "3"], "--config: cannot be combined with --seed"),
+        (["vehicle", "--id", "0", "--scenario", "/nonexistent.yaml"], "--scenario: '/nonexistent.yaml'"),
+    )
     for arguments, message in cases:
-        completed = subprocess.run(_command(*arguments), capture_output=True, text=True, timeout=30,
-                                   env=_environment())
+        completed = subprocess.run(_command(*arguments), capture_output=True, text=True, timeout=30, env=_environment())
         assert completed.returncode == 2 and message in completed.stderr, (arguments, completed.stderr)
 
 
@@ -54,16 +55,29 @@ def test_a_plant_and_vehicles_started_one_by_one_fly_the_square(tmp_path):
     log = tmp_path / "flight.lcmlog"
     duration = "8"
     with NetworkNamespace() as namespace:
-        logger = namespace.popen([find_executable("logger"), "--output", str(log), "--url", DEFAULT_LCM_URL,
-                                  "--url", DEFAULT_MONITOR_URL], stderr=subprocess.DEVNULL)
-        vehicles = [namespace.popen(_command("vehicle", "--id", str(vehicle), "--duration", duration),
-                                    stderr=subprocess.PIPE, text=True, env=_environment()) for vehicle in range(4)]
+        logger = namespace.popen(
+            [find_executable("logger"), "--output", str(log), "--url", DEFAULT_LCM_URL, "--url", DEFAULT_MONITOR_URL],
+            stderr=subprocess.DEVNULL,
+        )
+        vehicles = [
+            namespace.popen(
+                _command("vehicle", "--id", str(vehicle), "--duration", duration),
+                stderr=subprocess.PIPE,
+                text=True,
+                env=_environment(),
+            )
+            for vehicle in range(4)
+        ]
         time.sleep(2.0)
         for vehicle in vehicles:
             # exec'd: the process is the C++ executable now, no Python in its loops
             assert os.readlink(f"/proc/{vehicle.pid}/exe").endswith("pigeon-vehicle-node")
-        plant = namespace.popen(_command("plant", "--autostart", "--duration", duration), stderr=subprocess.PIPE,
-                                text=True, env=_environment())
+        plant = namespace.popen(
+            _command("plant", "--autostart", "--duration", duration),
+            stderr=subprocess.PIPE,
+            text=True,
+            env=_environment(),
+        )
         _, plant_output = plant.communicate(timeout=90)
         assert plant.returncode == 0, plant_output
         for vehicle in vehicles:  # the plant's COMMAND stop at the end stops them

@@ -87,7 +87,8 @@ def fly_position_hold(noise, seconds, reference, start=(0.0, 0.0, 5.0), seed=1):
         sample = sensors.sample(plant.state, 1e-3)
         if step % 50 == 0:
             cascade.set_acceleration_command(
-                -2.5 * (sample.kinematics.position - reference) - 2.8 * sample.kinematics.velocity)
+                -2.5 * (sample.kinematics.position - reference) - 2.8 * sample.kinematics.velocity
+            )
         if step % 20 == 0:
             cascade.update_attitude(sample, 0.02)
         if step % 4 == 0:

@@ -38,6 +38,7 @@ def law_step(own, reference, neighbours=(), obstacles=(), parameters=None, direc
 
 # --- eq. (5): collision avoidance -------------------------------------------------------------
 
+
 @given(vector3, vector3, vector3, vector3)
 def test_collision_repulsion_is_antisymmetric(p_i, v_i, p_j, v_j):
     own, other = state(p_i, v_i), state(p_j, v_j)
@@ -70,12 +71,14 @@ def test_repulsion_pushes_apart_and_damping_sign_opposes_closing_speed():
     # And the spring term alone pushes them apart.
     spring = _core.LawParameters()
     spring.k2c = 0.0
-    u_left = law_step(state([0, 0, 2]), reference, [_core.NeighbourInput(state([1, 0, 2]), reference, False)],
-                      parameters=spring)
+    u_left = law_step(
+        state([0, 0, 2]), reference, [_core.NeighbourInput(state([1, 0, 2]), reference, False)], parameters=spring
+    )
     assert u_left.collision_term[0] < 0.0
 
 
 # --- eq. (4): formation tracking ----------------------------------------------------------------
+
 
 def test_formation_term_is_k1_feedback_plus_consensus_plus_reference_acceleration():
     parameters = _core.LawParameters()
@@ -88,8 +91,13 @@ def test_formation_term_is_k1_feedback_plus_consensus_plus_reference_acceleratio
     e_v = own.velocity - reference.velocity
     e_pj = neighbour.state.position - neighbour.formation_reference.position
     e_vj = neighbour.state.velocity - neighbour.formation_reference.velocity
-    expected = (parameters.k1p * e_p + parameters.k1v * e_v + parameters.k2p * (e_pj - e_p)
-                + parameters.k2v * (e_vj - e_v) + np.array([0.0, 0.0, 0.3]))
+    expected = (
+        parameters.k1p * e_p
+        + parameters.k1v * e_v
+        + parameters.k2p * (e_pj - e_p)
+        + parameters.k2v * (e_vj - e_v)
+        + np.array([0.0, 0.0, 0.3])
+    )
     np.testing.assert_allclose(output.formation_term, parameters.k1d * expected, atol=1e-12)
 
 
@@ -107,9 +115,16 @@ def test_stale_and_non_graph_neighbours_leave_the_consensus_sum():
 
 # --- (10): saturation and robustness ----------------------------------------------------------
 
+
 @settings(max_examples=200)
-@given(vector3, vector3, vector3, vector3, st.lists(st.tuples(vector3, vector3), max_size=4),
-       st.lists(st.tuples(vector3, st.floats(0.0, 3.0)), max_size=4))
+@given(
+    vector3,
+    vector3,
+    vector3,
+    vector3,
+    st.lists(st.tuples(vector3, vector3), max_size=4),
+    st.lists(st.tuples(vector3, st.floats(0.0, 3.0)), max_size=4),
+)
 def test_outputs_are_finite_and_saturated(p, v, pc, vc, neighbours, obstacles):
     parameters = _core.LawParameters()
     speed = np.linalg.norm(v)
@@ -148,6 +163,7 @@ def test_invalid_parameters_name_the_field():
 
 # --- (6): detection ------------------------------------------------------------------------------
 
+
 @given(st.floats(0.0, 2 * math.pi), st.floats(0.5, 4.5), st.floats(-math.pi, math.pi))
 def test_detection_is_the_sector_of_radius_r_p_and_half_angle_theta_p(heading, distance, bearing_offset):
     parameters = _core.LawParameters()
@@ -156,8 +172,9 @@ def test_detection_is_the_sector_of_radius_r_p_and_half_angle_theta_p(heading, d
     target = distance * np.array([math.cos(heading + bearing_offset), math.sin(heading + bearing_offset)])
     seen = _core.obstacle_in_field_of_view(np.zeros(2), direction, target, 0.0, parameters)
     assert seen == (abs(bearing_offset) < parameters.theta_p)
-    assert not _core.obstacle_in_field_of_view(np.zeros(2), direction, direction * (parameters.R_p + 0.1), 0.0,
-                                               parameters)
+    assert not _core.obstacle_in_field_of_view(
+        np.zeros(2), direction, direction * (parameters.R_p + 0.1), 0.0, parameters
+    )
 
 
 def test_no_reaction_to_obstacles_outside_the_field_of_view():
@@ -185,9 +202,11 @@ def test_an_engaged_obstacle_keeps_pushing_after_it_leaves_the_sector():
 
 # --- steering (7)-(9): properties (a)-(d) ----------------------------------------------------
 
+
 @settings(max_examples=150)
-@given(angles, st.floats(-1.5, 1.5), st.floats(0.8, 3.5), st.floats(0.3, 2.0), st.floats(-1.0, 1.0),
-       st.floats(0.0, 0.6))
+@given(
+    angles, st.floats(-1.5, 1.5), st.floats(0.8, 3.5), st.floats(0.3, 2.0), st.floats(-1.0, 1.0), st.floats(0.0, 0.6)
+)
 def test_a_steering_is_invariant_to_the_direction_of_flight(angle, lateral, ahead, speed, side_offset, radius):
     # The same encounter, rotated about z by any angle, gives the same steering rotated by that angle.
     # (Exactly at the blocking boundary the side choice switches; rounding may land either way.)
@@ -195,23 +214,34 @@ def test_a_steering_is_invariant_to_the_direction_of_flight(angle, lateral, ahea
     assume(abs(abs(lateral) - 1e-6) > 1e-9)
     own_position = np.array([0.0, 0.0, 2.0])
     velocity = np.array([speed, 0.0, 0.0])
-    obstacles = [(np.array([ahead, lateral, 0.0]), radius), (np.array([ahead + 1.0, lateral + 2.5 + side_offset, 0.0]), 0.3)]
+    obstacles = [
+        (np.array([ahead, lateral, 0.0]), radius),
+        (np.array([ahead + 1.0, lateral + 2.5 + side_offset, 0.0]), 0.3),
+    ]
     reference = state([0.5, 0.3, 2.0], [speed, 0.0, 0.0])
-    base = law_step(state(own_position, velocity), reference,
-                    obstacles=[obstacle(k, c, r) for k, (c, r) in enumerate(obstacles)])
+    base = law_step(
+        state(own_position, velocity), reference, obstacles=[obstacle(k, c, r) for k, (c, r) in enumerate(obstacles)]
+    )
     turn = rotation(angle)
-    rotated = law_step(state(turn @ own_position, turn @ velocity),
-                       state(turn @ reference.position, turn @ reference.velocity),
-                       obstacles=[obstacle(k, turn @ c, r) for k, (c, r) in enumerate(obstacles)],
-                       direction=(turn @ np.array([1.0, 0.0, 0.0]))[:2])
+    rotated = law_step(
+        state(turn @ own_position, turn @ velocity),
+        state(turn @ reference.position, turn @ reference.velocity),
+        obstacles=[obstacle(k, turn @ c, r) for k, (c, r) in enumerate(obstacles)],
+        direction=(turn @ np.array([1.0, 0.0, 0.0]))[:2],
+    )
     assert rotated.detected_obstacle_count == base.detected_obstacle_count
     np.testing.assert_allclose(rotated.obstacle_term, turn @ base.obstacle_term, atol=1e-9)
     np.testing.assert_allclose(rotated.acceleration, turn @ base.acceleration, atol=1e-9)
 
 
 @settings(max_examples=150)
-@given(st.floats(-2.0, 2.0).filter(lambda x: abs(x) > 1e-3), st.floats(0.4, 2.2), st.floats(0.2, 2.0),
-       st.floats(0.05, 0.5), st.sampled_from([(0.15, -0.1), (0.15, -0.05), (1.2, -2.2), (0.65, -1.5)]))
+@given(
+    st.floats(-2.0, 2.0).filter(lambda x: abs(x) > 1e-3),
+    st.floats(0.4, 2.2),
+    st.floats(0.2, 2.0),
+    st.floats(0.05, 0.5),
+    st.sampled_from([(0.15, -0.1), (0.15, -0.05), (1.2, -2.2), (0.65, -1.5)]),
+)
 def test_b_flying_along_minus_y_reduces_to_the_papers_terms(lateral, ahead, speed, radius, strengths):
     parameters = _core.LawParameters()
     parameters.k_x_v, parameters.k_y_v = strengths
@@ -219,8 +249,13 @@ def test_b_flying_along_minus_y_reduces_to_the_papers_terms(lateral, ahead, spee
     velocity = np.array([0.0, -speed, 0.0])
     centre = position + np.array([lateral, -ahead, -2.0])
     assume(math.hypot(lateral, ahead) - radius < parameters.R_o)
-    output = law_step(state(position, velocity), state(position, velocity),
-                      obstacles=[obstacle(0, centre, radius)], parameters=parameters, direction=(0.0, -1.0))
+    output = law_step(
+        state(position, velocity),
+        state(position, velocity),
+        obstacles=[obstacle(0, centre, radius)],
+        parameters=parameters,
+        direction=(0.0, -1.0),
+    )
     assume(output.detected_obstacle_count == 1)
     expected = paper_obstacle_term_flying_minus_y(position, velocity, centre, radius, parameters)
     np.testing.assert_allclose(output.obstacle_term, expected, atol=1e-9)
@@ -279,39 +314,58 @@ def test_d_vehicles_on_either_side_of_an_obstacle_are_pushed_apart():
     # right pushed right, and one dead ahead passes on the side of its formation slot.
     velocity = np.array([0.0, -1.0, 0.0])
     centre = np.array([5.0, 0.0, 0.0])
-    left_of_obstacle = law_step(state([5.8, 2.0, 2.0], velocity), state([5.8, 2.0, 2.0], velocity),
-                                obstacles=[obstacle(0, centre)], direction=(0.0, -1.0))
-    right_of_obstacle = law_step(state([4.2, 2.0, 2.0], velocity), state([4.2, 2.0, 2.0], velocity),
-                                 obstacles=[obstacle(0, centre)], direction=(0.0, -1.0))
+    left_of_obstacle = law_step(
+        state([5.8, 2.0, 2.0], velocity),
+        state([5.8, 2.0, 2.0], velocity),
+        obstacles=[obstacle(0, centre)],
+        direction=(0.0, -1.0),
+    )
+    right_of_obstacle = law_step(
+        state([4.2, 2.0, 2.0], velocity),
+        state([4.2, 2.0, 2.0], velocity),
+        obstacles=[obstacle(0, centre)],
+        direction=(0.0, -1.0),
+    )
     assert left_of_obstacle.obstacle_term[0] > 0.0 > right_of_obstacle.obstacle_term[0]
-    dead_ahead_slot_right = law_step(state([5.0, 2.0, 2.0], velocity), state([3.0, 2.0, 2.0], velocity),
-                                     obstacles=[obstacle(0, centre)], direction=(0.0, -1.0))
+    dead_ahead_slot_right = law_step(
+        state([5.0, 2.0, 2.0], velocity),
+        state([3.0, 2.0, 2.0], velocity),
+        obstacles=[obstacle(0, centre)],
+        direction=(0.0, -1.0),
+    )
     assert dead_ahead_slot_right.obstacle_term[0] < 0.0
 
 
 # --- the whole step against the plain-numpy reference ----------------------------------------
 
+
 @settings(max_examples=100, deadline=None)
 @given(st.data())
 def test_the_whole_step_equals_the_plain_numpy_reference(data):
     from law_reference import reference_law_step
+
     parameters = _core.LawParameters()
     small = st.floats(-6.0, 6.0, allow_nan=False)
     point = st.tuples(small, small, st.floats(1.0, 3.0)).map(np.array)
     velocity = st.tuples(st.floats(-2, 2), st.floats(-2, 2), st.floats(-0.5, 0.5)).map(np.array)
     p, v, pc, vc = data.draw(point), data.draw(velocity), data.draw(point), data.draw(velocity)
     count = data.draw(st.integers(0, 5))
-    neighbours = np.array([[data.draw(point), data.draw(velocity), data.draw(point), data.draw(velocity)]
-                           for _ in range(count)]).reshape(count, 4, 3)
+    neighbours = np.array(
+        [[data.draw(point), data.draw(velocity), data.draw(point), data.draw(velocity)] for _ in range(count)]
+    ).reshape(count, 4, 3)
     consensus = np.array([data.draw(st.booleans()) for _ in range(count)], dtype=bool)
     obstacle_count = data.draw(st.integers(0, 6))
-    obstacles = np.array([[*data.draw(point)[:2], 0.0, data.draw(st.floats(0.0, 0.8))]
-                          for _ in range(obstacle_count)]).reshape(obstacle_count, 4)
+    obstacles = np.array(
+        [[*data.draw(point)[:2], 0.0, data.draw(st.floats(0.0, 0.8))] for _ in range(obstacle_count)]
+    ).reshape(obstacle_count, 4)
     expected = reference_law_step(parameters, p, v, pc, vc, np.zeros(3), neighbours, consensus, obstacles)
     assume(expected is not None)
     law = _core.FormationAvoidanceLaw(parameters)
-    output = law.update(state(p, v), state(pc, vc),
-                        [_core.NeighbourInput(state(n[0], n[1]), state(n[2], n[3]), bool(c))
-                         for n, c in zip(neighbours, consensus)],
-                        [obstacle(k, [q[0], q[1], 0.0], q[3]) for k, q in enumerate(obstacles)], 0.05)
+    output = law.update(
+        state(p, v),
+        state(pc, vc),
+        [_core.NeighbourInput(state(n[0], n[1]), state(n[2], n[3]), bool(c)) for n, c in zip(neighbours, consensus)],
+        [obstacle(k, [q[0], q[1], 0.0], q[3]) for k, q in enumerate(obstacles)],
+        0.05,
+    )
     np.testing.assert_allclose(output.acceleration, expected, atol=1e-7)

@@ -63,8 +63,9 @@ def test_independent_loss_rate_within_three_sigma():
 
 def test_burst_loss_runs_last_one_over_exit_probability():
     exit_probability = 0.25
-    parameters = _core.NetworkParameters(burst_enter_probability=0.04, burst_exit_probability=exit_probability,
-                                         burst_loss_probability=1.0)
+    parameters = _core.NetworkParameters(
+        burst_enter_probability=0.04, burst_exit_probability=exit_probability, burst_loss_probability=1.0
+    )
     network = _core.NetworkModel(parameters, 2, seed=13)
     count = 40000
     received = np.zeros(count, bool)
@@ -76,8 +77,9 @@ def test_burst_loss_runs_last_one_over_exit_probability():
     starts = np.count_nonzero(lost[1:] & ~lost[:-1]) + int(lost[0])
     mean_run = lost.sum() / starts
     # geometric runs: standard deviation sqrt(1 - p) / p per run
-    assert mean_run == pytest.approx(1 / exit_probability,
-                                     abs=4 * math.sqrt(1 - exit_probability) / exit_probability / math.sqrt(starts))
+    assert mean_run == pytest.approx(
+        1 / exit_probability, abs=4 * math.sqrt(1 - exit_probability) / exit_probability / math.sqrt(starts)
+    )
     assert lost.mean() == pytest.approx(0.04 / (0.04 + exit_probability), abs=0.02)
 
 
@@ -90,8 +92,9 @@ def test_range_cutoff_uses_true_positions():
 
 
 def run_log(seed):
-    parameters = _core.NetworkParameters(latency=0.02, jitter=0.02, loss_probability=0.1,
-                                         burst_enter_probability=0.05, burst_exit_probability=0.3)
+    parameters = _core.NetworkParameters(
+        latency=0.02, jitter=0.02, loss_probability=0.1, burst_enter_probability=0.05, burst_exit_probability=0.3
+    )
     network = _core.NetworkModel(parameters, 5, seed=seed)
     log = []
     for step in range(200):
@@ -108,14 +111,28 @@ def test_same_seed_same_deliveries():
 
 
 @settings(max_examples=40, deadline=None)
-@given(latency=st.floats(0.0, 0.2), jitter=st.floats(0.0, 0.1), loss=st.floats(0.0, 1.0),
-       enter=st.floats(0.0, 1.0), leave=st.floats(0.0, 1.0), burst_loss=st.floats(0.0, 1.0),
-       network_range=st.floats(0.5, 30.0), bound=st.integers(1, 4), seed=st.integers(0, 2**64 - 1),
-       drain_every=st.integers(1, 5))
+@given(
+    latency=st.floats(0.0, 0.2),
+    jitter=st.floats(0.0, 0.1),
+    loss=st.floats(0.0, 1.0),
+    enter=st.floats(0.0, 1.0),
+    leave=st.floats(0.0, 1.0),
+    burst_loss=st.floats(0.0, 1.0),
+    network_range=st.floats(0.5, 30.0),
+    bound=st.integers(1, 4),
+    seed=st.integers(0, 2**64 - 1),
+    drain_every=st.integers(1, 5),
+)
 def test_counters_add_up(latency, jitter, loss, enter, leave, burst_loss, network_range, bound, seed, drain_every):
-    parameters = _core.NetworkParameters(latency=latency, jitter=jitter, loss_probability=loss,
-                                         burst_enter_probability=enter, burst_exit_probability=leave,
-                                         burst_loss_probability=burst_loss, range=network_range)
+    parameters = _core.NetworkParameters(
+        latency=latency,
+        jitter=jitter,
+        loss_probability=loss,
+        burst_enter_probability=enter,
+        burst_exit_probability=leave,
+        burst_loss_probability=burst_loss,
+        range=network_range,
+    )
     assert _core.validate_network(parameters) == ""
     vehicles = 4
     network = _core.NetworkModel(parameters, vehicles, seed, bound)
@@ -135,15 +152,18 @@ def test_counters_add_up(latency, jitter, loss, enter, leave, burst_loss, networ
     assert counters.sent == counters.delivered + counters.lost + counters.out_of_range + counters.overflowed
 
 
-@pytest.mark.parametrize("field, value, message_start", [
-    ("latency", -0.01, "latency: -0.01: expected a non-negative finite number of seconds"),
-    ("jitter", math.nan, "jitter: nan: expected a non-negative finite number of seconds"),
-    ("loss_probability", 1.2, "loss_probability: 1.2: expected a probability in [0, 1]"),
-    ("burst_enter_probability", -0.1, "burst_enter_probability: -0.1: expected a probability"),
-    ("burst_exit_probability", 2.0, "burst_exit_probability: 2: expected a probability"),
-    ("burst_loss_probability", math.inf, "burst_loss_probability: inf: expected a probability"),
-    ("range", 0.0, "range: 0: expected a positive number of metres"),
-])
+@pytest.mark.parametrize(
+    "field, value, message_start",
+    [
+        ("latency", -0.01, "latency: -0.01: expected a non-negative finite number of seconds"),
+        ("jitter", math.nan, "jitter: nan: expected a non-negative finite number of seconds"),
+        ("loss_probability", 1.2, "loss_probability: 1.2: expected a probability in [0, 1]"),
+        ("burst_enter_probability", -0.1, "burst_enter_probability: -0.1: expected a probability"),
+        ("burst_exit_probability", 2.0, "burst_exit_probability: 2: expected a probability"),
+        ("burst_loss_probability", math.inf, "burst_loss_probability: inf: expected a probability"),
+        ("range", 0.0, "range: 0: expected a positive number of metres"),
+    ],
+)
 def test_validation_names_the_field(field, value, message_start):
     parameters = _core.NetworkParameters()
     setattr(parameters, field, value)

@@ -21,13 +21,13 @@ def sphere(centre, radius, **fields):
 
 
 def cylinder(centre, radius, height, **fields):
-    return _core.ObstacleDescription(shape=_core.ObstacleShape.Cylinder, centre=centre, radius=radius,
-                                     height=height, **fields)
+    return _core.ObstacleDescription(
+        shape=_core.ObstacleShape.Cylinder, centre=centre, radius=radius, height=height, **fields
+    )
 
 
 def box(centre, half_extents, **fields):
-    return _core.ObstacleDescription(shape=_core.ObstacleShape.Box, centre=centre, half_extents=half_extents,
-                                     **fields)
+    return _core.ObstacleDescription(shape=_core.ObstacleShape.Box, centre=centre, half_extents=half_extents, **fields)
 
 
 def box_distance(point, centre, half_extents):
@@ -96,10 +96,10 @@ def test_cylinder_clearance_is_invariant_to_horizontal_translation(point, shift_
 def test_cylinder_examples():
     field = _core.ObstacleField([cylinder([2.0, 3.0, 99.0], 1.0, 10.0)])
     assert field.centre(0) == pytest.approx([2.0, 3.0, 5.0])
-    assert field.clearance(0, [5.0, 3.0, 5.0]) == pytest.approx(2.0)       # side
-    assert field.clearance(0, [2.0, 3.0, 12.5]) == pytest.approx(2.5)      # above the top cap
-    assert field.clearance(0, [2.0, 3.0, -1.0]) == pytest.approx(1.0)      # below the ground
-    assert field.clearance(0, [2.5, 3.0, 5.0]) == pytest.approx(-0.5)      # inside
+    assert field.clearance(0, [5.0, 3.0, 5.0]) == pytest.approx(2.0)  # side
+    assert field.clearance(0, [2.0, 3.0, 12.5]) == pytest.approx(2.5)  # above the top cap
+    assert field.clearance(0, [2.0, 3.0, -1.0]) == pytest.approx(1.0)  # below the ground
+    assert field.clearance(0, [2.5, 3.0, 5.0]) == pytest.approx(-0.5)  # inside
     assert field.horizontal_radius(0) == pytest.approx(1.0)
 
 
@@ -117,12 +117,21 @@ def test_minimum_clearance_and_law_inputs():
 
 
 def test_constant_velocity_and_waypoints():
-    moving = sphere([0.0, 0.0, 2.0], 0.25, motion=_core.ObstacleMotionKind.ConstantVelocity,
-                    velocity=[1.0, 0.0, 0.0], start_time=1.0)
-    patrol = _core.ObstacleDescription(is_quadrotor=True, radius=0.25,
-                                       motion=_core.ObstacleMotionKind.Waypoints,
-                                       waypoints=np.array([[0.0, 0.0, 1.5], [4.0, 0.0, 1.5], [4.0, 3.0, 1.5]]),
-                                       waypoint_speed=2.0, waypoint_loop=True)
+    moving = sphere(
+        [0.0, 0.0, 2.0],
+        0.25,
+        motion=_core.ObstacleMotionKind.ConstantVelocity,
+        velocity=[1.0, 0.0, 0.0],
+        start_time=1.0,
+    )
+    patrol = _core.ObstacleDescription(
+        is_quadrotor=True,
+        radius=0.25,
+        motion=_core.ObstacleMotionKind.Waypoints,
+        waypoints=np.array([[0.0, 0.0, 1.5], [4.0, 0.0, 1.5], [4.0, 3.0, 1.5]]),
+        waypoint_speed=2.0,
+        waypoint_loop=True,
+    )
     field = _core.ObstacleField([moving, patrol])
     assert field.description(1).shape == _core.ObstacleShape.Sphere  # a quadrotor is a sphere
     field.update(0.5)
@@ -152,17 +161,26 @@ def test_waypoints_accept_lists_and_arrays():
         description.waypoints = [[0, 0, 0], [1, 2]]
 
 
-@pytest.mark.parametrize("fields, message", [
-    ({"radius": -1.0}, "radius: -1: expected a positive number of metres"),
-    ({"height": 0.0}, "height: 0: expected a positive number of metres"),
-    ({"shape": _core.ObstacleShape.Box, "half_extents": [1.0, 0.0, 1.0]},
-     "half_extents: (1, 0, 1): expected three positive numbers of metres"),
-    ({"motion": _core.ObstacleMotionKind.Waypoints, "waypoints": [[0, 0, 0]]},
-     "waypoints: 1 point(s): expected at least two"),
-    ({"motion": _core.ObstacleMotionKind.Waypoints, "waypoints": [[0, 0, 0], [1, 0, 0]], "waypoint_speed": -2.0},
-     "waypoint_speed: -2: expected a positive number"),
-    ({"centre": [0.0, math.nan, 0.0]}, "centre: (0, nan, 0): expected finite coordinates"),
-])
+@pytest.mark.parametrize(
+    "fields, message",
+    [
+        ({"radius": -1.0}, "radius: -1: expected a positive number of metres"),
+        ({"height": 0.0}, "height: 0: expected a positive number of metres"),
+        (
+            {"shape": _core.ObstacleShape.Box, "half_extents": [1.0, 0.0, 1.0]},
+            "half_extents: (1, 0, 1): expected three positive numbers of metres",
+        ),
+        (
+            {"motion": _core.ObstacleMotionKind.Waypoints, "waypoints": [[0, 0, 0]]},
+            "waypoints: 1 point(s): expected at least two",
+        ),
+        (
+            {"motion": _core.ObstacleMotionKind.Waypoints, "waypoints": [[0, 0, 0], [1, 0, 0]], "waypoint_speed": -2.0},
+            "waypoint_speed: -2: expected a positive number",
+        ),
+        ({"centre": [0.0, math.nan, 0.0]}, "centre: (0, nan, 0): expected finite coordinates"),
+    ],
+)
 def test_validation_names_the_field(fields, message):
     description = _core.ObstacleDescription(**fields)
     assert _core.validate_obstacle(description).startswith(message)

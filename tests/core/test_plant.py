@@ -74,17 +74,20 @@ def test_quaternion_helpers_round_trip():
     np.testing.assert_allclose(_core.quaternion_from_euler_angles([0.0, 0.0, 0.0]), [1.0, 0.0, 0.0, 0.0])
 
 
-@pytest.mark.parametrize("call, argument", [
-    (lambda plant: plant.reset_to_hover([0.0, 1.0]), "position"),
-    (lambda plant: plant.reset_to_hover(np.zeros((3, 1))), "position"),
-    (lambda plant: plant.step([1.0, 1.0, 1.0]), "motor_thrust_commands"),
-    (lambda plant: plant.step(np.zeros(4), [0.0, "wind", 0.0]), "wind_velocity"),
-    (lambda plant: plant.step(["a", "b", "c", "d"]), "motor_thrust_commands"),
-    (lambda plant: setattr(_core.QuadrotorState(), "attitude", [1.0, 0.0, 0.0]), "attitude"),
-    (lambda plant: setattr(_core.QuadrotorParameters(), "inertia", [0.01, 0.01]), "inertia"),
-    (lambda plant: _core.quaternion_from_euler_angles("abc"), "roll_pitch_yaw"),
-    (lambda plant: _core.MotorMixer().mix(10.0, [0.0, 0.0]), "body_torque"),
-])
+@pytest.mark.parametrize(
+    "call, argument",
+    [
+        (lambda plant: plant.reset_to_hover([0.0, 1.0]), "position"),
+        (lambda plant: plant.reset_to_hover(np.zeros((3, 1))), "position"),
+        (lambda plant: plant.step([1.0, 1.0, 1.0]), "motor_thrust_commands"),
+        (lambda plant: plant.step(np.zeros(4), [0.0, "wind", 0.0]), "wind_velocity"),
+        (lambda plant: plant.step(["a", "b", "c", "d"]), "motor_thrust_commands"),
+        (lambda plant: setattr(_core.QuadrotorState(), "attitude", [1.0, 0.0, 0.0]), "attitude"),
+        (lambda plant: setattr(_core.QuadrotorParameters(), "inertia", [0.01, 0.01]), "inertia"),
+        (lambda plant: _core.quaternion_from_euler_angles("abc"), "roll_pitch_yaw"),
+        (lambda plant: _core.MotorMixer().mix(10.0, [0.0, 0.0]), "body_torque"),
+    ],
+)
 def test_wrong_shapes_and_non_numbers_raise_value_error(call, argument):
     with pytest.raises(ValueError, match=argument):
         call(_core.QuadrotorPlant())

@@ -28,8 +28,21 @@ def flown(tmp_path_factory):
     root = tmp_path_factory.mktemp("experiments")
     out, report = root / "out", root / "docs" / "results.md"
     report.parent.mkdir()
-    code = main(["experiment", "all", "--seeds", str(DEFAULT_SEEDS), "--jobs", "2", "--quiet", "--out", str(out),
-                 "--report", str(report)])
+    code = main(
+        [
+            "experiment",
+            "all",
+            "--seeds",
+            str(DEFAULT_SEEDS),
+            "--jobs",
+            "2",
+            "--quiet",
+            "--out",
+            str(out),
+            "--report",
+            str(report),
+        ]
+    )
     assert code == 0
     return out, report
 
@@ -107,7 +120,7 @@ def test_fig11_distances_are_reported_beside_the_papers(flown):
     ours = tuned["summary"]
     assert ours["min_obstacle_clearance_m"]["worst"] > 0.25 and ours["min_inter_vehicle_distance_m"]["worst"] > 0.5
     text = report.read_text()
-    section = text[text.index("## Fig. 11"):text.index("## Figs. 12-14")]
+    section = text[text.index("## Fig. 11") : text.index("## Figs. 12-14")]
     assert re.search(r"\| \*\*paper\*\* \|(\s*\|){3} 0\.690 \| 0\.785 \|", section)
     worst = f"{ours['min_obstacle_clearance_m']['worst']:.2f}"
     assert re.search(r"\| \*\*tuned\*\* \|.*\| [0-9.]+ / " + re.escape(worst) + r" \|", section)
@@ -123,9 +136,14 @@ def test_baselines_are_flown_and_compared(flown):
         for run in runs:
             assert run["integrated_squared_jerk"] > 0.0 and "regain_time_s" in run
     text = report.read_text()
-    table = text[text.index("## The paper's law against the baselines"):]
-    for row in ("| dense field | APF |", "| dense field | MPC |", "| moving obstacle | APF |",
-                "| moving obstacle | MPC |", "| moving obstacle | paper's law (tuned) |"):
+    table = text[text.index("## The paper's law against the baselines") :]
+    for row in (
+        "| dense field | APF |",
+        "| dense field | MPC |",
+        "| moving obstacle | APF |",
+        "| moving obstacle | MPC |",
+        "| moving obstacle | paper's law (tuned) |",
+    ):
         assert row in table
 
 
@@ -165,8 +183,9 @@ def test_launch_runtime_says_when_it_is_not_available(monkeypatch, tmp_path, cap
     import pigeonlcm.runtime.launcher
 
     monkeypatch.delattr(pigeonlcm.runtime.launcher, "launch")
-    code = main(["experiment", "run", "fig07-two-vehicles", "--runtime", "launch", "--quiet",
-                 "--out", str(tmp_path / "x")])
+    code = main(
+        ["experiment", "run", "fig07-two-vehicles", "--runtime", "launch", "--quiet", "--out", str(tmp_path / "x")]
+    )
     assert code == 2
     assert "--runtime launch: not available" in capsys.readouterr().err
     assert not (tmp_path / "x").exists()
@@ -176,7 +195,7 @@ def test_launch_runtime_skips_the_baselines(monkeypatch, tmp_path):
     """Through the launcher (a stand-in here: the real one flies in real time) the paper's law flies
     and the baselines, which the vehicle processes do not run, are skipped with the reason."""
     import pigeonlcm.runtime.launcher
-    from pigeonlcm.runtime.launcher import LaunchResult
+    from pigeonlcm.runtime.launch_options import LaunchResult
 
     launched = []
 
@@ -186,12 +205,19 @@ def test_launch_runtime_skips_the_baselines(monkeypatch, tmp_path):
         flown = simulate(scenario, seed=options.seed)
         os.makedirs(directory, exist_ok=True)
         numpy.savez(os.path.join(directory, "trajectories.npz"), **flown.arrays())
-        return LaunchResult(exit_code=0, end_reason="end", completed=True, children=[],
-                            summary={"metrics": flown.metrics}, directory=directory)
+        return LaunchResult(
+            exit_code=0,
+            end_reason="end",
+            completed=True,
+            children=[],
+            summary={"metrics": flown.metrics},
+            directory=directory,
+        )
 
     monkeypatch.setattr(pigeonlcm.runtime.launcher, "launch", fake_launch)
-    result = run_experiment(get_experiment("fig19-21-comparison"), [1], runtime="launch",
-                            launch_directory=str(tmp_path))
+    result = run_experiment(
+        get_experiment("fig19-21-comparison"), [1], runtime="launch", launch_directory=str(tmp_path)
+    )
     skipped = [variant for variant in result.variants if variant.skipped]
     assert {variant.variant.role for variant in skipped} == {BASELINE} and len(skipped) == 4
     assert len(launched) == 3 and all(seed == 1 for _, seed, _ in launched)
@@ -199,8 +225,9 @@ def test_launch_runtime_skips_the_baselines(monkeypatch, tmp_path):
     assert all(check_claim(variant)[0] for variant in result.variants if variant.variant.role == CLAIM)
     # The comparison metrics are computed from the flight's trajectories.
     flown = [variant for variant in result.variants if not variant.skipped]
-    assert all(run["integrated_squared_jerk"] > 0.0 and "regain_time_s" in run for variant in flown
-               for run in variant.runs)
+    assert all(
+        run["integrated_squared_jerk"] > 0.0 and "regain_time_s" in run for variant in flown for run in variant.runs
+    )
 
 
 @pytest.mark.slow

@@ -15,8 +15,10 @@ TARGET = {
     "name": "target",
     "duration_s": 12.0,
     "vehicles": {"count": 1, "initial_positions": [[0.0, 5.0, 2.0]]},
-    "formation": {"offsets": [[0.0, 0.0, 0.0]],
-                  "center": {"start": [0.0, 5.0, 2.0], "velocity": [0.0, -1.0, 0.0], "start_time_s": 1.0}},
+    "formation": {
+        "offsets": [[0.0, 0.0, 0.0]],
+        "center": {"start": [0.0, 5.0, 2.0], "velocity": [0.0, -1.0, 0.0], "start_time_s": 1.0},
+    },
     "obstacles": [{"quadrotor": True, "center": [0.1, 0.0, 2.0]}],
     "gains": {"k_x_v": 0.6, "k_y_v": -0.2},
 }
@@ -29,8 +31,18 @@ def test_grid_syntax():
     assert parse_grid("k_y_v=-2:-0.05:8").values[-1] == pytest.approx(-0.05)
     assert parse_grid("controller.obstacle_gain=1,2.5,4").values == [1.0, 2.5, 4.0]
     assert parse_grid("R_o=2:3:1").values == [2.0]
-    for bad in ("k_x_v", "k_x_v=", "=1,2", "k_x_v=1:2", "k_x_v=1:2:0", "k_x_v=1:2:2.5", "k_x_v=a,b",
-                "k_x_v=1:2:3:4", "k_x_v=nan,1", "bad..path=1"):
+    for bad in (
+        "k_x_v",
+        "k_x_v=",
+        "=1,2",
+        "k_x_v=1:2",
+        "k_x_v=1:2:0",
+        "k_x_v=1:2:2.5",
+        "k_x_v=a,b",
+        "k_x_v=1:2:3:4",
+        "k_x_v=nan,1",
+        "bad..path=1",
+    ):
         with pytest.raises(ValueError, match="grid|parameter"):
             parse_grid(bad)
 
@@ -99,8 +111,26 @@ def test_sweep_command_writes_json_and_heatmaps(tmp_path, capsys):
     scenario_path = tmp_path / "target.yaml"
     scenario_path.write_text(json.dumps(TARGET))  # JSON is YAML
     out = tmp_path / "sweep"
-    assert main(["sweep", str(scenario_path), "--grid", "k3d=0,1", "--grid", "k_y_v=-0.6:-0.2:2", "--seeds", "1",
-                 "--jobs", "2", "--quiet", "--out", str(out)]) == 0
+    assert (
+        main(
+            [
+                "sweep",
+                str(scenario_path),
+                "--grid",
+                "k3d=0,1",
+                "--grid",
+                "k_y_v=-0.6:-0.2:2",
+                "--seeds",
+                "1",
+                "--jobs",
+                "2",
+                "--quiet",
+                "--out",
+                str(out),
+            ]
+        )
+        == 0
+    )
     table = capsys.readouterr().out
     assert "k3d" in table and "success" in table
     data = json.loads((out / "sweep.json").read_text())
@@ -109,8 +139,22 @@ def test_sweep_command_writes_json_and_heatmaps(tmp_path, capsys):
         png = out / f"{name}.png"
         assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size < 200_000
     # One axis: line plots instead of heatmaps.
-    assert main(["sweep", str(scenario_path), "--grid", "k3d=0,1", "--seeds", "1", "--quiet",
-                 "--out", str(tmp_path / "line")]) == 0
+    assert (
+        main(
+            [
+                "sweep",
+                str(scenario_path),
+                "--grid",
+                "k3d=0,1",
+                "--seeds",
+                "1",
+                "--quiet",
+                "--out",
+                str(tmp_path / "line"),
+            ]
+        )
+        == 0
+    )
     assert (tmp_path / "line" / "success_rate.png").exists()
 
 
@@ -119,8 +163,22 @@ def test_sweep_command_rejects_bad_grids(tmp_path, capsys):
     scenario_path.write_text(json.dumps(TARGET))
     assert main(["sweep", str(scenario_path), "--grid", "k_x_v=1:2", "--quiet", "--out", str(tmp_path / "x")]) == 2
     assert "--grid" in capsys.readouterr().err
-    assert main(["sweep", str(scenario_path), "--grid", "k_x_v=1,2", "--grid", "k_x_v=3", "--quiet",
-                 "--out", str(tmp_path / "x")]) == 2
+    assert (
+        main(
+            [
+                "sweep",
+                str(scenario_path),
+                "--grid",
+                "k_x_v=1,2",
+                "--grid",
+                "k_x_v=3",
+                "--quiet",
+                "--out",
+                str(tmp_path / "x"),
+            ]
+        )
+        == 2
+    )
     assert main(["sweep", str(scenario_path), "--grid", "R_o=-1,1", "--quiet", "--out", str(tmp_path / "x")]) == 2
     assert "gains.R_o" in capsys.readouterr().err
     assert not (tmp_path / "x").exists()

@@ -69,9 +69,12 @@ def test_a_directory_is_not_a_log(tmp_path, capsys):
 @pytest.mark.parametrize("subcommand", ("show", "export", "replay"))
 def test_a_bad_regular_expression_exits_2_naming_it(tmp_path, capsys, monkeypatch, flight, subcommand):
     monkeypatch.chdir(tmp_path)
-    code, out, err = run_cli(["log", subcommand, flight[0], "--channel", "TELEMETRY_(", "--lcm-url", "memq://"]
-                             if subcommand == "replay" else ["log", subcommand, flight[0], "--channel", "TELEMETRY_("],
-                             capsys)
+    code, out, err = run_cli(
+        ["log", subcommand, flight[0], "--channel", "TELEMETRY_(", "--lcm-url", "memq://"]
+        if subcommand == "replay"
+        else ["log", subcommand, flight[0], "--channel", "TELEMETRY_("],
+        capsys,
+    )
     assert code == 2 and out == ""
     assert_one_error_line(err, "--channel", "'TELEMETRY_('", "not a regular expression")
     assert list(tmp_path.iterdir()) == []
@@ -107,8 +110,12 @@ def test_parquet_without_pyarrow_names_the_package(tmp_path, capsys, monkeypatch
 
 
 def test_bad_option_values_are_usage_errors(capsys, flight):
-    for arguments in (["replay", flight[0], "--speed", "0"], ["replay", flight[0], "--speed", "fast"],
-                      ["show", flight[0], "--limit", "-3"], ["export", flight[0], "--format", "xlsx"]):
+    for arguments in (
+        ["replay", flight[0], "--speed", "0"],
+        ["replay", flight[0], "--speed", "fast"],
+        ["show", flight[0], "--limit", "-3"],
+        ["export", flight[0], "--format", "xlsx"],
+    ):
         with pytest.raises(SystemExit) as caught:
             cli.main(["log", *map(str, arguments)])
         assert caught.value.code == 2
@@ -118,14 +125,16 @@ def test_bad_option_values_are_usage_errors(capsys, flight):
 def test_the_installed_command_exits_2_and_survives_a_closed_pipe(tmp_path, flight):
     script = os.path.join(os.path.dirname(sys.executable), "pigeon-swarm")
     command = [script] if os.path.exists(script) else [sys.executable, "-m", "pigeonlcm.cli"]
-    completed = subprocess.run(command + ["log", "check", str(tmp_path / "gone.lcmlog")], capture_output=True,
-                               text=True, timeout=60)
+    completed = subprocess.run(
+        command + ["log", "check", str(tmp_path / "gone.lcmlog")], capture_output=True, text=True, timeout=60
+    )
     assert completed.returncode == 2 and completed.stdout == ""
-    assert completed.stderr.strip().splitlines() == [f"pigeon-swarm log: error: '{tmp_path / 'gone.lcmlog'}': "
-                                                     f"No such file"]
+    assert completed.stderr.strip().splitlines() == [
+        f"pigeon-swarm log: error: '{tmp_path / 'gone.lcmlog'}': No such file"
+    ]
     shown = subprocess.Popen(command + ["log", "show", str(flight[0])], stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     first_line = shown.stdout.readline()
-    shown.stdout.close()                                   # like `| head -1`
+    shown.stdout.close()  # like `| head -1`
     _, errors = shown.communicate(timeout=60)
     assert first_line.startswith(b"# pigeon_msgs.")
     assert shown.returncode == 0 and b"Traceback" not in errors
@@ -155,8 +164,9 @@ def test_info_json(capsys, flight):
     summary = json.loads(out)
     assert code == 0 and summary["duration_s"] == pytest.approx(2.0, abs=1e-5)
     channels = {entry["channel"]: entry for entry in summary["channels"]}
-    assert {name: entry["count"] for name, entry in channels.items()} == \
-           {name: len(messages) for name, messages in expected.items()}
+    assert {name: entry["count"] for name, entry in channels.items()} == {
+        name: len(messages) for name, messages in expected.items()
+    }
     assert channels["OBSTACLES"]["rate_hz"] == pytest.approx(20.0)
     assert channels["HEARTBEAT"]["types"] == {"pigeon_msgs.heartbeat_t": 9}
     assert summary["integrity"]["truncated"] is False and summary["unknown_fingerprints"] == {}
@@ -164,13 +174,16 @@ def test_info_json(capsys, flight):
 
 def test_info_reports_damage_and_unknown_types_without_failing(tmp_path, capsys):
     path = tmp_path / "damaged.lcmlog"
-    written = write_events(path, [("NEIGHBOUR_STATE", neighbour_state(0, index), START_US + index * 50_000)
-                                  for index in range(6)] + [("ALIEN", b"\xaa" * 8 + b"zz", START_US + 400_000)])
+    written = write_events(
+        path,
+        [("NEIGHBOUR_STATE", neighbour_state(0, index), START_US + index * 50_000) for index in range(6)]
+        + [("ALIEN", b"\xaa" * 8 + b"zz", START_US + 400_000)],
+    )
     raw = path.read_bytes()
-    path.write_bytes(raw[:written[2].offset + 1] + b"\x00" + raw[written[2].offset + 2:-3])  # corrupt, cut
+    path.write_bytes(raw[: written[2].offset + 1] + b"\x00" + raw[written[2].offset + 2 : -3])  # corrupt, cut
     code, out, _ = run_cli(["log", "info", path], capsys)
     assert code == 0
-    assert "unknown fingerprint" not in out          # the ALIEN event is the one cut off
+    assert "unknown fingerprint" not in out  # the ALIEN event is the one cut off
     assert "corrupt: 1 damaged region(s)" in out
     assert f"truncated: the last event (at byte {written[-1].offset}) is incomplete" in out
     rows = [line.split() for line in out.splitlines() if line.startswith("NEIGHBOUR_STATE")]
@@ -196,18 +209,22 @@ def test_show_prints_a_table_per_type(capsys, flight):
     assert heartbeat_row[1:4] == ["HEARTBEAT", str(START_US + 7), "pigeon-plant-node"]
     assert sum(1 for line in lines if line.split()[1:2] in (["OBSTACLES"], ["HEARTBEAT"])) == 4
     header = lines[1]
-    assert header.index("obstacle_count") == lines[2].index(" 1 ") + 1       # the columns line up
+    assert header.index("obstacle_count") == lines[2].index(" 1 ") + 1  # the columns line up
 
 
 def test_show_fields_selects_columns(capsys, flight):
     path, _ = flight
-    code, out, _ = run_cli(["log", "show", path, "--channel", "GROUND_TRUTH", "--fields", "flight_time, vehicle_count",
-                            "--limit", "3"], capsys)
+    code, out, _ = run_cli(
+        ["log", "show", path, "--channel", "GROUND_TRUTH", "--fields", "flight_time, vehicle_count", "--limit", "3"],
+        capsys,
+    )
     lines = out.splitlines()
     assert code == 0 and lines[1].split() == ["t_s", "channel", "flight_time", "vehicle_count"]
-    assert [line.split() for line in lines[2:]] == [["0.000000", "GROUND_TRUTH", "0", "3"],
-                                                    ["0.020000", "GROUND_TRUTH", "0.02", "3"],
-                                                    ["0.040000", "GROUND_TRUTH", "0.04", "3"]]
+    assert [line.split() for line in lines[2:]] == [
+        ["0.000000", "GROUND_TRUTH", "0", "3"],
+        ["0.020000", "GROUND_TRUTH", "0.02", "3"],
+        ["0.040000", "GROUND_TRUTH", "0.04", "3"],
+    ]
 
 
 def test_show_json_lines_are_the_messages(capsys, flight):
@@ -216,12 +233,17 @@ def test_show_json_lines_are_the_messages(capsys, flight):
     assert code == 0
     records = [json.loads(line) for line in out.splitlines()]
     neighbour = [record for record in records if record["channel"] == "NEIGHBOUR_STATE"]
-    assert [(record["timestamp_us"], record["message"]) for record in neighbour] == \
-           [(timestamp, json_compatible(message)) for timestamp, message in expected["NEIGHBOUR_STATE"]]
+    assert [(record["timestamp_us"], record["message"]) for record in neighbour] == [
+        (timestamp, json_compatible(message)) for timestamp, message in expected["NEIGHBOUR_STATE"]
+    ]
     assert neighbour[4]["message"]["position"] == [FLIGHT_SPACING, -0.05, 2.0]
     assert neighbour[0]["message"]["auth_tag"] == "00" * 32 and neighbour[0]["type"] == "pigeon_msgs.neighbour_state_t"
-    assert {record["channel"] for record in records} == {"NEIGHBOUR_STATE", "LOOP_TIMING_0", "LOOP_TIMING_1",
-                                                        "LOOP_TIMING_2"}
+    assert {record["channel"] for record in records} == {
+        "NEIGHBOUR_STATE",
+        "LOOP_TIMING_0",
+        "LOOP_TIMING_1",
+        "LOOP_TIMING_2",
+    }
     timing = next(record for record in records if record["channel"] == "LOOP_TIMING_1")
     assert [loop["name"] for loop in timing["message"]["loops"]] == ["rate", "attitude", "law"]
     assert records[0]["t_s"] == pytest.approx((neighbour[0]["timestamp_us"] - START_US) / 1e6)
@@ -230,8 +252,14 @@ def test_show_json_lines_are_the_messages(capsys, flight):
 def test_show_undecodable_and_unknown_messages(tmp_path, capsys):
     path = tmp_path / "mixed.lcmlog"
     good = neighbour_state(1, 1, (1.5, 2.5, 3.5))
-    write_events(path, [("NEIGHBOUR_STATE", good, START_US), ("ALIEN", bytes.fromhex("00112233445566778899"), START_US + 1),
-                        ("NEIGHBOUR_STATE", good[:30], START_US + 2)])
+    write_events(
+        path,
+        [
+            ("NEIGHBOUR_STATE", good, START_US),
+            ("ALIEN", bytes.fromhex("00112233445566778899"), START_US + 1),
+            ("NEIGHBOUR_STATE", good[:30], START_US + 2),
+        ],
+    )
     code, out, _ = run_cli(["log", "show", path, "--json"], capsys)
     records = [json.loads(line) for line in out.splitlines()]
     assert code == 0 and records[0]["message"]["position"] == [1.5, 2.5, 3.5]
@@ -301,7 +329,7 @@ def test_export_csv_one_file_per_channel_with_flattened_fields(tmp_path, capsys,
     assert len(rows) == len(expected["NEIGHBOUR_STATE"])
     for row, (timestamp, message) in zip(rows, expected["NEIGHBOUR_STATE"]):
         assert int(row["timestamp_us"]) == timestamp and int(row["sender_id"]) == message["sender_id"]
-        assert [float(row[f"position_{axis}"]) for axis in range(3)] == message["position"]   # exact: repr
+        assert [float(row[f"position_{axis}"]) for axis in range(3)] == message["position"]  # exact: repr
         assert row["auth_tag"] == message["auth_tag"].hex()
     with open(out_directory / "GROUND_TRUTH.csv", newline="") as stream:
         reader = csv.reader(stream)
@@ -318,8 +346,15 @@ def test_export_splits_a_channel_carrying_two_types_and_skips_unknown_ones(tmp_p
     path = tmp_path / "two.lcmlog"
     heartbeat = default_registry().by_name("heartbeat_t").message_class()
     heartbeat.process_name = "x"
-    write_events(path, [("MIXED", neighbour_state(0, 0), START_US), ("MIXED", heartbeat.encode(), START_US + 1),
-                        ("MIXED", b"\x01" * 12, START_US + 2), ("MIXED", neighbour_state(0, 1), START_US + 3)])
+    write_events(
+        path,
+        [
+            ("MIXED", neighbour_state(0, 0), START_US),
+            ("MIXED", heartbeat.encode(), START_US + 1),
+            ("MIXED", b"\x01" * 12, START_US + 2),
+            ("MIXED", neighbour_state(0, 1), START_US + 3),
+        ],
+    )
     code, out, err = run_cli(["log", "export", path, "--out", tmp_path / "csv", "--channel", "MIX.*"], capsys)
     assert code == 0
     assert sorted(os.listdir(tmp_path / "csv")) == ["MIXED.csv", "MIXED.heartbeat_t.csv"]
@@ -358,11 +393,16 @@ def test_replay_keeps_the_original_timing_scaled():
 
     with tempfile.TemporaryDirectory() as directory:
         path = os.path.join(directory, "timed.lcmlog")
-        offsets_us = [0, 100_000, 100_000, 350_000, 200_000, 1_000_000]   # one step backwards
+        offsets_us = [0, 100_000, 100_000, 350_000, 200_000, 1_000_000]  # one step backwards
         write_events(path, [(f"C{index}", b"d", START_US + offset) for index, offset in enumerate(offsets_us)])
-        result = log_replay.replay_log(path, lambda channel, data: published.append((channel, clock())), speed=2.0,
-                                      channel_pattern=log_events.compile_channel_pattern("C[0-4]|C5"),
-                                      clock=clock, sleep=clock.sleep)
+        result = log_replay.replay_log(
+            path,
+            lambda channel, data: published.append((channel, clock())),
+            speed=2.0,
+            channel_pattern=log_events.compile_channel_pattern("C[0-4]|C5"),
+            clock=clock,
+            sleep=clock.sleep,
+        )
     assert [channel for channel, _ in published] == [f"C{index}" for index in range(6)]
     assert [round(at - 100.0, 9) for _, at in published] == [0.0, 0.05, 0.05, 0.175, 0.175, 0.5]
     assert result.published == 6 and result.log_seconds == 1.0 and result.wall_seconds == pytest.approx(0.5)
@@ -402,8 +442,9 @@ def test_check_of_a_clean_log_exits_0(capsys, flight):
 @pytest.mark.parametrize("damage", ["truncated", "corrupt"])
 def test_check_of_a_damaged_log_exits_1(tmp_path, capsys, damage):
     path = tmp_path / f"{damage}.lcmlog"
-    written = write_events(path, [("NEIGHBOUR_STATE", neighbour_state(0, index), START_US + index * 50_000)
-                                  for index in range(5)])
+    written = write_events(
+        path, [("NEIGHBOUR_STATE", neighbour_state(0, index), START_US + index * 50_000) for index in range(5)]
+    )
     raw = bytearray(path.read_bytes())
     if damage == "truncated":
         raw = raw[:-7]
@@ -414,8 +455,10 @@ def test_check_of_a_damaged_log_exits_1(tmp_path, capsys, damage):
     assert code == 1
     assert out.splitlines()[-1].startswith("verdict: DAMAGED")
     if damage == "truncated":
-        assert f"truncated: the last event (at byte {written[-1].offset}) is incomplete, " \
-               f"{written[-1].size - 7} bytes ignored" in out
+        assert (
+            f"truncated: the last event (at byte {written[-1].offset}) is incomplete, "
+            f"{written[-1].size - 7} bytes ignored" in out
+        )
     else:
         assert "corrupt: 1 damaged region(s)" in out and f"at byte {written[1].offset}" in out
         assert "sequence on NEIGHBOUR_STATE sender 0: 1 gap(s), 1 missing" in out

@@ -60,10 +60,10 @@ def test_writer_lays_out_the_documented_header(tmp_path):
         writer.write("ABC", b"", timestamp=9)
     raw = path.read_bytes()
     assert raw[:4] == bytes.fromhex("EDA1DA01")
-    assert raw[4:12] == (0).to_bytes(8, "big")                      # event number, from 0
-    assert raw[12:20] == bytes.fromhex("0102030405060708")           # timestamp, big-endian
+    assert raw[4:12] == (0).to_bytes(8, "big")  # event number, from 0
+    assert raw[12:20] == bytes.fromhex("0102030405060708")  # timestamp, big-endian
     assert raw[20:24] == (3).to_bytes(4, "big") and raw[24:28] == (5).to_bytes(4, "big")
-    assert raw[28:36] == b"ABC\x01\x02\x03\x04\x05"                  # channel without terminator, data
+    assert raw[28:36] == b"ABC\x01\x02\x03\x04\x05"  # channel without terminator, data
     assert raw[36:40] == bytes.fromhex("EDA1DA01") and raw[40:48] == (1).to_bytes(8, "big")
     assert len(raw) == 2 * 28 + 3 + 5 + 3
 
@@ -84,8 +84,9 @@ def test_reads_what_lcm_eventlog_writes_and_lcm_eventlog_reads_ours(tmp_path):
     ours = tmp_path / "ours.lcmlog"
     write_events(ours, payloads)
     back = lcm.EventLog(str(ours), "r")
-    assert [(event.channel, event.data, event.timestamp, event.eventnum) for event in back] == \
-           [(channel, data, timestamp, number) for number, (channel, data, timestamp) in enumerate(payloads)]
+    assert [(event.channel, event.data, event.timestamp, event.eventnum) for event in back] == [
+        (channel, data, timestamp, number) for number, (channel, data, timestamp) in enumerate(payloads)
+    ]
     back.close()
 
 
@@ -116,8 +117,10 @@ def test_round_trip_of_every_message_type_through_a_log(tmp_path, message_type: 
     changed = [name for name in message_type.field_names if filled[name] == template[name]]
     assert changed == [], f"fields left at their default: {changed}"
     path = tmp_path / "types.lcmlog"
-    payloads = [(message_type.short_name.upper(), first.encode(), START_US),
-                ("OTHER/CHANNEL é", second.encode(), START_US + 1)]
+    payloads = [
+        (message_type.short_name.upper(), first.encode(), START_US),
+        ("OTHER/CHANNEL é", second.encode(), START_US + 1),
+    ]
     write_events(path, payloads)
     with LogReader(path) as reader:
         decoded = [log_events.decode_event(event, registry()) for event in reader]
@@ -152,8 +155,13 @@ def test_truncated_log_is_read_to_its_last_complete_event(tmp_path):
     written = write_events(tmp_path / "full.lcmlog", simple_events(20))
     raw = (tmp_path / "full.lcmlog").read_bytes()
     last = written[-1]
-    for cut in (last.offset + 2, last.offset + 4, last.offset + HEADER_SIZE - 1, last.offset + HEADER_SIZE + 3,
-                len(raw) - 1):
+    for cut in (
+        last.offset + 2,
+        last.offset + 4,
+        last.offset + HEADER_SIZE - 1,
+        last.offset + HEADER_SIZE + 3,
+        len(raw) - 1,
+    ):
         path = tmp_path / "cut.lcmlog"
         path.write_bytes(raw[:cut])
         with LogReader(path) as reader:
@@ -180,8 +188,17 @@ def test_any_cut_keeps_exactly_the_complete_events(tmp_path, cut):
     assert reader.integrity.corrupt_events == 0
 
 
-@pytest.mark.parametrize("damage", ["sync word", "channel length zero", "data length too long",
-                                    "data length too short", "negative data length", "channel not utf-8"])
+@pytest.mark.parametrize(
+    "damage",
+    [
+        "sync word",
+        "channel length zero",
+        "data length too long",
+        "data length too short",
+        "negative data length",
+        "channel not utf-8",
+    ],
+)
 def test_a_corrupt_event_is_skipped_and_counted(tmp_path, damage):
     path = tmp_path / "damaged.lcmlog"
     written = write_events(path, simple_events(10))
@@ -190,13 +207,13 @@ def test_a_corrupt_event_is_skipped_and_counted(tmp_path, damage):
     if damage == "sync word":
         raw[victim] ^= 0xFF
     elif damage == "channel length zero":
-        raw[victim + 20:victim + 24] = struct.pack(">i", 0)
+        raw[victim + 20 : victim + 24] = struct.pack(">i", 0)
     elif damage == "data length too long":
-        raw[victim + 24:victim + 28] = struct.pack(">i", len(written[4].data) + 9)
+        raw[victim + 24 : victim + 28] = struct.pack(">i", len(written[4].data) + 9)
     elif damage == "data length too short":
-        raw[victim + 24:victim + 28] = struct.pack(">i", len(written[4].data) - 9)
+        raw[victim + 24 : victim + 28] = struct.pack(">i", len(written[4].data) - 9)
     elif damage == "negative data length":
-        raw[victim + 24:victim + 28] = struct.pack(">i", -5)
+        raw[victim + 24 : victim + 28] = struct.pack(">i", -5)
     else:
         raw[victim + HEADER_SIZE] = 0xFF
     path.write_bytes(bytes(raw))
@@ -214,14 +231,15 @@ def test_junk_and_a_torn_write_between_sessions(tmp_path):
     first = write_events(tmp_path / "a.lcmlog", simple_events(5))
     second = write_events(tmp_path / "b.lcmlog", simple_events(6, "SECOND"))
     raw_first = (tmp_path / "a.lcmlog").read_bytes()
-    torn = raw_first[:first[-1].offset + 40]
+    torn = raw_first[: first[-1].offset + 40]
     junk = b"not a log" * 3
     path = tmp_path / "joined.lcmlog"
     path.write_bytes(junk + torn + (tmp_path / "b.lcmlog").read_bytes())
     with LogReader(path) as reader:
         read = list(reader)
-    assert [(event.channel, event.data) for event in read] == \
-           [(event.channel, event.data) for event in first[:-1] + second]
+    assert [(event.channel, event.data) for event in read] == [
+        (event.channel, event.data) for event in first[:-1] + second
+    ]
     assert reader.integrity.corrupt_events == 2 and not reader.integrity.truncated
     assert [region.offset for region in reader.integrity.skipped_regions] == [0, len(junk) + first[-1].offset]
 
@@ -261,14 +279,20 @@ def test_garbage_file_is_all_skipped_without_error(tmp_path):
 def test_unknown_fingerprints_are_listed_not_fatal(tmp_path):
     path = tmp_path / "foreign.lcmlog"
     foreign = bytes.fromhex("0123456789abcdef") + b"payload"
-    write_events(path, simple_events(3) + [("FOREIGN", foreign, START_US + 100_000),
-                                           ("FOREIGN_B", foreign, START_US + 200_000),
-                                           ("LCM_SELF_TEST", b"lcm self test", START_US + 300_000)])
+    write_events(
+        path,
+        simple_events(3)
+        + [
+            ("FOREIGN", foreign, START_US + 100_000),
+            ("FOREIGN_B", foreign, START_US + 200_000),
+            ("LCM_SELF_TEST", b"lcm self test", START_US + 300_000),
+        ],
+    )
     summary = log_info.read_log_info(str(path), registry())
     assert summary.unknown_fingerprints == {"0123456789abcdef": {"count": 2, "channels": ["FOREIGN", "FOREIGN_B"]}}
     assert summary.channels["FOREIGN"].types == {"unknown:0123456789abcdef": 1}
     assert summary.channels["NEIGHBOUR_STATE"].types == {"pigeon_msgs.neighbour_state_t": 3}
-    assert summary.channels["LCM_SELF_TEST"].types == {"(lcm self-test)": 1}   # LCM's own, not a warning
+    assert summary.channels["LCM_SELF_TEST"].types == {"(lcm self-test)": 1}  # LCM's own, not a warning
     report = log_check.check_log(str(path), registry())
     assert not report.damaged and report.warnings == 1 and report.events == 6
     assert list(report.unknown_fingerprints) == ["0123456789abcdef"]
@@ -281,10 +305,12 @@ def test_a_foreign_lcm_gen_package_is_recognised_with_types(tmp_path):
     if not os.access(lcm_gen, os.X_OK):
         pytest.skip("lcm-gen is not installed")
     source = tmp_path / "wheel_odometry_t.lcm"
-    source.write_text("package foreign_msgs;\nstruct wheel_odometry_t {\n  int64_t utime;\n  double ticks[2];\n"
-                      "  string frame;\n}\n")
-    subprocess.run([lcm_gen, "--python", "--ppath", str(tmp_path / "generated"), str(source)], check=True,
-                   capture_output=True)
+    source.write_text(
+        "package foreign_msgs;\nstruct wheel_odometry_t {\n  int64_t utime;\n  double ticks[2];\n  string frame;\n}\n"
+    )
+    subprocess.run(
+        [lcm_gen, "--python", "--ppath", str(tmp_path / "generated"), str(source)], check=True, capture_output=True
+    )
     sys.path.insert(0, str(tmp_path / "generated"))
     try:
         from foreign_msgs import wheel_odometry_t
@@ -319,14 +345,14 @@ def test_check_finds_sequence_gaps_per_sender_timestamps_backwards_and_bad_messa
     for sequence in range(10):
         for sender in (0, 1):
             if sender == 1 and sequence in (4, 5):
-                continue                                   # two lost messages of sender 1: one gap
+                continue  # two lost messages of sender 1: one gap
             events.append(("NEIGHBOUR_STATE", neighbour_state(sender, sequence), timestamp))
             timestamp += 1000
-    events.append(("NEIGHBOUR_STATE", neighbour_state(0, 3), timestamp))            # old sequence
-    events.append(("NEIGHBOUR_STATE", neighbour_state(0, 10), timestamp - 5000))    # 5 ms backwards
+    events.append(("NEIGHBOUR_STATE", neighbour_state(0, 3), timestamp))  # old sequence
+    events.append(("NEIGHBOUR_STATE", neighbour_state(0, 10), timestamp - 5000))  # 5 ms backwards
     valid = neighbour_state(2, 0)
-    events.append(("NEIGHBOUR_STATE", valid[:-10], timestamp + 1))                  # cut message
-    events.append(("NEIGHBOUR_STATE", valid + b"\x00\x00", timestamp + 2))          # trailing bytes
+    events.append(("NEIGHBOUR_STATE", valid[:-10], timestamp + 1))  # cut message
+    events.append(("NEIGHBOUR_STATE", valid + b"\x00\x00", timestamp + 2))  # trailing bytes
     write_events(path, events)
     report = log_check.check_log(str(path), registry())
     streams = {key: stream for key, stream in report.streams.items()}
@@ -390,7 +416,7 @@ def test_memory_does_not_grow_with_the_log(tmp_path):
     few, peak_few = traced_peak(20_000)
     events, peak_all = traced_peak(None)
     assert (few, events) == (20_000, count)
-    assert peak_all < 4_000_000, peak_all              # a 1 MiB window or two, against 36 MB of log
+    assert peak_all < 4_000_000, peak_all  # a 1 MiB window or two, against 36 MB of log
     assert peak_all < peak_few + 500_000, (peak_few, peak_all)
 
 
@@ -449,9 +475,13 @@ def every_type_log(path):
     payloads = []
     for index, message_type in enumerate(registry().types):
         for variant in range(2):
-            payloads.append((f"{message_type.short_name.upper()}_{variant}",
-                             filled_example(message_type.message_class, variant).encode(),
-                             START_US + (2 * index + variant) * 20_000))
+            payloads.append(
+                (
+                    f"{message_type.short_name.upper()}_{variant}",
+                    filled_example(message_type.message_class, variant).encode(),
+                    START_US + (2 * index + variant) * 20_000,
+                )
+            )
     write_events(path, payloads)
     return payloads
 
@@ -468,14 +498,28 @@ def test_our_log_plays_with_lcm_logplayer_and_our_replay(tmp_path, player):
     path = tmp_path / "ours.lcmlog"
     payloads = every_type_log(path)
     with namespace_or_skip() as namespace:
-        receiver = namespace.popen([sys.executable, "-c", RECEIVER, URL, str(len(payloads)), "20"],
-                                   stdout=subprocess.PIPE, text=True, env=child_environment())
+        receiver = namespace.popen(
+            [sys.executable, "-c", RECEIVER, URL, str(len(payloads)), "20"],
+            stdout=subprocess.PIPE,
+            text=True,
+            env=child_environment(),
+        )
         assert receiver.stdout.readline().strip() == "ready"
         if player == "lcm-logplayer":
             command = [LCM_LOGPLAYER, "--speed=4", f"--lcm-url={URL}", str(path)]
         else:
-            command = [sys.executable, "-m", "pigeonlcm.cli", "log", "replay", str(path), "--speed", "4",
-                       "--lcm-url", URL]
+            command = [
+                sys.executable,
+                "-m",
+                "pigeonlcm.cli",
+                "log",
+                "replay",
+                str(path),
+                "--speed",
+                "4",
+                "--lcm-url",
+                URL,
+            ]
         started = time.monotonic()
         played = namespace.run(command, capture_output=True, text=True, timeout=60, env=child_environment())
         elapsed = time.monotonic() - started
@@ -484,7 +528,7 @@ def test_our_log_plays_with_lcm_logplayer_and_our_replay(tmp_path, player):
     received = json.loads(output.strip().splitlines()[-1])
     assert received == [[channel, data.hex()] for channel, data, _ in payloads]
     span = (payloads[-1][2] - payloads[0][2]) / 1e6
-    assert elapsed >= span / 4 * 0.9   # the original timing, four times faster
+    assert elapsed >= span / 4 * 0.9  # the original timing, four times faster
 
 
 @pytest.mark.netns
@@ -493,14 +537,22 @@ def test_a_log_written_by_lcm_logger_reads_with_our_tools(tmp_path):
     payloads = every_type_log(source)
     recorded = tmp_path / "recorded.lcmlog"
     with namespace_or_skip() as namespace:
-        logger = namespace.popen([LCM_LOGGER, f"--lcm-url={URL}", "--flush-interval=10", "--force", str(recorded)],
-                                 stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+        logger = namespace.popen(
+            [LCM_LOGGER, f"--lcm-url={URL}", "--flush-interval=10", "--force", str(recorded)],
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.PIPE,
+        )
         try:
             deadline = time.monotonic() + 10
             while not recorded.exists() and time.monotonic() < deadline:
                 time.sleep(0.02)
-            published = namespace.run([sys.executable, "-c", PUBLISHER, URL, str(recorded), str(source)],
-                                      capture_output=True, text=True, timeout=60, env=child_environment())
+            published = namespace.run(
+                [sys.executable, "-c", PUBLISHER, URL, str(recorded), str(source)],
+                capture_output=True,
+                text=True,
+                timeout=60,
+                env=child_environment(),
+            )
             assert published.returncode == 0, published.stderr
             time.sleep(0.3)
         finally:
@@ -515,5 +567,6 @@ def test_a_log_written_by_lcm_logger_reads_with_our_tools(tmp_path):
     assert report.timestamp_regressions == 0
     assert report.event_number_gaps == 0
     summary = log_info.read_log_info(str(recorded), registry())
-    assert {name for statistics in summary.channels.values() if statistics.channel != "WARMUP"
-            for name in statistics.types} == {message_type.name for message_type in registry().types}
+    assert {
+        name for statistics in summary.channels.values() if statistics.channel != "WARMUP" for name in statistics.types
+    } == {message_type.name for message_type in registry().types}

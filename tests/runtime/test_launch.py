@@ -88,16 +88,27 @@ def test_runtime_config_has_the_c_plus_plus_names_and_the_scenario_values():
         assert obstacle["is_quadrotor"] is True and obstacle["motion"] == "static"
     assert [o["centre"] for o in config["obstacles"]] == [[3.0, 0.0, 2.0], [7.0, 0.0, 2.0]]
     # The scenario's gains, and the core's defaults for the rest.
-    assert (config["law"]["k1p"], config["law"]["k1v"], config["law"]["k_y_v"], config["law"]["R_o"]) == \
-        (-2.5, -2.8, -0.05, 2.0)
+    assert (config["law"]["k1p"], config["law"]["k1v"], config["law"]["k_y_v"], config["law"]["R_o"]) == (
+        -2.5,
+        -2.8,
+        -0.05,
+        2.0,
+    )
     assert config["law"]["R_c"] == 1.8 and config["vehicle"]["mass"] == 1.45
     assert config["formation"]["centre_velocity"] == [0.0, -0.5, 0.0]
     assert sorted(map(tuple, config["edges"])) == sorted(scenario.edges)
 
 
 def test_runtime_config_of_moving_obstacles_and_a_seed(small_scenario_dict):
-    small_scenario_dict["obstacles"].append({"shape": "box", "half_extents": [0.5, 1.0, 2.0],
-                                             "waypoints": [[0, 0, 1], [4, 0, 1]], "speed": 2.0, "loop": True})
+    small_scenario_dict["obstacles"].append(
+        {
+            "shape": "box",
+            "half_extents": [0.5, 1.0, 2.0],
+            "waypoints": [[0, 0, 1], [4, 0, 1]],
+            "speed": 2.0,
+            "loop": True,
+        }
+    )
     config = runtime_config(Scenario.from_dict(small_scenario_dict), seed=7)
     assert config["seed"] == 7
     assert [o["motion"] for o in config["obstacles"]] == ["static", "constant_velocity", "waypoints"]
@@ -128,8 +139,7 @@ def test_resizing_keeps_the_polygon_spacing():
 
 
 def test_resizing_explicit_offsets_is_refused(small_scenario_dict):
-    small_scenario_dict["formation"] = {"offsets": [[0, 0, 0], [2, 0, 0], [4, 0, 0]],
-                                        "center": {"start": [0, 0, 2]}}
+    small_scenario_dict["formation"] = {"offsets": [[0, 0, 0], [2, 0, 0], [4, 0, 0]], "center": {"start": [0, 0, 2]}}
     with pytest.raises(ScenarioError, match="formation shape"):
         resized_scenario(Scenario.from_dict(small_scenario_dict), 5)
 
@@ -153,11 +163,14 @@ def test_launch_is_a_command_of_pigeon_swarm(capsys):
         assert option in help_text
 
 
-@pytest.mark.parametrize("arguments, fragment", [
-    (["--vehicles", "0"], "expected 1 to 64 vehicles"),
-    (["--vehicles", "65"], "expected 1 to 64 vehicles"),
-    (["--duration", "-3"], "expected a positive, finite duration"),
-])
+@pytest.mark.parametrize(
+    "arguments, fragment",
+    [
+        (["--vehicles", "0"], "expected 1 to 64 vehicles"),
+        (["--vehicles", "65"], "expected 1 to 64 vehicles"),
+        (["--duration", "-3"], "expected a positive, finite duration"),
+    ],
+)
 def test_bad_options_exit_2(arguments, fragment, capsys):
     with pytest.raises(SystemExit) as stopped:
         cli.main(["launch", *arguments])
@@ -191,8 +204,9 @@ def test_executables_come_from_one_directory_and_the_missing_are_named(tmp_path,
         for name in names:
             (directory / name).write_text("#!/bin/sh\nexit 3\n")
             (directory / name).chmod(0o755)
-    assert find_executables([str(partial), str(complete)]) == \
-        {role: str(complete / name) for role, name in EXECUTABLES.items()}
+    assert find_executables([str(partial), str(complete)]) == {
+        role: str(complete / name) for role, name in EXECUTABLES.items()
+    }
     with pytest.raises(LaunchError, match=f"{partial} lacks pigeon-vehicle-node, pigeon-logger.*{BIN_DIR_VARIABLE}"):
         find_executable("plant", [str(partial)])
     monkeypatch.setenv(BIN_DIR_VARIABLE, str(complete))
@@ -254,11 +268,12 @@ def _synthetic_log(path, vehicle_count=3, mode=lambda vehicle, time_s: 1, height
         stamp[0] += 1000
         log.write_event(stamp[0], channel, message if isinstance(message, bytes) else message.encode())
 
-    write("GROUND_TRUTH", _truth(0.0, [(0, 9, 2), (2, 9, 2), (7, 9, 2)], [(0, 9, 2), (2, 9, 2), (7, 9, 2)], 1e9,
-                                 state=0))
+    write(
+        "GROUND_TRUTH", _truth(0.0, [(0, 9, 2), (2, 9, 2), (7, 9, 2)], [(0, 9, 2), (2, 9, 2), (7, 9, 2)], 1e9, state=0)
+    )
     for step in range(0, 201):
         time_s = step * 0.02
-        gap = 2.0 - 1.6 * math.exp(-((time_s - 2.0) / 0.3) ** 2)
+        gap = 2.0 - 1.6 * math.exp(-(((time_s - 2.0) / 0.3) ** 2))
         positions = [(x, 9.0 - 0.5 * time_s, height(vehicle, time_s)) for vehicle, x in enumerate((0.0, gap, 7.0))]
         references = [(0.0, 9.0 - 0.5 * time_s, 2.0), (2.0, 9.0 - 0.5 * time_s, 2.0), (7.0, 9.0 - 0.5 * time_s, 2.0)]
         write("GROUND_TRUTH", _truth(time_s, positions, references, 3.0 - time_s * 0.5, sequence=step + 1))
@@ -294,9 +309,15 @@ def _synthetic_log(path, vehicle_count=3, mode=lambda vehicle, time_s: 1, height
 
 
 def _synthetic_scenario(**extra):
-    return Scenario.from_dict({
-        "name": "synthetic", "duration_s": 4.0, "vehicles": {"count": 3},
-        "formation": {"offsets": [[0, 0, 0], [2, 0, 0], [7, 0, 0]], "center": {"start": [0, 9, 2]}}, **extra})
+    return Scenario.from_dict(
+        {
+            "name": "synthetic",
+            "duration_s": 4.0,
+            "vehicles": {"count": 3},
+            "formation": {"offsets": [[0, 0, 0], [2, 0, 0], [7, 0, 0]], "center": {"start": [0, 9, 2]}},
+            **extra,
+        }
+    )
 
 
 @needs_messages
@@ -311,8 +332,14 @@ def test_summary_from_a_synthetic_log(tmp_path):
     summary = summarise_flight(str(log_path), scenario, str(tmp_path), processes=processes, end_reason="test")
     written = json.loads((tmp_path / "summary.json").read_text())
     assert written == json.loads(json.dumps(summary))
-    for name in ("metrics.json", "trajectories.npz", "top_view.png", "formation_error.png",
-                 "inter_vehicle_distance.png", "obstacle_clearance.png"):
+    for name in (
+        "metrics.json",
+        "trajectories.npz",
+        "top_view.png",
+        "formation_error.png",
+        "inter_vehicle_distance.png",
+        "obstacle_clearance.png",
+    ):
         assert (tmp_path / name).exists(), name
 
     metrics = summary["metrics"]
@@ -331,8 +358,9 @@ def test_summary_from_a_synthetic_log(tmp_path):
     assert summary["channels"]["GROUND_TRUTH"]["lost"] == 0
     assert summary["neighbour_state_latency_ms"]["p50"] == pytest.approx(0.2)
     assert "SENSORS_0" in summary["missing_channels"] and "GROUND_TRUTH" not in summary["missing_channels"]
-    assert summary["commands"] == [{"log_utime": summary["commands"][0]["log_utime"], "sender_id": -2,
-                                    "command": "stop"}]
+    assert summary["commands"] == [
+        {"log_utime": summary["commands"][0]["log_utime"], "sender_id": -2, "command": "stop"}
+    ]
 
     for vehicle in range(3):
         data = summary["vehicles"][str(vehicle)]
@@ -370,8 +398,9 @@ def test_summary_of_a_vehicle_in_failsafe_is_no_success(tmp_path):
     from pigeonlcm.runtime.flight_summary import summarise_flight
 
     log_path = tmp_path / LOG_FILE_NAME
-    _synthetic_log(log_path, mode=_failsafe_mode,
-                   height=lambda vehicle, time_s: 0.0 if vehicle == 1 and time_s >= 3.8 else 2.0)
+    _synthetic_log(
+        log_path, mode=_failsafe_mode, height=lambda vehicle, time_s: 0.0 if vehicle == 1 and time_s >= 3.8 else 2.0
+    )
     summary = summarise_flight(str(log_path), _synthetic_scenario(), str(tmp_path), end_reason="test", plots=False)
     written = json.loads((tmp_path / "summary.json").read_text())
     assert written["success"] is False and written["failsafe_vehicles"] == [1]
@@ -380,8 +409,11 @@ def test_summary_of_a_vehicle_in_failsafe_is_no_success(tmp_path):
     assert failing["failsafe"] == {"episodes": 2, "first_time_s": pytest.approx(1.0)}
     assert failing["final_mode"] == "landed" and failing["on_ground_at_end"] and not failing["nominal"]
     assert failing["final_height_m"] == pytest.approx(0.0)
-    assert summary["not_nominal"]["1"] == ["failsafe 2x from t = 1.0 s", "final mode landed",
-                                           "on the ground at the end (z = 0.00 m)"]
+    assert summary["not_nominal"]["1"] == [
+        "failsafe 2x from t = 1.0 s",
+        "final mode landed",
+        "on the ground at the end (z = 0.00 m)",
+    ]
     assert summary["nominal_vehicles"] == [0, 2] and summary["vehicles"]["0"]["nominal"]
     assert summary["success_conditions"] == {"every_vehicle_nominal": False, "metrics": False}
 
@@ -412,8 +444,13 @@ class LauncherRun:
         env = dict(os.environ, PYTHONPATH=runtime_python_path(), PYTHONUNBUFFERED="1")
         env.update(environment or {})
         self.started = time.monotonic()
-        self.process = namespace.popen([sys.executable, "-m", "pigeonlcm.cli", "launch", *arguments],
-                                       stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+        self.process = namespace.popen(
+            [sys.executable, "-m", "pigeonlcm.cli", "launch", *arguments],
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+            env=env,
+        )
         self.lines: List[tuple] = []
         self.stdout = ""
         self._reader = threading.Thread(target=self._read, daemon=True)
@@ -458,8 +495,9 @@ def _process_id(namespace: NetworkNamespace, executable: str, vehicle: Optional[
             words = pathlib.Path(f"/proc/{pid}/cmdline").read_bytes().decode().split("\0")
         except OSError:
             continue
-        if any(word.endswith(executable) for word in words[:3]) and \
-                (vehicle is None or ("--id" in words and words[words.index("--id") + 1] == str(vehicle))):
+        if any(word.endswith(executable) for word in words[:3]) and (
+            vehicle is None or ("--id" in words and words[words.index("--id") + 1] == str(vehicle))
+        ):
             return pid
     raise AssertionError(f"no {executable} (vehicle {vehicle}) running in {namespace}")
 
@@ -471,7 +509,7 @@ def standin_bin(tmp_path):
     directory.mkdir()
     for role, name in EXECUTABLES.items():
         script = directory / name
-        script.write_text(f"#!/bin/sh\nexec {sys.executable} {TESTS / 'launch_standins.py'} {role} \"$@\"\n")
+        script.write_text(f'#!/bin/sh\nexec {sys.executable} {TESTS / "launch_standins.py"} {role} "$@"\n')
         script.chmod(0o755)
     return directory
 
@@ -498,13 +536,17 @@ def test_a_standin_run_ends_cleanly_with_its_summary(namespace, standin_bin, tmp
     summary = _summary(out)
     assert summary["completed"] and summary["flown_seconds"] == pytest.approx(3.0, abs=0.1)
     assert summary["nominal_vehicles"] == [0, 1, 2] and summary["failsafe_vehicles"] == []
-    assert {p["name"]: p["exit_status"] for p in summary["processes"]} == \
-        {"logger": 0, "plant": 0, "vehicle 0": 0, "vehicle 1": 0, "vehicle 2": 0}
+    assert {p["name"]: p["exit_status"] for p in summary["processes"]} == {
+        "logger": 0,
+        "plant": 0,
+        "vehicle 0": 0,
+        "vehicle 1": 0,
+        "vehicle 2": 0,
+    }
     assert summary["missing_channels"] == ["LOOP_TIMING_PLANT", "SENSORS_0", "SENSORS_1", "SENSORS_2"]
     assert summary["metrics"]["collisions"] == {"vehicle_vehicle": 0, "vehicle_obstacle": 0}
     assert summary["channels"]["NEIGHBOUR_STATE"]["lost"] == 0
-    assert {"config.json", "scenario.yaml", "flight.lcmlog", "metrics.json", "trajectories.npz"} <= \
-        set(os.listdir(out))
+    assert {"config.json", "scenario.yaml", "flight.lcmlog", "metrics.json", "trajectories.npz"} <= set(os.listdir(out))
     assert json.loads((out / "config.json").read_text())["vehicle_count"] == 3
     assert "min_inter_vehicle_distance_m" in run.stdout and "wake p50/p99/max" in run.stdout
 
@@ -513,13 +555,17 @@ def test_a_standin_run_ends_cleanly_with_its_summary(namespace, standin_bin, tmp
 @needs_messages
 def test_a_vehicle_in_failsafe_makes_the_launch_fail_and_is_named(namespace, standin_bin, tmp_path):
     out = tmp_path / "out"
-    run = LauncherRun(namespace, [*STANDIN_SCENARIO, "--out", str(out)],
-                      {BIN_DIR_VARIABLE: str(standin_bin), "STANDIN_VEHICLE_FAILSAFE": "1:0.5"})
+    run = LauncherRun(
+        namespace,
+        [*STANDIN_SCENARIO, "--out", str(out)],
+        {BIN_DIR_VARIABLE: str(standin_bin), "STANDIN_VEHICLE_FAILSAFE": "1:0.5"},
+    )
     code = run.finish(timeout=60)
     assert code == 1, run.stderr
     assert "vehicles 2/3 nominal, 1 failsafe |" in run.stderr
-    assert re.search(r"vehicle 1 not nominal: failsafe 1x from t = 0\.[5-6] s; final mode failsafe_descend",
-                     run.stderr), run.stderr
+    assert re.search(
+        r"vehicle 1 not nominal: failsafe 1x from t = 0\.[5-6] s; final mode failsafe_descend", run.stderr
+    ), run.stderr
     assert "vehicles in failsafe: 1 of 3" in run.stderr and "vehicle 0 not nominal" not in run.stderr
     summary = _summary(out)
     assert summary["success"] is False and summary["failsafe_vehicles"] == [1]
@@ -531,8 +577,11 @@ def test_a_vehicle_in_failsafe_makes_the_launch_fail_and_is_named(namespace, sta
 def _three_standins_with_an_exit(namespace, standin_bin, tmp_path, exit_plan):
     """Three stand-in vehicles for 5 s; STANDIN_VEHICLE_EXIT="ID:T:STATUS" makes one exit."""
     out = tmp_path / "out"
-    run = LauncherRun(namespace, ["--vehicles", "3", "--duration", "5", "--no-plots", "--out", str(out)],
-                      {BIN_DIR_VARIABLE: str(standin_bin), "STANDIN_VEHICLE_EXIT": exit_plan})
+    run = LauncherRun(
+        namespace,
+        ["--vehicles", "3", "--duration", "5", "--no-plots", "--out", str(out)],
+        {BIN_DIR_VARIABLE: str(standin_bin), "STANDIN_VEHICLE_EXIT": exit_plan},
+    )
     return run, out
 
 
@@ -577,8 +626,11 @@ def test_a_vehicle_that_exits_0_mid_flight_is_reported(namespace, standin_bin, t
 @needs_messages
 def test_a_vehicle_killed_by_sigkill_is_named(namespace, standin_bin, tmp_path):
     out = tmp_path / "out"
-    run = LauncherRun(namespace, ["--vehicles", "3", "--duration", "5", "--no-plots", "--out", str(out)],
-                      {BIN_DIR_VARIABLE: str(standin_bin)})
+    run = LauncherRun(
+        namespace,
+        ["--vehicles", "3", "--duration", "5", "--no-plots", "--out", str(out)],
+        {BIN_DIR_VARIABLE: str(standin_bin)},
+    )
     run.wait_for("every process is up: start", timeout=40)
     time.sleep(1.0)
     os.kill(_process_id(namespace, "vehicle", 2), signal.SIGKILL)  # the stand-in's role word
@@ -591,8 +643,11 @@ def test_a_vehicle_killed_by_sigkill_is_named(namespace, standin_bin, tmp_path):
 @needs_messages
 def test_a_child_that_ignores_stop_is_killed_and_reported(namespace, standin_bin, tmp_path):
     out = tmp_path / "out"
-    run = LauncherRun(namespace, [*STANDIN_SCENARIO, "--stop-grace", "1", "--out", str(out)],
-                      {BIN_DIR_VARIABLE: str(standin_bin), "STANDIN_IGNORE_STOP": "0"})
+    run = LauncherRun(
+        namespace,
+        [*STANDIN_SCENARIO, "--stop-grace", "1", "--out", str(out)],
+        {BIN_DIR_VARIABLE: str(standin_bin), "STANDIN_IGNORE_STOP": "0"},
+    )
     assert run.finish(timeout=90) == 1
     assert re.search(r"vehicle 0 \(pid \d+\) killed by SIGKILL when stopped .*sent SIGKILL", run.stderr), run.stderr
     statuses = {p["name"]: p["stopped_by"] for p in _summary(out)["processes"]}
@@ -603,8 +658,11 @@ def test_a_child_that_ignores_stop_is_killed_and_reported(namespace, standin_bin
 @needs_messages
 def test_sigterm_stops_every_child_and_closes_the_log(namespace, standin_bin, tmp_path):
     out = tmp_path / "out"
-    run = LauncherRun(namespace, ["--vehicles", "2", "--duration", "60", "--no-plots", "--out", str(out)],
-                      {BIN_DIR_VARIABLE: str(standin_bin)})
+    run = LauncherRun(
+        namespace,
+        ["--vehicles", "2", "--duration", "60", "--no-plots", "--out", str(out)],
+        {BIN_DIR_VARIABLE: str(standin_bin)},
+    )
     run.wait_for("every process is up: start", timeout=40)
     time.sleep(1.5)
     run.process.send_signal(signal.SIGTERM)
@@ -676,8 +734,9 @@ def assert_the_machine_did_not_stop(summary: dict, reports: List[str]) -> None:
     stalls = _machine_stalls(summary)
     assert stalls is not None, "no stall witness ran (pigeon-stall-witness beside the executables, --realtime)"
     assert "error" not in stalls, stalls
-    assert not stalls["disturbed"], \
-        f"the machine itself stopped in each of {len(reports)} flights: " + " | ".join(reports)
+    assert not stalls["disturbed"], f"the machine itself stopped in each of {len(reports)} flights: " + " | ".join(
+        reports
+    )
 
 
 @pytest.fixture(scope="module")
@@ -690,8 +749,9 @@ def four_vehicle_flight(tmp_path_factory):
     def fly(attempt):
         out = tmp_path_factory.mktemp(f"four-vehicles-{attempt}")
         with NetworkNamespace() as created:
-            run, code = _launch_real(created, out, ["--vehicles", "4", "--duration", "30", "--no-plots", *REALTIME],
-                                     timeout=180)
+            run, code = _launch_real(
+                created, out, ["--vehicles", "4", "--duration", "30", "--no-plots", *REALTIME], timeout=180
+            )
         summary = _summary(out)
         return (run, code, summary), summary
 
@@ -753,8 +813,9 @@ def test_four_vehicles_log_every_channel(four_vehicle_flight):
 def test_a_vehicle_killed_mid_flight_is_reported_and_the_others_do_not_collide(namespace, tmp_path):
     def fly(attempt):
         out = tmp_path / f"out-{attempt}"
-        run = LauncherRun(namespace, ["--vehicles", "4", "--duration", "20", "--no-plots", *REALTIME,
-                                      "--out", str(out)])
+        run = LauncherRun(
+            namespace, ["--vehicles", "4", "--duration", "20", "--no-plots", *REALTIME, "--out", str(out)]
+        )
         run.wait_for("every process is up: start", timeout=60)
         time.sleep(12.0)  # the formation is moving along -y by now (it starts at t = 10 s)
         pid = _process_id(namespace, EXECUTABLES["vehicle"], 2)
@@ -809,15 +870,21 @@ def test_forged_neighbour_messages_change_nothing_but_a_counter(namespace, tmp_p
 
     def fly(attempt):
         out = tmp_path / f"out-{attempt}"
-        run = LauncherRun(namespace, ["--vehicles", "4", "--duration", "15", "--no-plots", *REALTIME,
-                                      "--out", str(out)])
+        run = LauncherRun(
+            namespace, ["--vehicles", "4", "--duration", "15", "--no-plots", *REALTIME, "--out", str(out)]
+        )
         run.wait_for("every process is up: start", timeout=60)
         time.sleep(3.0)
-        sockets = namespace.run(["ss", "--udp", "--all", "--numeric", "--processes"], capture_output=True,
-                                text=True, timeout=10).stdout
-        injector = namespace.run([sys.executable, "-c", INJECTOR, DEFAULT_LCM_URL, str(repeats)],
-                                 capture_output=True, text=True, timeout=60,
-                                 env=dict(os.environ, PYTHONPATH=runtime_python_path()))
+        sockets = namespace.run(
+            ["ss", "--udp", "--all", "--numeric", "--processes"], capture_output=True, text=True, timeout=10
+        ).stdout
+        injector = namespace.run(
+            [sys.executable, "-c", INJECTOR, DEFAULT_LCM_URL, str(repeats)],
+            capture_output=True,
+            text=True,
+            timeout=60,
+            env=dict(os.environ, PYTHONPATH=runtime_python_path()),
+        )
         code = run.finish(timeout=120)
         summary = _summary(out)
         return (run, injector, sockets, code, summary), summary
@@ -826,8 +893,15 @@ def test_forged_neighbour_messages_change_nothing_but_a_counter(namespace, tmp_p
     assert injector.stdout.strip() == "sent", injector.stderr
     # Who listens where (ss, from the kernel): only the launcher and the logger join the monitor
     # group; every vehicle and the plant join the shared one.
-    listeners = {port: {name[:13] for line in sockets.splitlines() if f":{port} " in line
-                        for name in re.findall(r'\("([^"]+)",pid=', line)} for port in ("7667", "7668")}
+    listeners = {
+        port: {
+            name[:13]
+            for line in sockets.splitlines()
+            if f":{port} " in line
+            for name in re.findall(r'\("([^"]+)",pid=', line)
+        }
+        for port in ("7667", "7668")
+    }
     assert "pigeon-logger" in listeners["7668"], sockets
     assert all(name == "pigeon-logger" or name.startswith("python") for name in listeners["7668"]), sockets
     assert {"pigeon-vehicl", "pigeon-plant-"} <= listeners["7667"], sockets
@@ -860,8 +934,9 @@ def test_launch_and_simulate_agree_on_the_papers_square(namespace, tmp_path):
     (out, run, code, summary), _ = fly_on_an_undisturbed_machine(fly)
     assert code == 0, run.stderr
     modes = {vehicle: data["modes"] for vehicle, data in summary["vehicles"].items()}
-    assert all(set(flown_modes) <= {"waiting", "formation"} for flown_modes in modes.values()), \
+    assert all(set(flown_modes) <= {"waiting", "formation"} for flown_modes in modes.values()), (
         f"a vehicle left the formation (sensor silence > 100 ms: failsafe): {modes}"
+    )
     flown = summary["metrics"]
     simulated = simulate(Scenario.from_file(FOUR_SQUARE)).metrics
     for key in ("final_formation_error_m", "min_inter_vehicle_distance_m", "min_obstacle_clearance_m"):

@@ -24,17 +24,38 @@ from pigeonlcm.runtime.processes import WITNESS_EXECUTABLE, LaunchError, find_ex
 
 
 def _report(stalls_per_cpu, largest):
-    return {"period_us": 1000.0, "threshold_ms": 10.0, "sched_fifo_priority": 0, "memory_locked": True,
-            "scheduling": "SCHED_DEADLINE 50 us every 1000 us, not pinned",
-            "problems": [], "monotonic_start_s": 100.0, "monotonic_end_s": 130.0,
-            "cpus": [{"cpu": cpu, "wakeups": 30000, "wakeup_latency_us": {"p50": 30.0, "p99": 90.0, "max": largest},
-                      "stalls": stalls, "stalls_not_kept": 0} for cpu, stalls in enumerate(stalls_per_cpu)],
-            "stall_count": sum(len(stalls) for stalls in stalls_per_cpu), "largest_late_ms": largest / 1e3}
+    return {
+        "period_us": 1000.0,
+        "threshold_ms": 10.0,
+        "sched_fifo_priority": 0,
+        "memory_locked": True,
+        "scheduling": "SCHED_DEADLINE 50 us every 1000 us, not pinned",
+        "problems": [],
+        "monotonic_start_s": 100.0,
+        "monotonic_end_s": 130.0,
+        "cpus": [
+            {
+                "cpu": cpu,
+                "wakeups": 30000,
+                "wakeup_latency_us": {"p50": 30.0, "p99": 90.0, "max": largest},
+                "stalls": stalls,
+                "stalls_not_kept": 0,
+            }
+            for cpu, stalls in enumerate(stalls_per_cpu)
+        ],
+        "stall_count": sum(len(stalls) for stalls in stalls_per_cpu),
+        "largest_late_ms": largest / 1e3,
+    }
 
 
 def test_a_report_with_a_long_stall_is_disturbed(tmp_path):
-    report = _report([[{"monotonic_s": 113.3, "late_ms": 115.2}],
-                      [{"monotonic_s": 105.0, "late_ms": 12.0}, {"monotonic_s": 113.302, "late_ms": 150.5}]], 150500.0)
+    report = _report(
+        [
+            [{"monotonic_s": 113.3, "late_ms": 115.2}],
+            [{"monotonic_s": 105.0, "late_ms": 12.0}, {"monotonic_s": 113.302, "late_ms": 150.5}],
+        ],
+        150500.0,
+    )
     (tmp_path / WITNESS_FILE_NAME).write_text(json.dumps(report))
     stalls = read_machine_stalls(str(tmp_path))
     assert stalls["disturbed"] and stalls["stall_count"] == 3 and stalls["largest_ms"] == 150.5
@@ -75,8 +96,9 @@ def _witness() -> str:
 
 def test_the_witness_sees_a_stall_and_writes_a_whole_report(tmp_path):
     output = tmp_path / WITNESS_FILE_NAME
-    process = subprocess.Popen([_witness(), "--output", str(output), "--threshold-ms", "20"],
-                               stderr=subprocess.PIPE, text=True)
+    process = subprocess.Popen(
+        [_witness(), "--output", str(output), "--threshold-ms", "20"], stderr=subprocess.PIPE, text=True
+    )
     time.sleep(0.5)
     process.send_signal(signal.SIGSTOP)  # its threads stop, as they would if the machine stopped
     time.sleep(0.3)
@@ -98,15 +120,18 @@ def test_the_witness_sees_a_stall_and_writes_a_whole_report(tmp_path):
 
 
 def test_the_witness_refuses_bad_options_and_writes_nothing(tmp_path):
-    for arguments, message in ((["--threshold-ms", "0"], "--threshold-ms: 0"),
-                               (["--period-us", "5"], "--period-us: 5"),
-                               ([], "--output: required")):
+    for arguments, message in (
+        (["--threshold-ms", "0"], "--threshold-ms: 0"),
+        (["--period-us", "5"], "--period-us: 5"),
+        ([], "--output: required"),
+    ):
         if arguments:
             arguments = ["--output", str(tmp_path / "w.json"), *arguments]
         completed = subprocess.run([_witness(), *arguments], capture_output=True, text=True, timeout=10)
         assert completed.returncode == 2 and message in completed.stderr, completed.stderr
-    completed = subprocess.run([_witness(), "--output", str(tmp_path / "missing" / "w.json")],
-                               capture_output=True, text=True, timeout=10)
+    completed = subprocess.run(
+        [_witness(), "--output", str(tmp_path / "missing" / "w.json")], capture_output=True, text=True, timeout=10
+    )
     assert completed.returncode == 2 and "cannot be written" in completed.stderr
     assert list(tmp_path.iterdir()) == []
 
@@ -140,18 +165,35 @@ def test_the_witness_does_not_take_real_time_throttling_for_a_machine_stall(tmp_
     # The SCHED_DEADLINE witness, exempt from it, runs on through those 50 ms.
     witness = _witness()
     reports = {"fifo": tmp_path / "fifo.json", "deadline": tmp_path / "deadline.json"}
-    witnesses = [subprocess.Popen([witness, "--output", str(reports["fifo"]), "--duration", "6", "--sched-fifo", "99",
-                                   "--mlockall"], stderr=subprocess.DEVNULL),
-                 subprocess.Popen([witness, "--output", str(reports["deadline"]), "--duration", "6",
-                                   "--sched-deadline", "--sched-fifo", "99", "--mlockall"], stderr=subprocess.DEVNULL)]
+    witnesses = [
+        subprocess.Popen(
+            [witness, "--output", str(reports["fifo"]), "--duration", "6", "--sched-fifo", "99", "--mlockall"],
+            stderr=subprocess.DEVNULL,
+        ),
+        subprocess.Popen(
+            [
+                witness,
+                "--output",
+                str(reports["deadline"]),
+                "--duration",
+                "6",
+                "--sched-deadline",
+                "--sched-fifo",
+                "99",
+                "--mlockall",
+            ],
+            stderr=subprocess.DEVNULL,
+        ),
+    ]
     time.sleep(1.0)
     spinners = [subprocess.Popen([sys.executable, "-c", SPINNER, str(cpu), "3.5"]) for cpu in range(os.cpu_count())]
     for process in spinners + witnesses:
         assert process.wait(timeout=30) == 0
     fifo, deadline = (json.loads(reports[name].read_text()) for name in ("fifo", "deadline"))
     assert deadline["scheduling"].startswith("SCHED_DEADLINE") and deadline["problems"] == []
-    throttled = [stall["monotonic_s"] for cpu in fifo["cpus"] for stall in cpu["stalls"]
-                 if 40.0 <= stall["late_ms"] <= 60.0]
+    throttled = [
+        stall["monotonic_s"] for cpu in fifo["cpus"] for stall in cpu["stalls"] if 40.0 <= stall["late_ms"] <= 60.0
+    ]
     assert len(throttled) >= 2, fifo  # the throttling happened
     deadline_stalls = [stall["monotonic_s"] for cpu in deadline["cpus"] for stall in cpu["stalls"]]
     # A stall of the host itself would stop both witnesses; the throttling stops only the FIFO one.

@@ -80,8 +80,9 @@ def test_loopback_is_up_with_multicast_and_its_route():
         assert [line.split(":")[1].strip() for line in links.splitlines()] == ["lo"]  # nothing to leave by
         flags = links.split("<")[1].split(">")[0].split(",")
         assert "UP" in flags and "MULTICAST" in flags
-        routes = namespace.run(["ip", "route", "show", "table", "all"], capture_output=True, text=True,
-                               check=True).stdout
+        routes = namespace.run(
+            ["ip", "route", "show", "table", "all"], capture_output=True, text=True, check=True
+        ).stdout
         assert any(line.startswith("224.0.0.0/4 dev lo") for line in routes.splitlines())
         name = namespace.name
     assert not os.path.exists(os.path.join("/run/netns", name))
@@ -98,8 +99,10 @@ def test_lcm_multicast_works_inside():
 @needs_namespace
 def test_traffic_stays_inside_its_namespace():
     with NetworkNamespace() as inside, NetworkNamespace() as outside:
-        listeners = [namespace.popen([sys.executable, "-c", LISTEN, "2.0"], stdout=subprocess.PIPE, text=True)
-                     for namespace in (inside, outside)]
+        listeners = [
+            namespace.popen([sys.executable, "-c", LISTEN, "2.0"], stdout=subprocess.PIPE, text=True)
+            for namespace in (inside, outside)
+        ]
         for listener in listeners:
             assert listener.stdout.readline().strip() == "ready"
         publisher = inside.run([sys.executable, "-c", PUBLISH], capture_output=True, text=True, timeout=30)
@@ -138,8 +141,12 @@ def test_ip_is_found():
 
 @needs_namespace
 def test_the_module_runs_a_command_in_a_fresh_namespace_and_passes_its_status_on():
-    result = subprocess.run([sys.executable, "-m", "pigeonlcm.runtime.netns", "--", "sh", "-c", "ip -o link show; exit 3"],
-                            capture_output=True, text=True, timeout=60,
-                            env=dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path)))
+    result = subprocess.run(
+        [sys.executable, "-m", "pigeonlcm.runtime.netns", "--", "sh", "-c", "ip -o link show; exit 3"],
+        capture_output=True,
+        text=True,
+        timeout=60,
+        env=dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path)),
+    )
     assert result.returncode == 3, result.stderr
     assert [line.split(":")[1].strip() for line in result.stdout.splitlines()] == ["lo"]

@@ -27,12 +27,28 @@ def test_an_experiment_runs_outside_the_source_tree(tmp_path):
     script = pathlib.Path(sys.executable).parent / "pigeon-swarm"
     command = [str(script)] if script.exists() else [sys.executable, "-m", "pigeonlcm.cli"]
     environment = {key: value for key, value in os.environ.items() if key != "PIGEONLCM_SCENARIOS"}
-    listed = subprocess.run([*command, "experiment", "list"], cwd=tmp_path, env=environment,
-                            capture_output=True, text=True, timeout=120)
+    listed = subprocess.run(
+        [*command, "experiment", "list"], cwd=tmp_path, env=environment, capture_output=True, text=True, timeout=120
+    )
     assert listed.returncode == 0, listed.stderr
     assert "fig07-two-vehicles" in listed.stdout
-    flown = subprocess.run([*command, "experiment", "run", "fig07-two-vehicles", "--seeds", "1", "--quiet",
-                            "--out", str(tmp_path / "out")], cwd=tmp_path, env=environment,
-                           capture_output=True, text=True, timeout=600)
+    flown = subprocess.run(
+        [
+            *command,
+            "experiment",
+            "run",
+            "fig07-two-vehicles",
+            "--seeds",
+            "1",
+            "--quiet",
+            "--out",
+            str(tmp_path / "out"),
+        ],
+        cwd=tmp_path,
+        env=environment,
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
     assert flown.returncode == 0, flown.stderr
     assert (tmp_path / "out" / "metrics.json").is_file()

@@ -81,14 +81,30 @@ def test_two_vehicle_scenario_is_the_papers_experiment():
         (lambda d: d["vehicles"].update(count="four"), "vehicles.count", "'four'", "integer"),
         (lambda d: d["vehicles"].update(count=2.5), "vehicles.count", "2.5", "integer"),
         (lambda d: d["vehicles"].update(count=True), "vehicles.count", "True", "integer"),
-        (lambda d: d["vehicles"].update(initial_positions=[[0, 0, 2], [1, 0, 2]]),
-         "vehicles.initial_positions", "[[0, 0, 2], [1, 0, 2]]", "3 rows"),
-        (lambda d: d["vehicles"].update(initial_positions=[[0, 0, 2], [1, 0], [2, 0, 2]]),
-         "vehicles.initial_positions[1]", "[1, 0]", "3 numbers"),
-        (lambda d: d["vehicles"].update(initial_positions=[[0, 0, 2], [1, 0, "x"], [2, 0, 2]]),
-         "vehicles.initial_positions[1][2]", "'x'", "finite number"),
-        (lambda d: d["vehicles"].update(initial_positions=np.zeros((3, 2))),
-         "vehicles.initial_positions", "array of shape (3, 2)", "shape (3, 3)"),
+        (
+            lambda d: d["vehicles"].update(initial_positions=[[0, 0, 2], [1, 0, 2]]),
+            "vehicles.initial_positions",
+            "[[0, 0, 2], [1, 0, 2]]",
+            "3 rows",
+        ),
+        (
+            lambda d: d["vehicles"].update(initial_positions=[[0, 0, 2], [1, 0], [2, 0, 2]]),
+            "vehicles.initial_positions[1]",
+            "[1, 0]",
+            "3 numbers",
+        ),
+        (
+            lambda d: d["vehicles"].update(initial_positions=[[0, 0, 2], [1, 0, "x"], [2, 0, 2]]),
+            "vehicles.initial_positions[1][2]",
+            "'x'",
+            "finite number",
+        ),
+        (
+            lambda d: d["vehicles"].update(initial_positions=np.zeros((3, 2))),
+            "vehicles.initial_positions",
+            "array of shape (3, 2)",
+            "shape (3, 3)",
+        ),
         (lambda d: d["vehicles"].update(initial_yaws_rad=[0.0]), "vehicles.initial_yaws_rad", "[0.0]", "3 items"),
         (lambda d: d["formation"].update(shape="hexagon"), "formation.shape", "'hexagon'", "polygon"),
         (lambda d: d["formation"].update(spacing_m=0), "formation.spacing_m", "0", "positive number"),
@@ -109,14 +125,30 @@ def test_two_vehicle_scenario_is_the_papers_experiment():
         (lambda d: d["obstacles"][0].update(center=[1, 2, 3, 4]), "obstacles[0].center", "[1, 2, 3, 4]", "2 or 3"),
         (lambda d: d["obstacles"][1].update(center=[4, -3]), "obstacles[1].center", "[4, -3]", "3 numbers"),
         (lambda d: d["obstacles"][0].update(speed=1.0), "obstacles[0].speed", "1.0", "only with waypoints"),
-        (lambda d: d["obstacles"][0].update(half_extents=[1, 1, 1]), "obstacles[0].half_extents", "[1, 1, 1]",
-         "radius for a cylinder"),
-        (lambda d: d["obstacles"].append({"shape": "box", "center": [0, 0, 1], "half_extents": [1, 0, 1]}),
-         "obstacles[2].half_extents[1]", "0", "positive number"),
-        (lambda d: d["obstacles"].append({"shape": "sphere", "radius": 1, "waypoints": [[0, 0, 1]]}),
-         "obstacles[2].waypoints", "[[0, 0, 1]]", "at least 2"),
-        (lambda d: d["obstacles"][1].update(waypoints=[[0, 0, 1], [1, 1, 1]]), "obstacles[1].center", "[4.0, -3.0, 2.0]",
-         "no center when waypoints"),
+        (
+            lambda d: d["obstacles"][0].update(half_extents=[1, 1, 1]),
+            "obstacles[0].half_extents",
+            "[1, 1, 1]",
+            "radius for a cylinder",
+        ),
+        (
+            lambda d: d["obstacles"].append({"shape": "box", "center": [0, 0, 1], "half_extents": [1, 0, 1]}),
+            "obstacles[2].half_extents[1]",
+            "0",
+            "positive number",
+        ),
+        (
+            lambda d: d["obstacles"].append({"shape": "sphere", "radius": 1, "waypoints": [[0, 0, 1]]}),
+            "obstacles[2].waypoints",
+            "[[0, 0, 1]]",
+            "at least 2",
+        ),
+        (
+            lambda d: d["obstacles"][1].update(waypoints=[[0, 0, 1], [1, 1, 1]]),
+            "obstacles[1].center",
+            "[4.0, -3.0, 2.0]",
+            "no center when waypoints",
+        ),
         (lambda d: d.update(obstacles={"shape": "cylinder"}), "obstacles", "{'shape': 'cylinder'}", "a list"),
         (lambda d: d.update(gains={"k_x_v": "high"}), "gains.k_x_v", "'high'", "finite number"),
         (lambda d: d.update(gains={"R_c": 0}), "gains.R_c", "0", "positive number"),
@@ -152,8 +184,12 @@ def test_wrong_offset_count_names_the_count_that_fixes_it(small_scenario_dict):
 def test_formation_needs_offsets_or_a_shape(small_scenario_dict):
     small_scenario_dict["formation"] = {"center": {"start": [0, 0, 2]}}
     assert parse_error(small_scenario_dict).path == "formation.offsets"
-    small_scenario_dict["formation"] = {"offsets": [[0, 0, 0]] * 3, "shape": "line", "spacing_m": 1,
-                                        "center": {"start": [0, 0, 2]}}
+    small_scenario_dict["formation"] = {
+        "offsets": [[0, 0, 0]] * 3,
+        "shape": "line",
+        "spacing_m": 1,
+        "center": {"start": [0, 0, 2]},
+    }
     assert "not both" in str(parse_error(small_scenario_dict))
 
 
@@ -231,18 +267,28 @@ def test_defaults_and_optional_sections(small_scenario_dict):
     assert scenario.obstacles[0].center == (0.0, -6.0, 0.0) and scenario.obstacles[0].motion == "static"
 
     small_scenario_dict.update(
-        physics_rate_hz=2000, record_rate_hz=100, seed=7,
+        physics_rate_hz=2000,
+        record_rate_hz=100,
+        seed=7,
         gains={"K1": [-2.0, -2.5], "K2": [1.0, 1.2], "k_x_v": 1.2, "theta_p": 0.9},
         vehicle={"mass": 1.5, "inertia": [0.015, 0.015, 0.027], "body_radius": 0.3},
         sensors={"noise": False, "position_stddev": 0.01},
         wind={"steady": [1.0, 0.0], "gust_stddev": 0.5, "gust_time_constant": 3.0},
-        network={"latency_ms": 20, "jitter_ms": 5, "loss": 0.1, "range_m": 30.0, "burst_enter_probability": 0.01,
-                 "neighbour_timeout_s": 1.0},
+        network={
+            "latency_ms": 20,
+            "jitter_ms": 5,
+            "loss": 0.1,
+            "range_m": 30.0,
+            "burst_enter_probability": 0.01,
+            "neighbour_timeout_s": 1.0,
+        },
     )
     small_scenario_dict["obstacles"].append(
-        {"shape": "box", "center": [3, 3, 1], "half_extents": [0.5, 1.0, 1.0], "start_time_s": 2.0})
+        {"shape": "box", "center": [3, 3, 1], "half_extents": [0.5, 1.0, 1.0], "start_time_s": 2.0}
+    )
     small_scenario_dict["obstacles"].append(
-        {"shape": "cylinder", "radius": 0.4, "waypoints": [[0, 0], [5, 0], [5, 5]], "speed": 2.0, "loop": True})
+        {"shape": "cylinder", "radius": 0.4, "waypoints": [[0, 0], [5, 0], [5, 5]], "speed": 2.0, "loop": True}
+    )
     scenario = Scenario.from_dict(small_scenario_dict)
     assert scenario.gains == {"k1p": -2.0, "k1v": -2.5, "k2p": 1.0, "k2v": 1.2, "k_x_v": 1.2, "theta_p": 0.9}
     assert scenario.vehicle_radius() == 0.3
@@ -255,8 +301,10 @@ def test_defaults_and_optional_sections(small_scenario_dict):
 
 
 def test_offsets_may_be_given_as_a_shape_mapping(small_scenario_dict):
-    small_scenario_dict["formation"] = {"offsets": {"shape": "circle", "radius_m": 3.0, "rotation_rate_rad_s": 0.05},
-                                        "center": {"start": [0, 0, 2]}}
+    small_scenario_dict["formation"] = {
+        "offsets": {"shape": "circle", "radius_m": 3.0, "rotation_rate_rad_s": 0.05},
+        "center": {"start": [0, 0, 2]},
+    }
     scenario = Scenario.from_dict(small_scenario_dict)
     assert scenario.formation.shape == "circle" and scenario.formation.rotation_rate_rad_s == 0.05
     np.testing.assert_allclose(scenario.formation.offsets, circle_offsets(3, 3.0), atol=1e-12)
@@ -264,8 +312,7 @@ def test_offsets_may_be_given_as_a_shape_mapping(small_scenario_dict):
 
 def test_topologies():
     assert topology_edges("complete", 3) == [(1, 0), (2, 0), (0, 1), (2, 1), (0, 2), (1, 2)]
-    assert sorted(topology_edges("ring", 4)) == sorted([(3, 0), (1, 0), (0, 1), (2, 1), (1, 2), (3, 2), (2, 3),
-                                                        (0, 3)])
+    assert sorted(topology_edges("ring", 4)) == sorted([(3, 0), (1, 0), (0, 1), (2, 1), (1, 2), (3, 2), (2, 3), (0, 3)])
     assert topology_edges("ring", 2) == [(1, 0), (0, 1)]
     assert topology_edges("complete", 1) == []
 
@@ -295,8 +342,9 @@ def test_circle_is_the_papers_rotating_formation_at_t0():
     offsets = circle_offsets(count, alpha)
     for paper_index in range(1, count + 1):
         angle = 2 * math.pi * (paper_index - 1) / count
-        np.testing.assert_allclose(offsets[paper_index - 1], [alpha * math.cos(angle), alpha * math.sin(angle), 0.0],
-                                   atol=1e-12)
+        np.testing.assert_allclose(
+            offsets[paper_index - 1], [alpha * math.cos(angle), alpha * math.sin(angle), 0.0], atol=1e-12
+        )
 
 
 def test_rotating_circle_through_the_core_matches_the_paper():
@@ -311,10 +359,14 @@ def test_rotating_circle_through_the_core_matches_the_paper():
         for paper_index in (1, 2, 3):
             phase = gamma * time + 2 * math.pi * (paper_index - 1) / 3
             state = reference.reference(paper_index - 1, time)
-            np.testing.assert_allclose(np.asarray(state.position)[:2], [alpha * math.cos(phase), alpha * math.sin(phase)],
-                                       atol=1e-9)
-            np.testing.assert_allclose(np.asarray(state.velocity)[:2],
-                                       [-gamma * alpha * math.sin(phase), gamma * alpha * math.cos(phase)], atol=1e-9)
+            np.testing.assert_allclose(
+                np.asarray(state.position)[:2], [alpha * math.cos(phase), alpha * math.sin(phase)], atol=1e-9
+            )
+            np.testing.assert_allclose(
+                np.asarray(state.velocity)[:2],
+                [-gamma * alpha * math.sin(phase), gamma * alpha * math.cos(phase)],
+                atol=1e-9,
+            )
 
 
 def _nearest_neighbour_distances(points):
@@ -408,8 +460,9 @@ def test_conversion_to_simulation_config(small_scenario_dict):
     from pigeonlcm import _core
     from pigeonlcm.sim.lockstep import to_simulation_config
 
-    small_scenario_dict.update(gains={"K1": [-2.0, -2.5], "k_y_v": -1.5},
-                               network={"latency_ms": 20, "range_m": 30, "neighbour_timeout_s": 0.8})
+    small_scenario_dict.update(
+        gains={"K1": [-2.0, -2.5], "k_y_v": -1.5}, network={"latency_ms": 20, "range_m": 30, "neighbour_timeout_s": 0.8}
+    )
     scenario = Scenario.from_dict(small_scenario_dict)
     config = to_simulation_config(scenario, seed=5)
     assert _core.validate_simulation_config(config) == ""
@@ -435,8 +488,11 @@ def test_conversion_of_vehicle_sensor_and_wind_overrides(small_scenario_dict):
     from pigeonlcm import _core
     from pigeonlcm.sim.lockstep import to_simulation_config
 
-    small_scenario_dict.update(sensors={"noise": False, "position_stddev": 0.01},
-                               vehicle={"mass": 1.5, "inertia": [0.02, 0.02, 0.03]}, wind={"steady": [1, 2]})
+    small_scenario_dict.update(
+        sensors={"noise": False, "position_stddev": 0.01},
+        vehicle={"mass": 1.5, "inertia": [0.02, 0.02, 0.03]},
+        wind={"steady": [1, 2]},
+    )
     config = to_simulation_config(Scenario.from_dict(small_scenario_dict))
     assert _core.validate_simulation_config(config) == ""
     assert not config.sensors.enabled and config.sensors.position_stddev == 0.01
@@ -454,8 +510,10 @@ def test_core_validation_errors_are_named_as_the_scenario_names_them():
     assert scenario_error_from_core("obstacles[3].centre: nan: expected finite").path == "obstacles[3].center"
     assert scenario_error_from_core("network.loss_probability: 2: expected in [0, 1]").path == "network.loss"
     assert scenario_error_from_core("edges[3]: [1, 1]: expected two different ids").path == "topology[3]"
-    assert scenario_error_from_core("formation.centre_start_time: -1: expected >= 0").path == \
-        "formation.center.start_time_s"
+    assert (
+        scenario_error_from_core("formation.centre_start_time: -1: expected >= 0").path
+        == "formation.center.start_time_s"
+    )
 
 
 # ------------------------------------------------------------------------------------------------

@@ -15,8 +15,10 @@ HEAD_ON = {
     "name": "head-on",
     "duration_s": 14.0,
     "vehicles": {"count": 1, "initial_positions": [[0.0, 6.0, 2.0]]},
-    "formation": {"offsets": [[0.0, 0.0, 0.0]],
-                  "center": {"start": [0.0, 6.0, 2.0], "velocity": [0.0, -1.0, 0.0], "start_time_s": 1.0}},
+    "formation": {
+        "offsets": [[0.0, 0.0, 0.0]],
+        "center": {"start": [0.0, 6.0, 2.0], "velocity": [0.0, -1.0, 0.0], "start_time_s": 1.0},
+    },
     "obstacles": [{"quadrotor": True, "center": [0.1, 0.0, 2.0]}],
     "sensors": {"noise": False},
 }

@@ -8,17 +8,21 @@ from pigeonlcm import Scenario, simulate
 
 def two_abreast_at_a_post(spacing_m=2.4, post_radius_m=0.8):
     """Two vehicles side by side fly straight at a post centred between them."""
-    return Scenario.from_dict({
-        "name": "split-merge",
-        "duration_s": 40.0,
-        "seed": 3,
-        "vehicles": {"count": 2, "initial_positions": [[-spacing_m / 2, 0.0, 2.0], [spacing_m / 2, 0.0, 2.0]]},
-        "formation": {"offsets": [[-spacing_m / 2, 0.0, 0.0], [spacing_m / 2, 0.0, 0.0]],
-                      "center": {"start": [0.0, 0.0, 2.0], "velocity": [0.0, -0.8, 0.0], "start_time_s": 2.0}},
-        "topology": "complete",
-        "obstacles": [{"shape": "cylinder", "center": [0.0, -12.0], "radius": post_radius_m}],
-        "sensors": {"noise": False},
-    })
+    return Scenario.from_dict(
+        {
+            "name": "split-merge",
+            "duration_s": 40.0,
+            "seed": 3,
+            "vehicles": {"count": 2, "initial_positions": [[-spacing_m / 2, 0.0, 2.0], [spacing_m / 2, 0.0, 2.0]]},
+            "formation": {
+                "offsets": [[-spacing_m / 2, 0.0, 0.0], [spacing_m / 2, 0.0, 0.0]],
+                "center": {"start": [0.0, 0.0, 2.0], "velocity": [0.0, -0.8, 0.0], "start_time_s": 2.0},
+            },
+            "topology": "complete",
+            "obstacles": [{"shape": "cylinder", "center": [0.0, -12.0], "radius": post_radius_m}],
+            "sensors": {"noise": False},
+        }
+    )
 
 
 def test_a_formation_splits_around_an_obstacle_and_merges_after_it():
@@ -44,14 +48,16 @@ def test_hover_holds_position_within_5_cm_under_the_full_cascade():
     # Sensor noise off, but started 0.4 m off the slot and flown in gusts, so that holding still is
     # the cascade's work and not the initial condition.
     slot = np.array([1.0, -2.0, 3.0])
-    scenario = Scenario.from_dict({
-        "name": "hover",
-        "duration_s": 25.0,
-        "vehicles": {"count": 1, "initial_positions": [[1.3, -2.2, 3.15]]},
-        "formation": {"offsets": [[0.0, 0.0, 0.0]], "center": {"start": slot.tolist()}},
-        "sensors": {"noise": False},
-        "wind": {"gust_stddev": 0.3, "gust_time_constant": 2.0},
-    })
+    scenario = Scenario.from_dict(
+        {
+            "name": "hover",
+            "duration_s": 25.0,
+            "vehicles": {"count": 1, "initial_positions": [[1.3, -2.2, 3.15]]},
+            "formation": {"offsets": [[0.0, 0.0, 0.0]], "center": {"start": slot.tolist()}},
+            "sensors": {"noise": False},
+            "wind": {"gust_stddev": 0.3, "gust_time_constant": 2.0},
+        }
+    )
     result = simulate(scenario)
     deviation = np.linalg.norm(result.positions[:, 0, :] - slot, axis=1)
     settled = result.times >= 5.0

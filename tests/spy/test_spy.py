@@ -78,7 +78,7 @@ def test_a_1_hz_stream_reads_1_hz_whatever_the_phase_of_the_window(phase):
 
 
 def test_a_stream_slower_than_the_window_uses_its_two_newest_messages():
-    times = stream_times(0.2, 0.0, 30.0)   # every 5 s, window 2 s
+    times = stream_times(0.2, 0.0, 30.0)  # every 5 s, window 2 s
     traffic = channel_with(times, window=2.0)
     assert traffic.rate_hz(times[-1] + 1.0) == pytest.approx(0.2)
 
@@ -91,7 +91,7 @@ def test_a_jittery_250_hz_stream_is_within_one_percent():
 
 def test_the_window_follows_a_change_of_rate():
     slow = stream_times(10.0, 0.0, 5.0)
-    fast = [slow[-1] + (index + 1) / 40.0 for index in range(120)]   # 3 s at 40 Hz
+    fast = [slow[-1] + (index + 1) / 40.0 for index in range(120)]  # 3 s at 40 Hz
     traffic = channel_with(slow + fast, window=2.0)
     assert traffic.rate_hz(fast[-1]) == pytest.approx(40.0, rel=1e-9)
     early = channel_with(slow + fast[:20], window=2.0)  # 0.5 s into the fast part: a mixture
@@ -102,10 +102,10 @@ def test_a_channel_that_stops_decays_then_reads_zero():
     times = stream_times(20.0, 0.0, 4.0)
     traffic = channel_with(times)
     last = times[-1]
-    assert traffic.rate_hz(last + 0.05) == pytest.approx(20.0)        # one period of silence is normal
+    assert traffic.rate_hz(last + 0.05) == pytest.approx(20.0)  # one period of silence is normal
     assert traffic.rate_hz(last + 1.0) < 20.0
-    assert traffic.rate_hz(last + 3.0) == pytest.approx(1 / 3.0)      # 1 / silence once the window is empty
-    assert traffic.rate_hz(last + 11.0) == 0.0                        # its sender forgotten after 10 s
+    assert traffic.rate_hz(last + 3.0) == pytest.approx(1 / 3.0)  # 1 / silence once the window is empty
+    assert traffic.rate_hz(last + 11.0) == 0.0  # its sender forgotten after 10 s
     assert traffic.bandwidth_bytes_per_second(last + 11.0) == 0.0
     assert traffic.age_seconds(last + 11.0) == pytest.approx(11.0)
 
@@ -196,8 +196,11 @@ def _vehicle_messages(vehicle_count=3, flight_time=4.0):
         states.append(state)
         message = pigeon_msgs.controller_telemetry_t()
         message.vehicle_id = vehicle
-        message.mode = pigeon_msgs.controller_telemetry_t.MODE_FAILSAFE_HOLD if vehicle == 2 else \
-            pigeon_msgs.controller_telemetry_t.MODE_FORMATION
+        message.mode = (
+            pigeon_msgs.controller_telemetry_t.MODE_FAILSAFE_HOLD
+            if vehicle == 2
+            else pigeon_msgs.controller_telemetry_t.MODE_FORMATION
+        )
         message.sensors_fresh = vehicle != 2
         message.vehicle_count = vehicle_count
         for other in range(vehicle_count):
@@ -241,9 +244,9 @@ def test_the_swarm_model_from_each_source():
     assert first.position == [0.0, -1.0, 2.0] and first.position_source == "GROUND_TRUTH"
     assert first.mode == "formation" and first.mode_source == "TELEMETRY_0"
     assert first.neighbour_ages == [None, pytest.approx(0.02), pytest.approx(0.03)]
-    assert second.neighbour_ages == [None, None, pytest.approx(0.03)]        # never heard 0, itself
+    assert second.neighbour_ages == [None, None, pytest.approx(0.03)]  # never heard 0, itself
     assert third.mode == "failsafe_hold" and third.sensors_fresh is False and third.rejected_messages == 2
-    assert [loop.name for loop in third.loops] == ["rate", "law"]            # only loop_count entries
+    assert [loop.name for loop in third.loops] == ["rate", "law"]  # only loop_count entries
     assert third.loops[0].overruns == 2 and third.loops[0].wake_latency_p99_us == 502.0
     assert second.heartbeat_age == pytest.approx(0.3) and first.heartbeat_age is None
     plant = traffic.swarm.plant(10.5)
@@ -268,8 +271,9 @@ def test_neighbour_states_alone_give_positions_and_modes():
     for state in states:
         traffic.observe("NEIGHBOUR_STATE", state.encode(), 1.0)
     vehicles = traffic.swarm.vehicles(1.1)
-    assert [(status.position, status.mode, status.mode_source) for status in vehicles] == \
-        [([10.0 + vehicle, 0.0, 1.5], "formation", "NEIGHBOUR_STATE") for vehicle in range(3)]
+    assert [(status.position, status.mode, status.mode_source) for status in vehicles] == [
+        ([10.0 + vehicle, 0.0, 1.5], "formation", "NEIGHBOUR_STATE") for vehicle in range(3)
+    ]
     assert traffic.swarm.plant(1.1) is None
 
 
@@ -306,7 +310,7 @@ def test_the_listener_stamps_drains_and_wakes_on_the_keyboard():
     listener = LcmListener(["memq://a", "memq://b"], traffic, clock=lambda: clock_value[0], lcm_module=FakeLcm)
     first, second = listener._instances
     first.send(3)
-    listener.discard_waiting()                     # queued before listening: not counted
+    listener.discard_waiting()  # queued before listening: not counted
     assert traffic.messages == 0
     first.send(2)
     second.send(1)
@@ -319,7 +323,7 @@ def test_the_listener_stamps_drains_and_wakes_on_the_keyboard():
     assert listener.poll(5.0, extra_fds=[keyboard_read]) == [keyboard_read]
     assert time.monotonic() - started < 1.0
     started = time.monotonic()
-    assert listener.poll(0.2) == [] and 0.15 < time.monotonic() - started < 2.0   # nothing came: the timeout
+    assert listener.poll(0.2) == [] and 0.15 < time.monotonic() - started < 2.0  # nothing came: the timeout
     with pytest.raises(ListenError, match="cannot open LCM URL 'udpm://bad'.*multicast route"):
         LcmListener(["udpm://bad"], traffic, lcm_module=FakeLcm)
 
@@ -377,15 +381,15 @@ def test_the_view_shows_the_channel_table_and_reacts_to_keys():
     assert screen.refreshed == 1 and "window 2 s" in screen.rows[0][0]
     assert re.search(r"> GROUND_TRUTH\s+ground_truth_t\s+100\s+20\.0 ", text), text
     assert re.search(r"NEIGHBOUR_STATE\s+neighbour_state_t\s+300\s+60\.0 ", text), text
-    assert screen.rows[2][1] == curses.A_REVERSE                  # the chosen row
+    assert screen.rows[2][1] == curses.A_REVERSE  # the chosen row
     assert "swarm: 3 vehicle(s)" in text and "failsafe_hold (no sensors)" in text
     assert screen.rows[39][0].startswith("up/down: channel")
 
     for key in (curses.KEY_DOWN, curses.KEY_DOWN, curses.KEY_DOWN):
         assert view.handle_key(key)
-    assert view.selected == "LOOP_TIMING_2"   # GROUND_TRUTH, LOOP_TIMING_0, _1, _2, NEIGHBOUR_STATE, ...
+    assert view.selected == "LOOP_TIMING_2"  # GROUND_TRUTH, LOOP_TIMING_0, _1, _2, NEIGHBOUR_STATE, ...
     view.selected = "TELEMETRY_2"
-    assert view.handle_key(10)                                     # Enter: the fields
+    assert view.handle_key(10)  # Enter: the fields
     view.draw(screen, 5.0)
     text = screen.text()
     assert "TELEMETRY_2  pigeon_msgs.controller_telemetry_t  message 100" in text
@@ -395,7 +399,7 @@ def test_the_view_shows_the_channel_table_and_reacts_to_keys():
     assert view.handle_key(curses.KEY_UP) and view.selected == "TELEMETRY_1"
     view.draw(screen, 5.0)
     assert "TELEMETRY_1  pigeon_msgs" in screen.text()
-    assert view.handle_key(27)                                     # Esc: back to the swarm
+    assert view.handle_key(27)  # Esc: back to the swarm
     view.draw(screen, 5.0)
     assert "swarm: 3 vehicle(s)" in screen.text()
     assert view.handle_key(curses.KEY_HOME) and view.selected == "GROUND_TRUTH"
@@ -435,10 +439,10 @@ def test_the_choice_is_the_first_row_until_a_key_then_it_stays_with_its_channel(
     view = SpyView(traffic, "udpm://test")
     traffic.observe("MIDDLE", bytes(16), 1.0)
     traffic.observe("ZULU", bytes(16), 1.0)
-    traffic.observe("ALPHA", bytes(16), 1.1)          # sorts first: it is the chosen row now
+    traffic.observe("ALPHA", bytes(16), 1.1)  # sorts first: it is the chosen row now
     assert view.selected_index() == 0 and view.lines(80, 10, 1.2)[2][0].startswith("> ALPHA")
     view.handle_key(curses.KEY_DOWN)
-    traffic.observe("ABLE", bytes(16), 1.3)           # the chosen channel keeps the choice
+    traffic.observe("ABLE", bytes(16), 1.3)  # the chosen channel keeps the choice
     assert view.selected == "MIDDLE" and view.lines(80, 10, 1.4)[4][0].startswith("> MIDDLE")
 
 
@@ -458,14 +462,19 @@ def test_spy_is_a_command_and_its_options_are_checked(capsys):
     assert ("spy", "spy") in cli.COMMANDS
     arguments = cli.build_parser().parse_args(["spy", "--once", "--json", "--duration", "3", "--vehicles", "2"])
     assert arguments.func is spy_cli.run and arguments.duration == 3.0 and arguments.vehicles == 2
-    assert spy_cli.watched_urls(arguments) == ["udpm://239.255.76.67:7667?ttl=0", "udpm://239.255.76.67:7668?ttl=0",
-                                               "udpm://239.255.76.67:7700?ttl=0", "udpm://239.255.76.67:7701?ttl=0"]
+    assert spy_cli.watched_urls(arguments) == [
+        "udpm://239.255.76.67:7667?ttl=0",
+        "udpm://239.255.76.67:7668?ttl=0",
+        "udpm://239.255.76.67:7700?ttl=0",
+        "udpm://239.255.76.67:7701?ttl=0",
+    ]
     same = cli.build_parser().parse_args(["spy", "--lcm-url", "memq://", "--monitor-url", "memq://"])
     assert spy_cli.watched_urls(same) == ["memq://"]
-    for bad, fragment in ((["spy", "--json"], "--json: only with --once"),
-                          (["spy", "--once", "--vehicle-url-template", "udpm://x:{port}"], "needs --vehicles"),
-                          (["spy", "--once", "--vehicles", "1", "--vehicle-url-template", "udpm://{nope}"],
-                           "--vehicle-url-template")):
+    for bad, fragment in (
+        (["spy", "--json"], "--json: only with --once"),
+        (["spy", "--once", "--vehicle-url-template", "udpm://x:{port}"], "needs --vehicles"),
+        (["spy", "--once", "--vehicles", "1", "--vehicle-url-template", "udpm://{nope}"], "--vehicle-url-template"),
+    ):
         assert cli.main(bad) == 2
         err = capsys.readouterr().err.strip().splitlines()
         assert len(err) == 1 and err[0].startswith("pigeon-swarm spy: error: ") and fragment in err[0], err
@@ -489,14 +498,17 @@ def _built_jar():
         generated = pathlib.Path(os.path.realpath(pigeon_msgs.__file__)).parent.parent.parent
         candidates.append(str(generated / "java" / "pigeon_msgs.jar"))
     import importlib.resources
+
     candidates.append(str(importlib.resources.files("pigeonlcm") / "java" / "pigeon_msgs.jar"))
     return next((path for path in candidates if path and os.path.isfile(path)), None)
 
 
 JAR = _built_jar()
-needs_jar = pytest.mark.skipif(JAR is None or shutil.which("jar") is None,
-                               reason="pigeon_msgs.jar is not built (configure found no JDK or no lcm.jar: "
-                                      "apt-get install default-jdk-headless liblcm-java) or `jar` is missing")
+needs_jar = pytest.mark.skipif(
+    JAR is None or shutil.which("jar") is None,
+    reason="pigeon_msgs.jar is not built (configure found no JDK or no lcm.jar: "
+    "apt-get install default-jdk-headless liblcm-java) or `jar` is missing",
+)
 LCM_JAR = "/usr/share/java/lcm.jar"
 JAVA_CHECK = r"""
 import java.io.*;
@@ -540,8 +552,15 @@ def test_lcm_spys_type_database_decodes_our_messages_with_the_jar(tmp_path):
     source.write_text(JAVA_CHECK)
     types = registry().types
     payloads = "".join(filled_example(message_type.message_class).encode().hex() + "\n" for message_type in types)
-    checked = subprocess.run(["java", "-cp", LCM_JAR, str(source)], input=payloads, capture_output=True, text=True,
-                             timeout=60, env=dict(os.environ, CLASSPATH=JAR), cwd=tmp_path)
+    checked = subprocess.run(
+        ["java", "-cp", LCM_JAR, str(source)],
+        input=payloads,
+        capture_output=True,
+        text=True,
+        timeout=60,
+        env=dict(os.environ, CLASSPATH=JAR),
+        cwd=tmp_path,
+    )
     assert checked.returncode == 0, checked.stderr
     results = [line.split()[1:] for line in checked.stdout.splitlines() if line.startswith("CHECK ")]
     assert results == [[message_type.name, "same"] for message_type in types], checked.stdout
@@ -549,6 +568,7 @@ def test_lcm_spys_type_database_decodes_our_messages_with_the_jar(tmp_path):
 
 # ------------------------------------------------------------------------------------------------
 # Against a real launch, inside a network namespace
+
 
 def _namespace_or_runtime_missing():
     from pigeonlcm.runtime.netns import namespace_unavailable_reason
@@ -596,10 +616,27 @@ def live_launch(tmp_path_factory):
 
     out = tmp_path_factory.mktemp("spy-launch")
     with NetworkNamespace() as namespace:
-        launcher = namespace.popen([sys.executable, "-m", "pigeonlcm.cli", "launch", "--vehicles", "4", "--duration",
-                                    str(FLIGHT_SECONDS), "--no-plots", "--log", "shared", "--out", str(out)],
-                                   stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
-                                   env=_child_environment())
+        launcher = namespace.popen(
+            [
+                sys.executable,
+                "-m",
+                "pigeonlcm.cli",
+                "launch",
+                "--vehicles",
+                "4",
+                "--duration",
+                str(FLIGHT_SECONDS),
+                "--no-plots",
+                "--log",
+                "shared",
+                "--out",
+                str(out),
+            ],
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.PIPE,
+            text=True,
+            env=_child_environment(),
+        )
         lines = []
 
         def read_stderr():
@@ -619,9 +656,13 @@ def live_launch(tmp_path_factory):
 
 def _run_json_spy(namespace, arguments):
     """`spy --once --json` started; returns once it says it is listening."""
-    process = namespace.popen([sys.executable, "-m", "pigeonlcm.cli", "spy", "--once", "--json", "--duration",
-                               str(SPY_SECONDS), *arguments], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                              env=_child_environment())
+    process = namespace.popen(
+        [sys.executable, "-m", "pigeonlcm.cli", "spy", "--once", "--json", "--duration", str(SPY_SECONDS), *arguments],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env=_child_environment(),
+    )
     line = process.stderr.readline()
     assert line.startswith("pigeon-swarm spy: listening to "), line + process.stderr.read()
     return process
@@ -634,13 +675,26 @@ def _finish(process):
 
 
 # The contract's rates (docs/launch.md): heartbeats come from the plant and each of the 4 vehicles.
-TRUE_RATES_HZ = {"NEIGHBOUR_STATE": 80.0, "GROUND_TRUTH": 50.0, "OBSTACLES": 20.0, "HEARTBEAT": 5.0,
-                 "LOOP_TIMING_PLANT": 1.0, **{f"TELEMETRY_{vehicle}": 20.0 for vehicle in range(4)},
-                 **{f"LOOP_TIMING_{vehicle}": 1.0 for vehicle in range(4)}}
-EXPECTED_TYPES = {"NEIGHBOUR_STATE": "neighbour_state_t", "GROUND_TRUTH": "ground_truth_t",
-                  "OBSTACLES": "obstacle_list_t", "HEARTBEAT": "heartbeat_t", "COMMAND": "command_t",
-                  "LOOP_TIMING_": "loop_timing_t", "TELEMETRY_": "controller_telemetry_t",
-                  "SENSORS_": "sensor_sample_t", "MOTORS_": "motor_command_t"}
+TRUE_RATES_HZ = {
+    "NEIGHBOUR_STATE": 80.0,
+    "GROUND_TRUTH": 50.0,
+    "OBSTACLES": 20.0,
+    "HEARTBEAT": 5.0,
+    "LOOP_TIMING_PLANT": 1.0,
+    **{f"TELEMETRY_{vehicle}": 20.0 for vehicle in range(4)},
+    **{f"LOOP_TIMING_{vehicle}": 1.0 for vehicle in range(4)},
+}
+EXPECTED_TYPES = {
+    "NEIGHBOUR_STATE": "neighbour_state_t",
+    "GROUND_TRUTH": "ground_truth_t",
+    "OBSTACLES": "obstacle_list_t",
+    "HEARTBEAT": "heartbeat_t",
+    "COMMAND": "command_t",
+    "LOOP_TIMING_": "loop_timing_t",
+    "TELEMETRY_": "controller_telemetry_t",
+    "SENSORS_": "sensor_sample_t",
+    "MOTORS_": "motor_command_t",
+}
 
 
 def _expected_type(channel):
@@ -657,8 +711,12 @@ def test_spy_once_json_reports_every_shared_channel_at_its_true_rate(live_launch
     namespace = live_launch
     shared = _run_json_spy(namespace, [])
     vehicles = _run_json_spy(namespace, ["--vehicles", "4"])
-    namespace.run([sys.executable, "-c", PUBLISH_COMMAND, "udpm://239.255.76.67:7667?ttl=0"], check=True, timeout=30,
-                  env=_child_environment())
+    namespace.run(
+        [sys.executable, "-c", PUBLISH_COMMAND, "udpm://239.255.76.67:7667?ttl=0"],
+        check=True,
+        timeout=30,
+        env=_child_environment(),
+    )
     snapshot, with_vehicles = _finish(shared), _finish(vehicles)
 
     channels = {entry["channel"]: entry for entry in snapshot["channels"]}
@@ -673,8 +731,8 @@ def test_spy_once_json_reports_every_shared_channel_at_its_true_rate(live_launch
         assert entry["count"] == pytest.approx(rate * SPY_SECONDS, rel=0.15, abs=1), entry
         assert entry["bandwidth_bps"] == pytest.approx(entry["rate_hz"] * entry["bytes"] / entry["count"], rel=0.05)
         senders = len(entry["senders"]) or 1
-        assert entry["age_s"] < senders / rate + 0.25, entry   # at most one period of its senders, plus slack
-    size = len(pigeon_msgs.ground_truth_t().encode())   # fixed-size arrays: every message is this long
+        assert entry["age_s"] < senders / rate + 0.25, entry  # at most one period of its senders, plus slack
+    size = len(pigeon_msgs.ground_truth_t().encode())  # fixed-size arrays: every message is this long
     assert channels["GROUND_TRUTH"]["bandwidth_bps"] == pytest.approx(50.0 * size, rel=0.10)
     assert channels["NEIGHBOUR_STATE"]["senders"] == [0, 1, 2, 3]
     assert channels["HEARTBEAT"]["senders"] == [-1, 0, 1, 2, 3]
@@ -684,8 +742,9 @@ def test_spy_once_json_reports_every_shared_channel_at_its_true_rate(live_launch
     for vehicle in snapshot["vehicles"]:
         # a vehicle out of the formation here is the flight's problem (the runtime, or a starved
         # machine: failsafe), not spy's: the message says which
-        assert vehicle["mode"] == "formation" and vehicle["sensors_fresh"] is True, \
+        assert vehicle["mode"] == "formation" and vehicle["sensors_fresh"] is True, (
             f"vehicle {vehicle['id']} is not flying the formation: {json.dumps(vehicle)[:600]}"
+        )
         assert vehicle["position_source"] == "GROUND_TRUTH" and abs(vehicle["position"][2] - 2.0) < 0.5, vehicle
         ages = vehicle["neighbour_ages_s"]
         assert len(ages) == 4 and ages[vehicle["id"]] is None
@@ -724,20 +783,24 @@ def _wait_for_screen(socket, pattern, timeout=8.0):
 @pytest.mark.skipif(shutil.which("tmux") is None, reason="tmux is not installed (apt-get install tmux)")
 def test_the_live_view_in_tmux_shows_the_channels_and_obeys_the_keys(live_launch, tmp_path):
     namespace = live_launch
-    socket = tmp_path / "tmux.socket"   # a server of our own, whose socket goes with the test's files
-    command = namespace.command(["env", f"PYTHONPATH={_child_environment()['PYTHONPATH']}", sys.executable, "-m",
-                                 "pigeonlcm.cli", "spy"])
+    socket = tmp_path / "tmux.socket"  # a server of our own, whose socket goes with the test's files
+    command = namespace.command(
+        ["env", f"PYTHONPATH={_child_environment()['PYTHONPATH']}", sys.executable, "-m", "pigeonlcm.cli", "spy"]
+    )
     started = _tmux(socket, "new-session", "-d", "-s", "spy", "-x", "140", "-y", "45", shlex.join(command))
     assert started.returncode == 0, started.stderr
     try:
         # the table (rates are checked by the JSON test: a 2 s window on a loaded 2-core machine
         # wanders more), the swarm panel below it
-        screen = _wait_for_screen(socket, r"^  NEIGHBOUR_STATE\s+neighbour_state_t\s+\d+\s+\d+\.\d "
-                                          r"(.|\n)*^  TELEMETRY_3\s+controller_telemetry_t\s+\d+\s+\d+\.\d ",
-                                  timeout=10.0)
-        assert re.search(r"^> GROUND_TRUTH\s", screen, re.M)                   # the first row is chosen
+        screen = _wait_for_screen(
+            socket,
+            r"^  NEIGHBOUR_STATE\s+neighbour_state_t\s+\d+\s+\d+\.\d "
+            r"(.|\n)*^  TELEMETRY_3\s+controller_telemetry_t\s+\d+\s+\d+\.\d ",
+            timeout=10.0,
+        )
+        assert re.search(r"^> GROUND_TRUTH\s", screen, re.M)  # the first row is chosen
         assert "swarm: 4 vehicle(s)" in screen and re.search(r"^ +3 .*GROUND_TRUTH +formation", screen, re.M)
-        assert len(screen.splitlines()[0]) > 80                                  # the view uses the 140 columns
+        assert len(screen.splitlines()[0]) > 80  # the view uses the 140 columns
 
         _tmux(socket, "send-keys", "-t", "spy", "End", "Enter")
         screen = _wait_for_screen(socket, r"^TELEMETRY_3  pigeon_msgs\.controller_telemetry_t  message \d+")

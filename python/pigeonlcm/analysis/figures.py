@@ -54,8 +54,7 @@ def avoidance_spans(axes, times: np.ndarray, active: np.ndarray, label: str = "a
     edges = np.flatnonzero(np.diff(np.concatenate([[0], active.astype(int), [0]])))
     for number, (start, stop) in enumerate(zip(edges[::2], edges[1::2])):
         end_time = times[min(stop, len(times) - 1)]
-        axes.axvspan(times[start], end_time, color="tab:orange", alpha=0.15, lw=0,
-                     label=label if number == 0 else None)
+        axes.axvspan(times[start], end_time, color="tab:orange", alpha=0.15, lw=0, label=label if number == 0 else None)
 
 
 def compact_png(path: str) -> str:

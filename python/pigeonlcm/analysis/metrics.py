@@ -10,10 +10,10 @@ from typing import Any, Dict, List, Optional, Tuple
 
 import numpy as np
 
-DEFAULT_VEHICLE_RADIUS = 0.25          # m
-FORMATION_ERROR_THRESHOLD = 0.2        # m, "in formation" below this RMS shape error
-RECOVERY_HOLD_TIME = 1.0               # s, the error must stay under the threshold this long
-FINAL_ERROR_WINDOW = 1.0               # s, the final error is averaged over this last stretch
+DEFAULT_VEHICLE_RADIUS = 0.25  # m
+FORMATION_ERROR_THRESHOLD = 0.2  # m, "in formation" below this RMS shape error
+RECOVERY_HOLD_TIME = 1.0  # s, the error must stay under the threshold this long
+FINAL_ERROR_WINDOW = 1.0  # s, the final error is averaged over this last stretch
 
 METRIC_KEYS = (
     "min_inter_vehicle_distance_m",
@@ -47,7 +47,7 @@ def _pair_distance_blocks(positions: np.ndarray, max_elements: int = 3_000_000):
     first, second = np.triu_indices(positions.shape[1], k=1)
     step = max(1, max_elements // max(3 * len(first), 1))
     for start in range(0, positions.shape[0], step):
-        block = positions[start:start + step]
+        block = positions[start : start + step]
         yield start, np.linalg.norm(block[:, first, :] - block[:, second, :], axis=-1)
 
 
@@ -57,7 +57,7 @@ def minimum_pair_distances(positions: np.ndarray) -> np.ndarray:
     result = np.full(positions.shape[0], np.inf)
     for start, block in _pair_distance_blocks(positions):
         if block.shape[1]:
-            result[start:start + len(block)] = block.min(axis=1)
+            result[start : start + len(block)] = block.min(axis=1)
     return result
 
 
@@ -72,8 +72,9 @@ def count_episodes(condition: np.ndarray, previous: Optional[np.ndarray] = None)
     return int(first_row.sum() + np.logical_and(condition[1:], ~condition[:-1]).sum())
 
 
-def avoidance_active(detected_obstacles: Optional[np.ndarray], collision_active: Optional[np.ndarray],
-                     sample_count: int) -> np.ndarray:
+def avoidance_active(
+    detected_obstacles: Optional[np.ndarray], collision_active: Optional[np.ndarray], sample_count: int
+) -> np.ndarray:
     """(T,) True while any vehicle has an obstacle in view or engaged, or a neighbour within R_c."""
     active = np.zeros(sample_count, dtype=bool)
     for telemetry in (detected_obstacles, collision_active):
@@ -82,8 +83,9 @@ def avoidance_active(detected_obstacles: Optional[np.ndarray], collision_active:
     return active
 
 
-def recovery_time(times: np.ndarray, error: np.ndarray, active: np.ndarray, threshold: float,
-                  hold_time: float) -> tuple[Optional[float], Optional[bool], Optional[float]]:
+def recovery_time(
+    times: np.ndarray, error: np.ndarray, active: np.ndarray, threshold: float, hold_time: float
+) -> tuple[Optional[float], Optional[bool], Optional[float]]:
     """(recovery time, recovered, end of avoidance). Avoidance ends at the first sample after the
     last active one; recovery is the first time from then on at which the error stays below the
     threshold for hold_time. (None, None, None) when nothing was avoided; (None, False, end) when
@@ -116,12 +118,19 @@ def _finite_or_none(value: float) -> Optional[float]:
     return float(value) if math.isfinite(value) else None
 
 
-def compute_metrics(times: np.ndarray, positions: np.ndarray, velocities: np.ndarray,
-                    reference_positions: np.ndarray, obstacle_clearances: Optional[np.ndarray] = None,
-                    detected_obstacles: Optional[np.ndarray] = None, collision_active: Optional[np.ndarray] = None,
-                    vehicle_radius: float = DEFAULT_VEHICLE_RADIUS,
-                    formation_threshold: float = FORMATION_ERROR_THRESHOLD,
-                    hold_time: float = RECOVERY_HOLD_TIME, final_window: float = FINAL_ERROR_WINDOW) -> Dict[str, Any]:
+def compute_metrics(
+    times: np.ndarray,
+    positions: np.ndarray,
+    velocities: np.ndarray,
+    reference_positions: np.ndarray,
+    obstacle_clearances: Optional[np.ndarray] = None,
+    detected_obstacles: Optional[np.ndarray] = None,
+    collision_active: Optional[np.ndarray] = None,
+    vehicle_radius: float = DEFAULT_VEHICLE_RADIUS,
+    formation_threshold: float = FORMATION_ERROR_THRESHOLD,
+    hold_time: float = RECOVERY_HOLD_TIME,
+    final_window: float = FINAL_ERROR_WINDOW,
+) -> Dict[str, Any]:
     """The metrics.json dictionary (JSON-ready: None for what does not apply or is not finite).
 
     times (T,), positions/velocities/reference_positions (T, N, 3), obstacle_clearances (T, N)
@@ -166,8 +175,9 @@ def compute_metrics(times: np.ndarray, positions: np.ndarray, velocities: np.nda
     recovery, recovered, _ = recovery_time(times, error, active, formation_threshold, hold_time)
 
     max_speed = float(np.max(np.linalg.norm(velocities, axis=-1))) if velocities.size else 0.0
-    success = (vehicle_vehicle == 0 and vehicle_obstacle == 0 and final_error < formation_threshold
-               and recovered is not False)
+    success = (
+        vehicle_vehicle == 0 and vehicle_obstacle == 0 and final_error < formation_threshold and recovered is not False
+    )
     return {
         "min_inter_vehicle_distance_m": _finite_or_none(min_distance),
         "min_obstacle_clearance_m": _finite_or_none(min_clearance),

@@ -45,7 +45,8 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="pigeon-swarm",
         description="Formation tracking with collision and obstacle avoidance for quadrotor swarms "
-                    "(Qi et al., IEEE RA-L 2022).")
+        "(Qi et al., IEEE RA-L 2022).",
+    )
     parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
     subparsers.required = True

@@ -72,8 +72,9 @@ def positive_integer(text: str, maximum: Optional[int] = None, expected: str = "
 
 def vehicle_count(text: str) -> int:
     """argparse type of --vehicles: a positive integer up to MAX_VEHICLES."""
-    return positive_integer(text, MAX_VEHICLES,
-                            f"1 to {MAX_VEHICLES} vehicles (the messages' fixed arrays hold {MAX_VEHICLES})")
+    return positive_integer(
+        text, MAX_VEHICLES, f"1 to {MAX_VEHICLES} vehicles (the messages' fixed arrays hold {MAX_VEHICLES})"
+    )
 
 
 def positive_seconds(text: str) -> float:

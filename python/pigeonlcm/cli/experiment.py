@@ -18,25 +18,40 @@ DEFAULT_SEEDS = 5
 
 def _add_run_options(parser: argparse.ArgumentParser, default_out: str) -> None:
     parser.add_argument("--out", metavar="DIR", default=None, help=f"output directory (default {default_out})")
-    parser.add_argument("--seeds", type=positive_integer, default=DEFAULT_SEEDS, metavar="K",
-                        help=f"fly seeds 1..K of every variant (default {DEFAULT_SEEDS})")
-    parser.add_argument("--jobs", type=positive_integer, default=1, metavar="J",
-                        help="worker processes for lockstep runs (default 1)")
-    parser.add_argument("--runtime", choices=RUNTIMES, default="lockstep",
-                        help="lockstep: the deterministic simulator (default); launch: the distributed runtime, one "
-                             "process per vehicle over LCM, in real time (the paper's law only)")
+    parser.add_argument(
+        "--seeds",
+        type=positive_integer,
+        default=DEFAULT_SEEDS,
+        metavar="K",
+        help=f"fly seeds 1..K of every variant (default {DEFAULT_SEEDS})",
+    )
+    parser.add_argument(
+        "--jobs", type=positive_integer, default=1, metavar="J", help="worker processes for lockstep runs (default 1)"
+    )
+    parser.add_argument(
+        "--runtime",
+        choices=RUNTIMES,
+        default="lockstep",
+        help="lockstep: the deterministic simulator (default); launch: the distributed runtime, one "
+        "process per vehicle over LCM, in real time (the paper's law only)",
+    )
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
-    parser.add_argument("--check", action="store_true",
-                        help="exit with status 1 when a variant held to the paper's claim does not meet it")
+    parser.add_argument(
+        "--check",
+        action="store_true",
+        help="exit with status 1 when a variant held to the paper's claim does not meet it",
+    )
 
 
 def register(subparsers, name: str) -> None:
     parser = subparsers.add_parser(
-        name, help="reproduce the paper's experiments (Figs. 7-21) with figures and metrics",
+        name,
+        help="reproduce the paper's experiments (Figs. 7-21) with figures and metrics",
         description="Run the paper's experiments in the lockstep simulator (or the distributed runtime): every variant "
-                    "(the paper's gains, tuned gains, parameter cases, the APF and MPC baselines) over K seeds, with "
-                    "the paper's figures and metrics.json; `all` also writes the report of docs/results.md. "
-                    "See docs/experiments.md.")
+        "(the paper's gains, tuned gains, parameter cases, the APF and MPC baselines) over K seeds, with "
+        "the paper's figures and metrics.json; `all` also writes the report of docs/results.md. "
+        "See docs/experiments.md.",
+    )
     commands = parser.add_subparsers(dest="experiment_command", metavar="ACTION")
     commands.required = True
     listing = commands.add_parser("list", help="list the experiments")
@@ -47,9 +62,13 @@ def register(subparsers, name: str) -> None:
     single.set_defaults(func=run_one)
     every = commands.add_parser("all", help="run every experiment and write the results report")
     _add_run_options(every, "./out/experiments")
-    every.add_argument("--report", metavar="PATH", default=None,
-                       help="also write the report here, its figures into a directory named after it beside it "
-                            "(e.g. docs/results.md and docs/results/); the report DIR/results.md is always written")
+    every.add_argument(
+        "--report",
+        metavar="PATH",
+        default=None,
+        help="also write the report here, its figures into a directory named after it beside it "
+        "(e.g. docs/results.md and docs/results/); the report DIR/results.md is always written",
+    )
     every.set_defaults(func=run_all)
 
 
@@ -60,8 +79,10 @@ def run_list(args: argparse.Namespace) -> int:
     for experiment in EXPERIMENTS:
         print(f"{experiment.name.ljust(width)}  {experiment.figures_of_paper:<12} {experiment.title}")
         for variant in experiment.variants:
-            print(f"{'':{width}}    - {variant.label} [{variant.role}] ({variant.scenario}"
-                  f"{', tuned' if variant.tuned else ''})")
+            print(
+                f"{'':{width}}    - {variant.label} [{variant.role}] ({variant.scenario}"
+                f"{', tuned' if variant.tuned else ''})"
+            )
     return 0
 
 
@@ -88,12 +109,15 @@ def _check_runtime(runtime: str) -> None:
         from pigeonlcm.experiments.runner import launch_available
 
         if launch_available() is None:
-            raise UsageError("--runtime launch: not available in this installation (pigeonlcm.runtime.launcher has no "
-                             "launch()); use --runtime lockstep")
+            raise UsageError(
+                "--runtime launch: not available in this installation (pigeonlcm.runtime.launcher has no "
+                "launch()); use --runtime lockstep"
+            )
 
 
-def _run(experiments, args: argparse.Namespace, directory: str, nested: bool,
-         finish: Callable[[list, str], None]) -> list:
+def _run(
+    experiments, args: argparse.Namespace, directory: str, nested: bool, finish: Callable[[list, str], None]
+) -> list:
     """Flies the experiments into a staged copy of directory (each in its own subdirectory when
     nested), calls finish(results, staging directory) before the files are moved into place, and
     returns the results."""
@@ -116,6 +140,7 @@ def _run(experiments, args: argparse.Namespace, directory: str, nested: bool,
     results = []
     with staged_output_directory(directory) as staging:
         for experiment in experiments:
+
             def on_run(label: str, seed: int, seconds: float, name: str = experiment.name) -> None:
                 nonlocal flown
                 flown += seconds
@@ -124,9 +149,14 @@ def _run(experiments, args: argparse.Namespace, directory: str, nested: bool,
                     bar.update(flown)
 
             try:
-                result = run_experiment(experiment, seeds, jobs=args.jobs, runtime=args.runtime,
-                                        launch_directory=os.path.join(os.path.abspath(directory), "launch"),
-                                        on_run=on_run)
+                result = run_experiment(
+                    experiment,
+                    seeds,
+                    jobs=args.jobs,
+                    runtime=args.runtime,
+                    launch_directory=os.path.join(os.path.abspath(directory), "launch"),
+                    on_run=on_run,
+                )
             except RuntimeUnavailable as error:
                 raise UsageError(str(error)) from None
             write_experiment(result, os.path.join(staging, experiment.name) if nested else staging)
@@ -145,8 +175,9 @@ def _print_summary(results) -> bool:
 
     all_met = True
     for result in results:
-        print(f"{result.experiment.name} ({result.experiment.figures_of_paper}): paper: "
-              f"{result.experiment.paper_outcome}")
+        print(
+            f"{result.experiment.name} ({result.experiment.figures_of_paper}): paper: {result.experiment.paper_outcome}"
+        )
         for variant in result.variants:
             summary = variant.summary
             if variant.skipped:
@@ -155,11 +186,13 @@ def _print_summary(results) -> bool:
             clearance = summary["min_obstacle_clearance_m"]
             separation = summary["min_inter_vehicle_distance_m"]
             recovery = summary["formation_recovery_time_s"]
-            print(f"  {variant.variant.label} [{variant.variant.role}]: success {summary['success_rate']:.2f}, "
-                  f"collisions {summary['collisions']['vehicle_vehicle']} v-v / "
-                  f"{summary['collisions']['vehicle_obstacle']} v-o, "
-                  f"smallest v-v {_show(separation['worst'])} m, v-o {_show(clearance['worst'])} m, "
-                  f"recovery mean {_show(recovery['mean'])} s worst {_show(recovery['worst'])} s")
+            print(
+                f"  {variant.variant.label} [{variant.variant.role}]: success {summary['success_rate']:.2f}, "
+                f"collisions {summary['collisions']['vehicle_vehicle']} v-v / "
+                f"{summary['collisions']['vehicle_obstacle']} v-o, "
+                f"smallest v-v {_show(separation['worst'])} m, v-o {_show(clearance['worst'])} m, "
+                f"recovery mean {_show(recovery['mean'])} s worst {_show(recovery['worst'])} s"
+            )
             if variant.variant.role == CLAIM and variant.runs:
                 all_met &= check_claim(variant)[0]
         print(f"  claim: {claim_sentence(result)}")
@@ -190,10 +223,12 @@ def run_all(args: argparse.Namespace) -> int:
     check_output_directory(directory)
     if args.report is not None:
         check_output_directory(os.path.dirname(os.path.abspath(args.report)))
-    command = " ".join(["pigeon-swarm experiment all"] + (["--seeds", str(args.seeds)] if args.seeds != DEFAULT_SEEDS
-                                                           else []) +
-                       (["--runtime", args.runtime] if args.runtime != "lockstep" else []) +
-                       (["--report", args.report] if args.report else []))
+    command = " ".join(
+        ["pigeon-swarm experiment all"]
+        + (["--seeds", str(args.seeds)] if args.seeds != DEFAULT_SEEDS else [])
+        + (["--runtime", args.runtime] if args.runtime != "lockstep" else [])
+        + (["--report", args.report] if args.report else [])
+    )
     seeds = list(range(1, args.seeds + 1))
 
     def finish(results: list, staging: str) -> None:
@@ -205,8 +240,10 @@ def run_all(args: argparse.Namespace) -> int:
     if args.report is not None:
         # The report elsewhere gets its own copies of the figures, now in DIR.
         for result in results:
-            result.figures = {stem: os.path.join(directory, result.experiment.name, os.path.basename(path))
-                              for stem, path in result.figures.items()}
+            result.figures = {
+                stem: os.path.join(directory, result.experiment.name, os.path.basename(path))
+                for stem, path in result.figures.items()
+            }
         write_report(results, args.report, seeds, command)
         print(f"wrote {args.report}", file=sys.stderr)
     print(f"wrote {directory}", file=sys.stderr)

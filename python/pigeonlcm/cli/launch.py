@@ -26,35 +26,73 @@ def register(subparsers, name: str) -> None:
     from pigeonlcm.runtime.bus import DEFAULT_LCM_URL, DEFAULT_MONITOR_URL, DEFAULT_VEHICLE_URL_TEMPLATE
 
     parser = subparsers.add_parser(
-        name, help="fly a scenario with one process per vehicle over LCM, in real time",
+        name,
+        help="fly a scenario with one process per vehicle over LCM, in real time",
         description="Start the plant, one process per vehicle and a logger, fly the scenario in real time over "
-                    "LCM UDP multicast, and write its summary, metrics, plots and LCM log. See docs/launch.md.")
-    parser.add_argument("--vehicles", type=vehicle_count, default=None, metavar="N",
-                        help="number of vehicles (default: the scenario's; other counts need a formation shape)")
-    parser.add_argument("--scenario", metavar="FILE", default=None,
-                        help="scenario YAML (default: the paper's four-vehicle square, four-square-static)")
-    parser.add_argument("--duration", type=positive_seconds, default=None, metavar="S",
-                        help="flight time in seconds (default: the scenario's)")
-    parser.add_argument("--lcm-url", default=DEFAULT_LCM_URL, metavar="URL",
-                        help=f"shared LCM URL, the vehicles' WLAN: neighbour state, obstacles, commands "
-                             f"(default {DEFAULT_LCM_URL})")
-    parser.add_argument("--monitor-url", default=DEFAULT_MONITOR_URL, metavar="URL",
-                        help="LCM URL of what no vehicle reads: ground truth, telemetry, loop timing, heartbeats "
-                             f"(default {DEFAULT_MONITOR_URL})")
-    parser.add_argument("--vehicle-url-template", default=DEFAULT_VEHICLE_URL_TEMPLATE, metavar="T",
-                        help="per-vehicle LCM URL for sensors and motors; {port} is 7700 + id "
-                             f"(default {DEFAULT_VEHICLE_URL_TEMPLATE})")
+        "LCM UDP multicast, and write its summary, metrics, plots and LCM log. See docs/launch.md.",
+    )
+    parser.add_argument(
+        "--vehicles",
+        type=vehicle_count,
+        default=None,
+        metavar="N",
+        help="number of vehicles (default: the scenario's; other counts need a formation shape)",
+    )
+    parser.add_argument(
+        "--scenario",
+        metavar="FILE",
+        default=None,
+        help="scenario YAML (default: the paper's four-vehicle square, four-square-static)",
+    )
+    parser.add_argument(
+        "--duration",
+        type=positive_seconds,
+        default=None,
+        metavar="S",
+        help="flight time in seconds (default: the scenario's)",
+    )
+    parser.add_argument(
+        "--lcm-url",
+        default=DEFAULT_LCM_URL,
+        metavar="URL",
+        help=f"shared LCM URL, the vehicles' WLAN: neighbour state, obstacles, commands (default {DEFAULT_LCM_URL})",
+    )
+    parser.add_argument(
+        "--monitor-url",
+        default=DEFAULT_MONITOR_URL,
+        metavar="URL",
+        help="LCM URL of what no vehicle reads: ground truth, telemetry, loop timing, heartbeats "
+        f"(default {DEFAULT_MONITOR_URL})",
+    )
+    parser.add_argument(
+        "--vehicle-url-template",
+        default=DEFAULT_VEHICLE_URL_TEMPLATE,
+        metavar="T",
+        help="per-vehicle LCM URL for sensors and motors; {port} is 7700 + id "
+        f"(default {DEFAULT_VEHICLE_URL_TEMPLATE})",
+    )
     parser.add_argument("--out", metavar="DIR", default=None, help="output directory (default ./out/launch-NAME)")
-    parser.add_argument("--realtime", action="store_true",
-                        help="ask the processes for real-time scheduling and locked memory where permitted")
+    parser.add_argument(
+        "--realtime",
+        action="store_true",
+        help="ask the processes for real-time scheduling and locked memory where permitted",
+    )
     parser.add_argument("--seed", type=seed_argument, default=None, help="override the scenario's seed")
     parser.add_argument("--no-plots", action="store_true", help="write no PNG plots")
-    parser.add_argument("--log", choices=("all", "shared"), default="all",
-                        help="log every URL (default) or only the shared and monitor ones, without the 250 Hz "
-                             "SENSORS_<I> and MOTORS_<I> of each vehicle (for large swarms)")
-    parser.add_argument("--stop-grace", type=positive_seconds, default=5.0, metavar="S",
-                        help="seconds a process gets to exit on COMMAND stop, and again on SIGTERM, before it is "
-                             "killed (default 5)")
+    parser.add_argument(
+        "--log",
+        choices=("all", "shared"),
+        default="all",
+        help="log every URL (default) or only the shared and monitor ones, without the 250 Hz "
+        "SENSORS_<I> and MOTORS_<I> of each vehicle (for large swarms)",
+    )
+    parser.add_argument(
+        "--stop-grace",
+        type=positive_seconds,
+        default=5.0,
+        metavar="S",
+        help="seconds a process gets to exit on COMMAND stop, and again on SIGTERM, before it is killed (default 5)",
+    )
     parser.set_defaults(func=run)
 
 
@@ -70,8 +108,10 @@ def load_launch_scenario(path, vehicles, duration) -> Scenario:
         raise UsageError(f"--scenario: {source!r}: expected a readable scenario file ({error.strerror})") from None
     if scenario.controller.kind != "paper":
         # The vehicle node runs the paper's law only; the baselines fly in the lockstep simulator.
-        raise UsageError(f"{source}: controller.kind: {scenario.controller.kind!r}: expected 'paper' "
-                         "(the distributed runtime flies the paper's law; use pigeon-swarm simulate for baselines)")
+        raise UsageError(
+            f"{source}: controller.kind: {scenario.controller.kind!r}: expected 'paper' "
+            "(the distributed runtime flies the paper's law; use pigeon-swarm simulate for baselines)"
+        )
     try:
         if vehicles is not None:
             scenario = resized_scenario(scenario, vehicles)
@@ -81,16 +121,23 @@ def load_launch_scenario(path, vehicles, duration) -> Scenario:
 
 
 def run(args: argparse.Namespace) -> int:
-    from pigeonlcm.runtime.launcher import LaunchOptions, launch, print_summary
+    from pigeonlcm.runtime.launch_options import LaunchOptions
+    from pigeonlcm.runtime.launcher import launch, print_summary
     from pigeonlcm.runtime.processes import LaunchError
 
     scenario = load_launch_scenario(args.scenario, args.vehicles, args.duration)
     directory = args.out if args.out is not None else os.path.join("out", f"launch-{scenario.name}")
     check_output_directory(directory)
-    options = LaunchOptions(lcm_url=args.lcm_url, monitor_url=args.monitor_url,
-                            vehicle_url_template=args.vehicle_url_template,
-                            realtime=args.realtime, seed=args.seed, plots=not args.no_plots,
-                            stop_grace=args.stop_grace, log_vehicle_urls=args.log == "all")
+    options = LaunchOptions(
+        lcm_url=args.lcm_url,
+        monitor_url=args.monitor_url,
+        vehicle_url_template=args.vehicle_url_template,
+        realtime=args.realtime,
+        seed=args.seed,
+        plots=not args.no_plots,
+        stop_grace=args.stop_grace,
+        log_vehicle_urls=args.log == "all",
+    )
     try:
         result = launch(scenario, directory, options)
     except LaunchError as error:
@@ -100,6 +147,8 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError(f"{args.scenario or default_scenario_path()}: {error}") from None
     if result.summary is not None:
         print_summary(result.summary, sys.stdout)
-    print(f"pigeon-swarm launch: {'ok' if result.exit_code == 0 else 'FAILED'} ({result.end_reason}); "
-          f"wrote {directory}", file=sys.stderr)
+    print(
+        f"pigeon-swarm launch: {'ok' if result.exit_code == 0 else 'FAILED'} ({result.end_reason}); wrote {directory}",
+        file=sys.stderr,
+    )
     return result.exit_code

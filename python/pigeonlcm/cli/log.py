@@ -27,22 +27,33 @@ def _positive_speed(text: str) -> float:
 
 def register(subparsers, name: str) -> None:
     parser = subparsers.add_parser(
-        name, help="inspect, plot, export, replay and check LCM log files",
+        name,
+        help="inspect, plot, export, replay and check LCM log files",
         description="Tools over LCM event logs (pigeon-logger, lcm-logger). Messages are recognised by "
-                    "their fingerprint among the pigeon_msgs types (and --types packages). See docs/logs.md.")
+        "their fingerprint among the pigeon_msgs types (and --types packages). See docs/logs.md.",
+    )
     commands = parser.add_subparsers(dest="log_command", metavar="SUBCOMMAND")
     commands.required = True
 
     def add(name: str, help_text: str, function, channel: bool = False):
         command = commands.add_parser(name, help=help_text, description=help_text[0].upper() + help_text[1:] + ".")
         command.add_argument("file", metavar="FILE", help="LCM log file")
-        command.add_argument("--types", metavar="PACKAGE", action="append", default=[],
-                             help="also recognise the types of this lcm-gen Python package (a module name, "
-                                  "or the package's directory); repeatable")
+        command.add_argument(
+            "--types",
+            metavar="PACKAGE",
+            action="append",
+            default=[],
+            help="also recognise the types of this lcm-gen Python package (a module name, "
+            "or the package's directory); repeatable",
+        )
         if channel:
-            command.add_argument("--channel", metavar="REGEX", default=None,
-                                 help="only channels whose whole name matches this regular expression "
-                                      "(as LCM subscriptions: TELEMETRY_.*)")
+            command.add_argument(
+                "--channel",
+                metavar="REGEX",
+                default=None,
+                help="only channels whose whole name matches this regular expression "
+                "(as LCM subscriptions: TELEMETRY_.*)",
+            )
         command.set_defaults(func=function)
         return command
 
@@ -51,35 +62,54 @@ def register(subparsers, name: str) -> None:
 
     show = add("show", "print the decoded messages of a log", run_show, channel=True)
     show.add_argument("--json", action="store_true", help="one JSON object per message (JSON lines)")
-    show.add_argument("--fields", metavar="NAMES", default=None,
-                      help="comma-separated top-level fields to print (default: all)")
-    show.add_argument("--limit", metavar="N", type=positive_integer, default=None,
-                      help="stop after N messages")
-    show.add_argument("--items", metavar="N", type=positive_integer, default=6,
-                      help="table mode: array elements shown per cell before eliding (default 6)")
+    show.add_argument(
+        "--fields", metavar="NAMES", default=None, help="comma-separated top-level fields to print (default: all)"
+    )
+    show.add_argument("--limit", metavar="N", type=positive_integer, default=None, help="stop after N messages")
+    show.add_argument(
+        "--items",
+        metavar="N",
+        type=positive_integer,
+        default=6,
+        help="table mode: array elements shown per cell before eliding (default 6)",
+    )
 
-    plot = add("plot", "plot the paths, inter-vehicle distances, obstacle clearance and loop timing of a "
-                       "recorded flight", run_plot)
+    plot = add(
+        "plot",
+        "plot the paths, inter-vehicle distances, obstacle clearance and loop timing of a recorded flight",
+        run_plot,
+    )
     plot.add_argument("--out", metavar="DIR", default=None, help="output directory (default FILE_STEM_plots)")
 
-    export = add("export", "write one CSV or Parquet file per channel with the messages' flattened fields",
-                 run_export, channel=True)
+    export = add(
+        "export",
+        "write one CSV or Parquet file per channel with the messages' flattened fields",
+        run_export,
+        channel=True,
+    )
     export.add_argument("--format", choices=("csv", "parquet"), default="csv", help="file format (default csv)")
-    export.add_argument("--out", metavar="DIR", default=None,
-                        help="output directory (default FILE_STEM_csv or FILE_STEM_parquet)")
+    export.add_argument(
+        "--out", metavar="DIR", default=None, help="output directory (default FILE_STEM_csv or FILE_STEM_parquet)"
+    )
 
-    replay = add("replay", "republish a log's messages with their original timing, like lcm-logplayer",
-                 run_replay, channel=True)
-    replay.add_argument("--speed", metavar="X", type=_positive_speed, default=1.0,
-                        help="time scale: 2 plays twice as fast (default 1)")
-    replay.add_argument("--lcm-url", metavar="URL", default=None,
-                        help="LCM provider URL (default: $LCM_DEFAULT_URL or LCM's default)")
+    replay = add(
+        "replay", "republish a log's messages with their original timing, like lcm-logplayer", run_replay, channel=True
+    )
+    replay.add_argument(
+        "--speed", metavar="X", type=_positive_speed, default=1.0, help="time scale: 2 plays twice as fast (default 1)"
+    )
+    replay.add_argument(
+        "--lcm-url", metavar="URL", default=None, help="LCM provider URL (default: $LCM_DEFAULT_URL or LCM's default)"
+    )
     replay.add_argument("--quiet", action="store_true", help="no summary on stderr")
 
     check = add("check", "integrity report of a log; exits 1 when it is damaged", run_check)
     check.add_argument("--json", action="store_true", help="print the report as one JSON object")
-    check.add_argument("--strict", action="store_true",
-                       help="also exit 1 on warnings (unknown types, timestamps backwards, sequence gaps)")
+    check.add_argument(
+        "--strict",
+        action="store_true",
+        help="also exit 1 on warnings (unknown types, timestamps backwards, sequence gaps)",
+    )
 
 
 def _log_file(path: str) -> str:
@@ -139,8 +169,9 @@ def run_show(args) -> int:
     path = _log_file(args.file)
     pattern = _channel_pattern(args)
     registry = _registry(args)
-    fields: Optional[List[str]] = [name.strip() for name in args.fields.split(",") if name.strip()] \
-        if args.fields else None
+    fields: Optional[List[str]] = (
+        [name.strip() for name in args.fields.split(",") if name.strip()] if args.fields else None
+    )
     shown = 0
     try:
         with LogReader(path) as reader:
@@ -206,11 +237,17 @@ def run_export(args) -> int:
     for name, rows in sorted(result.files.items()):
         print(f"{os.path.join(directory, name)}: {rows} rows")
     if result.unknown_skipped:
-        print(f"pigeon-swarm log export: {result.unknown_skipped} message(s) of unknown type not exported "
-              f"(see `pigeon-swarm log info`)", file=sys.stderr)
+        print(
+            f"pigeon-swarm log export: {result.unknown_skipped} message(s) of unknown type not exported "
+            f"(see `pigeon-swarm log info`)",
+            file=sys.stderr,
+        )
     if result.undecodable_skipped:
-        print(f"pigeon-swarm log export: {result.undecodable_skipped} undecodable message(s) not exported "
-              f"(see `pigeon-swarm log check`)", file=sys.stderr)
+        print(
+            f"pigeon-swarm log export: {result.undecodable_skipped} undecodable message(s) not exported "
+            f"(see `pigeon-swarm log check`)",
+            file=sys.stderr,
+        )
     return 0
 
 
@@ -232,9 +269,12 @@ def run_replay(args) -> int:
     integrity: List[LogIntegrity] = []
     result = replay_log(path, instance.publish, args.speed, pattern, integrity_out=integrity)
     if not args.quiet:
-        print(f"pigeon-swarm log replay: published {result.published} message(s), {result.log_seconds:.3f} s of "
-              f"log in {result.wall_seconds:.3f} s (speed {args.speed:g}); worst lateness "
-              f"{result.latest_seconds * 1e3:.1f} ms", file=sys.stderr)
+        print(
+            f"pigeon-swarm log replay: published {result.published} message(s), {result.log_seconds:.3f} s of "
+            f"log in {result.wall_seconds:.3f} s (speed {args.speed:g}); worst lateness "
+            f"{result.latest_seconds * 1e3:.1f} ms",
+            file=sys.stderr,
+        )
         for line in format_integrity(integrity[0]):
             print(f"pigeon-swarm log replay: {line}", file=sys.stderr)
     return 0

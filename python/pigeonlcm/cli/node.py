@@ -15,20 +15,30 @@ from typing import List
 
 from pigeonlcm.cli.arguments import UsageError, positive_seconds, seed_argument, vehicle_count
 
-HELP = {"vehicle": "run one vehicle process of the distributed runtime (pigeon-vehicle-node)",
-        "plant": "run the plant process of the distributed runtime (pigeon-plant-node)"}
+HELP = {
+    "vehicle": "run one vehicle process of the distributed runtime (pigeon-vehicle-node)",
+    "plant": "run the plant process of the distributed runtime (pigeon-plant-node)",
+}
 
 
 def register(subparsers, name: str) -> None:
     """Registers `vehicle` or `plant` (name): the two roles this module runs."""
     help_text = HELP[name]
-    parser = subparsers.add_parser(name, help=help_text, description=help_text[0].upper() + help_text[1:] +
-                                   ", with the configuration of a launch or of a scenario. See docs/launch.md.")
+    parser = subparsers.add_parser(
+        name,
+        help=help_text,
+        description=help_text[0].upper()
+        + help_text[1:]
+        + ", with the configuration of a launch or of a scenario. See docs/launch.md.",
+    )
     if name == "vehicle":
         parser.add_argument("--id", type=int, required=True, metavar="I", help="the vehicle's id, 0 .. N-1")
     else:
-        parser.add_argument("--autostart", action="store_true",
-                            help="start the flight clock at once instead of on COMMAND start from a launcher")
+        parser.add_argument(
+            "--autostart",
+            action="store_true",
+            help="start the flight clock at once instead of on COMMAND start from a launcher",
+        )
     _add_common_options(parser)
     parser.set_defaults(func=run, role=name)
 
@@ -36,23 +46,44 @@ def register(subparsers, name: str) -> None:
 def _add_common_options(parser: argparse.ArgumentParser) -> None:
     from pigeonlcm.runtime.bus import DEFAULT_LCM_URL, DEFAULT_MONITOR_URL, DEFAULT_VEHICLE_URL_TEMPLATE
 
-    parser.add_argument("--config", metavar="FILE.json", default=None,
-                        help="the runtime configuration a launch wrote (DIR/config.json); excludes the scenario options")
-    parser.add_argument("--scenario", metavar="FILE", default=None,
-                        help="scenario YAML (default: the paper's four-vehicle square)")
-    parser.add_argument("--vehicles", type=vehicle_count, default=None, metavar="N",
-                        help="number of vehicles (default: the scenario's)")
-    parser.add_argument("--duration", type=positive_seconds, default=None, metavar="S",
-                        help="flight time in seconds (default: the scenario's)")
+    parser.add_argument(
+        "--config",
+        metavar="FILE.json",
+        default=None,
+        help="the runtime configuration a launch wrote (DIR/config.json); excludes the scenario options",
+    )
+    parser.add_argument(
+        "--scenario", metavar="FILE", default=None, help="scenario YAML (default: the paper's four-vehicle square)"
+    )
+    parser.add_argument(
+        "--vehicles", type=vehicle_count, default=None, metavar="N", help="number of vehicles (default: the scenario's)"
+    )
+    parser.add_argument(
+        "--duration",
+        type=positive_seconds,
+        default=None,
+        metavar="S",
+        help="flight time in seconds (default: the scenario's)",
+    )
     parser.add_argument("--seed", type=seed_argument, default=None, help="override the scenario's seed")
-    parser.add_argument("--lcm-url", default=DEFAULT_LCM_URL, metavar="URL",
-                        help=f"shared LCM URL (default {DEFAULT_LCM_URL})")
-    parser.add_argument("--monitor-url", default=DEFAULT_MONITOR_URL, metavar="URL",
-                        help=f"monitor LCM URL (default {DEFAULT_MONITOR_URL})")
-    parser.add_argument("--vehicle-url-template", default=DEFAULT_VEHICLE_URL_TEMPLATE, metavar="T",
-                        help=f"per-vehicle LCM URL, {{port}} = 7700 + id (default {DEFAULT_VEHICLE_URL_TEMPLATE})")
-    parser.add_argument("--realtime", action="store_true",
-                        help="SCHED_FIFO, locked memory and a CPU latency request where permitted")
+    parser.add_argument(
+        "--lcm-url", default=DEFAULT_LCM_URL, metavar="URL", help=f"shared LCM URL (default {DEFAULT_LCM_URL})"
+    )
+    parser.add_argument(
+        "--monitor-url",
+        default=DEFAULT_MONITOR_URL,
+        metavar="URL",
+        help=f"monitor LCM URL (default {DEFAULT_MONITOR_URL})",
+    )
+    parser.add_argument(
+        "--vehicle-url-template",
+        default=DEFAULT_VEHICLE_URL_TEMPLATE,
+        metavar="T",
+        help=f"per-vehicle LCM URL, {{port}} = 7700 + id (default {DEFAULT_VEHICLE_URL_TEMPLATE})",
+    )
+    parser.add_argument(
+        "--realtime", action="store_true", help="SCHED_FIFO, locked memory and a CPU latency request where permitted"
+    )
 
 
 def _configuration_path(args: argparse.Namespace) -> str:
@@ -92,8 +123,16 @@ def run(args: argparse.Namespace) -> int:
         command += ["--id", str(args.id)]
     elif args.autostart:
         command.append("--autostart")
-    command += ["--config", _configuration_path(args), "--lcm-url", args.lcm_url, "--monitor-url", args.monitor_url,
-                "--vehicle-url-template", args.vehicle_url_template]
+    command += [
+        "--config",
+        _configuration_path(args),
+        "--lcm-url",
+        args.lcm_url,
+        "--monitor-url",
+        args.monitor_url,
+        "--vehicle-url-template",
+        args.vehicle_url_template,
+    ]
     if args.realtime:
         command.append("--realtime")
     sys.stdout.flush()

@@ -10,8 +10,15 @@ from typing import Callable, Optional, TextIO
 
 
 class ProgressBar:
-    def __init__(self, total_seconds: float, label: str = "", stream: Optional[TextIO] = None, width: int = 30,
-                 clock: Callable[[], float] = time.monotonic, interactive: Optional[bool] = None) -> None:
+    def __init__(
+        self,
+        total_seconds: float,
+        label: str = "",
+        stream: Optional[TextIO] = None,
+        width: int = 30,
+        clock: Callable[[], float] = time.monotonic,
+        interactive: Optional[bool] = None,
+    ) -> None:
         self.total_seconds = max(float(total_seconds), 1e-9)
         self.label = label
         self.stream = stream if stream is not None else sys.stderr
@@ -31,8 +38,10 @@ class ProgressBar:
         elapsed = self.clock() - self.started
         factor = f"{simulated_seconds / elapsed:7.1f}x real time" if elapsed > 0 else "      - real time"
         prefix = f"{self.label} " if self.label else ""
-        return (f"{prefix}[{'#' * filled}{'.' * (self.width - filled)}] "
-                f"{simulated_seconds:7.1f} / {self.total_seconds:.1f} s sim  {factor}")
+        return (
+            f"{prefix}[{'#' * filled}{'.' * (self.width - filled)}] "
+            f"{simulated_seconds:7.1f} / {self.total_seconds:.1f} s sim  {factor}"
+        )
 
     def update(self, simulated_seconds: float) -> bool:
         """Shows simulated_seconds; returns True so that it can be a simulate() progress callback."""

@@ -20,9 +20,11 @@ from pigeonlcm.scenario import Scenario, ScenarioError
 
 def register(subparsers, name: str) -> None:
     parser = subparsers.add_parser(
-        name, help="run a scenario in the deterministic lockstep simulator",
+        name,
+        help="run a scenario in the deterministic lockstep simulator",
         description="Run a scenario (YAML, see docs/scenarios.md) in the lockstep simulator and write its "
-                    "metrics, trajectories and plots.")
+        "metrics, trajectories and plots.",
+    )
     parser.add_argument("scenario", metavar="SCENARIO", help="scenario YAML file")
     parser.add_argument("--seed", type=seed_argument, default=None, help="override the scenario's seed")
     parser.add_argument("--out", metavar="DIR", default=None, help="output directory (default ./out/SCENARIO_NAME)")
@@ -65,8 +67,12 @@ def write_outputs(result, directory: str) -> None:
     with open(os.path.join(directory, "scenario.yaml"), "w", encoding="utf-8") as stream:
         yaml.safe_dump(scenario_as_run, stream, sort_keys=False, default_flow_style=None)
     np.savez_compressed(os.path.join(directory, "trajectories.npz"), **result.arrays())
-    save_plots(result, directory, collision_trigger_distance=law_parameter(result.scenario, "R_c"),
-               avoidance_radius=law_parameter(result.scenario, "R_o"))
+    save_plots(
+        result,
+        directory,
+        collision_trigger_distance=law_parameter(result.scenario, "R_c"),
+        avoidance_radius=law_parameter(result.scenario, "R_o"),
+    )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -85,8 +91,11 @@ def run(args: argparse.Namespace) -> int:
     with staged_output_directory(directory) as staging:
         write_outputs(result, staging)
     print(format_metrics_table(result.metrics))
-    print(f"simulated {result.simulated_seconds:.1f} s in {result.wall_time_seconds:.2f} s "
-          f"({result.real_time_factor:.1f}x real time); wrote {directory}", file=sys.stderr)
+    print(
+        f"simulated {result.simulated_seconds:.1f} s in {result.wall_time_seconds:.2f} s "
+        f"({result.real_time_factor:.1f}x real time); wrote {directory}",
+        file=sys.stderr,
+    )
     if args.check and not result.metrics.get("success", False):
         return 1
     return 0

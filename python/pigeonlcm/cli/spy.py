@@ -23,31 +23,61 @@ def register(subparsers, name: str) -> None:
     from pigeonlcm.spy.channels import DEFAULT_WINDOW_SECONDS
 
     parser = subparsers.add_parser(
-        name, help="live view of the LCM channels and the swarm, like lcm-spy, in the terminal",
+        name,
+        help="live view of the LCM channels and the swarm, like lcm-spy, in the terminal",
         description="Show every channel heard on the LCM URL (type by fingerprint, count, rate, bandwidth, age of "
-                    "the last message), the decoded fields of a chosen channel and a swarm panel (position, mode, "
-                    "neighbour ages, loop health per vehicle). Keys: up/down choose, enter fields, q quits. "
-                    "See docs/spy.md.")
-    parser.add_argument("--lcm-url", default=DEFAULT_LCM_URL, metavar="URL",
-                        help=f"the shared LCM URL to watch (default {DEFAULT_LCM_URL})")
-    parser.add_argument("--monitor-url", default=DEFAULT_MONITOR_URL, metavar="URL",
-                        help="the monitor URL to watch too: ground truth, telemetry, loop timing, heartbeats "
-                             f"(default {DEFAULT_MONITOR_URL})")
-    parser.add_argument("--vehicles", type=vehicle_count, default=None, metavar="N",
-                        help="also watch the per-vehicle URLs of vehicles 0..N-1 (SENSORS_<i>, MOTORS_<i> at 250 Hz; "
-                             "off by default, they are kept off the shared group)")
-    parser.add_argument("--vehicle-url-template", default=None, metavar="T",
-                        help="per-vehicle URL with {port} = 7700 + id (or {id}); needs --vehicles "
-                             f"(default {DEFAULT_VEHICLE_URL_TEMPLATE})")
-    parser.add_argument("--once", action="store_true",
-                        help="listen for --duration seconds, print one snapshot and exit")
+        "the last message), the decoded fields of a chosen channel and a swarm panel (position, mode, "
+        "neighbour ages, loop health per vehicle). Keys: up/down choose, enter fields, q quits. "
+        "See docs/spy.md.",
+    )
+    parser.add_argument(
+        "--lcm-url",
+        default=DEFAULT_LCM_URL,
+        metavar="URL",
+        help=f"the shared LCM URL to watch (default {DEFAULT_LCM_URL})",
+    )
+    parser.add_argument(
+        "--monitor-url",
+        default=DEFAULT_MONITOR_URL,
+        metavar="URL",
+        help="the monitor URL to watch too: ground truth, telemetry, loop timing, heartbeats "
+        f"(default {DEFAULT_MONITOR_URL})",
+    )
+    parser.add_argument(
+        "--vehicles",
+        type=vehicle_count,
+        default=None,
+        metavar="N",
+        help="also watch the per-vehicle URLs of vehicles 0..N-1 (SENSORS_<i>, MOTORS_<i> at 250 Hz; "
+        "off by default, they are kept off the shared group)",
+    )
+    parser.add_argument(
+        "--vehicle-url-template",
+        default=None,
+        metavar="T",
+        help="per-vehicle URL with {port} = 7700 + id (or {id}); needs --vehicles "
+        f"(default {DEFAULT_VEHICLE_URL_TEMPLATE})",
+    )
+    parser.add_argument(
+        "--once", action="store_true", help="listen for --duration seconds, print one snapshot and exit"
+    )
     parser.add_argument("--json", action="store_true", help="with --once: the snapshot as one JSON object")
-    parser.add_argument("--duration", type=positive_seconds, default=None, metavar="S",
-                        help=f"with --once: seconds to listen (default {DEFAULT_ONCE_SECONDS:g}); live: quit after S "
-                             "seconds (default: on q)")
-    parser.add_argument("--window", type=positive_seconds, default=None, metavar="S",
-                        help=f"seconds of the sliding window for rates and bandwidth (default {DEFAULT_WINDOW_SECONDS:g}; "
-                             "with --once: the whole --duration)")
+    parser.add_argument(
+        "--duration",
+        type=positive_seconds,
+        default=None,
+        metavar="S",
+        help=f"with --once: seconds to listen (default {DEFAULT_ONCE_SECONDS:g}); live: quit after S "
+        "seconds (default: on q)",
+    )
+    parser.add_argument(
+        "--window",
+        type=positive_seconds,
+        default=None,
+        metavar="S",
+        help=f"seconds of the sliding window for rates and bandwidth (default {DEFAULT_WINDOW_SECONDS:g}; "
+        "with --once: the whole --duration)",
+    )
     parser.set_defaults(func=run)
 
 
@@ -62,8 +92,9 @@ def watched_urls(args) -> List[str]:
         try:
             url = vehicle_url(template, vehicle)
         except (KeyError, IndexError, ValueError) as error:
-            raise UsageError(f"--vehicle-url-template: {template!r}: expected a URL with {{port}} or {{id}} "
-                             f"({error})") from None
+            raise UsageError(
+                f"--vehicle-url-template: {template!r}: expected a URL with {{port}} or {{id}} ({error})"
+            ) from None
         if url not in urls:
             urls.append(url)
     return urls
@@ -108,6 +139,7 @@ def run(args: argparse.Namespace) -> int:
     else:
         from pigeonlcm.spy.view import render_text
 
-        print(render_text(traffic, now, f"pigeon-swarm spy: {source}, {now - started:.1f} s, "
-                                        f"{traffic.messages} messages"))
+        print(
+            render_text(traffic, now, f"pigeon-swarm spy: {source}, {now - started:.1f} s, {traffic.messages} messages")
+        )
     return 0

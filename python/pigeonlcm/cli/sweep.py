@@ -18,18 +18,27 @@ def default_jobs() -> int:
 
 def register(subparsers, name: str) -> None:
     parser = subparsers.add_parser(
-        name, help="fly a scenario over a grid of parameters and seeds, in parallel; heatmaps",
+        name,
+        help="fly a scenario over a grid of parameters and seeds, in parallel; heatmaps",
         description="Fly SCENARIO at every point of a parameter grid with several seeds, in parallel over the cores, "
-                    "and write sweep.json with heatmaps of the success rate, the smallest separations and the "
-                    "recovery time. A parameter is a law gain by name (k_x_v) or a dotted path into the scenario "
-                    "(controller.obstacle_gain, obstacles[0].speed).")
+        "and write sweep.json with heatmaps of the success rate, the smallest separations and the "
+        "recovery time. A parameter is a law gain by name (k_x_v) or a dotted path into the scenario "
+        "(controller.obstacle_gain, obstacles[0].speed).",
+    )
     parser.add_argument("scenario", metavar="SCENARIO", help="scenario YAML file")
-    parser.add_argument("--grid", action="append", required=True, metavar="NAME=START:STOP:COUNT",
-                        help="a grid axis: COUNT values from START to STOP, or NAME=V1,V2,...; repeat for more axes")
-    parser.add_argument("--seeds", type=positive_integer, default=3, metavar="K",
-                        help="seeds 1..K per grid point (default 3)")
-    parser.add_argument("--jobs", type=positive_integer, default=None, metavar="J",
-                        help="worker processes (default: the usable cores)")
+    parser.add_argument(
+        "--grid",
+        action="append",
+        required=True,
+        metavar="NAME=START:STOP:COUNT",
+        help="a grid axis: COUNT values from START to STOP, or NAME=V1,V2,...; repeat for more axes",
+    )
+    parser.add_argument(
+        "--seeds", type=positive_integer, default=3, metavar="K", help="seeds 1..K per grid point (default 3)"
+    )
+    parser.add_argument(
+        "--jobs", type=positive_integer, default=None, metavar="J", help="worker processes (default: the usable cores)"
+    )
     parser.add_argument("--out", metavar="DIR", default=None, help="output directory (default ./out/sweep-NAME)")
     parser.add_argument("--quiet", action="store_true", help="no progress line")
     parser.set_defaults(func=run)

@@ -77,8 +77,14 @@ def _common_limits(results: Sequence["SimulationResult"], margin: float) -> Tupl
     return stacked.min(axis=0) - 1.0, stacked.max(axis=0) + 1.0
 
 
-def draw_top_view(axes, result: "SimulationResult", avoidance_radius: Optional[float] = None,
-                  title: Optional[str] = None, legend: bool = True, dashed: bool = False) -> Optional[float]:
+def draw_top_view(
+    axes,
+    result: "SimulationResult",
+    avoidance_radius: Optional[float] = None,
+    title: Optional[str] = None,
+    legend: bool = True,
+    dashed: bool = False,
+) -> Optional[float]:
     """Paths in the x-y plane on axes, obstacles to scale with R_o dotted, starts as diamonds and
     pentagrams; a moving obstacle's track dashed, and the swarm and the obstacles drawn at the
     moment of closest vehicle-obstacle approach (hollow circles), whose time it returns (None
@@ -94,32 +100,82 @@ def draw_top_view(axes, result: "SimulationResult", avoidance_radius: Optional[f
         moving_any |= moved
         first = index == 0
         if moved:
-            axes.plot(track[:, 0], track[:, 1], color="dimgray", ls="--", lw=1.0, label="obstacle track" if first else None)
+            axes.plot(
+                track[:, 0], track[:, 1], color="dimgray", ls="--", lw=1.0, label="obstacle track" if first else None
+            )
             axes.add_patch(obstacle_patch(spec, start, facecolor="dimgray", alpha=0.25, edgecolor="none"))
         else:
-            axes.add_patch(obstacle_patch(spec, start, facecolor="dimgray", alpha=0.6, edgecolor="black",
-                                           label="obstacle" if first else None))
+            axes.add_patch(
+                obstacle_patch(
+                    spec, start, facecolor="dimgray", alpha=0.6, edgecolor="black", label="obstacle" if first else None
+                )
+            )
         if avoidance_radius is not None and not moved:
             reach = spec.footprint_radius() + avoidance_radius
-            axes.add_patch(Circle((start[0], start[1]), reach, fill=False, ls=":", lw=0.7, edgecolor="gray",
-                                  label="R_o from the surface" if first else None))
-        axes.plot(start[0], start[1], marker="*", markersize=10, color="black", markerfacecolor="gold", ls="none",
-                  label="obstacle start" if first else None)
+            axes.add_patch(
+                Circle(
+                    (start[0], start[1]),
+                    reach,
+                    fill=False,
+                    ls=":",
+                    lw=0.7,
+                    edgecolor="gray",
+                    label="R_o from the surface" if first else None,
+                )
+            )
+        axes.plot(
+            start[0],
+            start[1],
+            marker="*",
+            markersize=10,
+            color="black",
+            markerfacecolor="gold",
+            ls="none",
+            label="obstacle start" if first else None,
+        )
     for vehicle, colour in enumerate(colours):
-        axes.plot(positions[:, vehicle, 0], positions[:, vehicle, 1], color=colour, lw=1.2, ls="--" if dashed else "-",
-                  label=f"vehicle {vehicle}" if len(colours) <= 10 else None)
-        axes.plot(positions[0, vehicle, 0], positions[0, vehicle, 1], marker="D", markersize=6, color=colour,
-                  markeredgecolor="black", ls="none", label="start" if vehicle == 0 else None)
+        axes.plot(
+            positions[:, vehicle, 0],
+            positions[:, vehicle, 1],
+            color=colour,
+            lw=1.2,
+            ls="--" if dashed else "-",
+            label=f"vehicle {vehicle}" if len(colours) <= 10 else None,
+        )
+        axes.plot(
+            positions[0, vehicle, 0],
+            positions[0, vehicle, 1],
+            marker="D",
+            markersize=6,
+            color=colour,
+            markeredgecolor="black",
+            ls="none",
+            label="start" if vehicle == 0 else None,
+        )
     snapshot_time = None
     if closest is not None and moving_any:
         snapshot_time = float(result.times[closest])
         for vehicle, colour in enumerate(colours):
-            axes.add_patch(Circle(tuple(positions[closest, vehicle, :2]), result.scenario.vehicle_radius(), fill=False,
-                                  edgecolor=colour, lw=1.2))
+            axes.add_patch(
+                Circle(
+                    tuple(positions[closest, vehicle, :2]),
+                    result.scenario.vehicle_radius(),
+                    fill=False,
+                    edgecolor=colour,
+                    lw=1.2,
+                )
+            )
         for index, spec in enumerate(result.scenario.obstacles):
-            axes.add_patch(obstacle_patch(spec, result.obstacle_centres[closest, index, :2], facecolor="dimgray",
-                                           alpha=0.8, edgecolor="black",
-                                           label="at the closest approach" if index == 0 else None))
+            axes.add_patch(
+                obstacle_patch(
+                    spec,
+                    result.obstacle_centres[closest, index, :2],
+                    facecolor="dimgray",
+                    alpha=0.8,
+                    edgecolor="black",
+                    label="at the closest approach" if index == 0 else None,
+                )
+            )
     axes.set_aspect("equal", adjustable="datalim")
     axes.autoscale_view()
     axes.set_xlabel("x (m)")
@@ -132,8 +188,9 @@ def draw_top_view(axes, result: "SimulationResult", avoidance_radius: Optional[f
     return snapshot_time
 
 
-def plot_top_views(results: Sequence[Labelled], path: str, avoidance_radius: Optional[float] = None,
-                   suptitle: str = "") -> str:
+def plot_top_views(
+    results: Sequence[Labelled], path: str, avoidance_radius: Optional[float] = None, suptitle: str = ""
+) -> str:
     """Side-by-side top views, one per labelled run, on common axis limits."""
     count = len(results)
     low, high = _common_limits([result for _, result in results], avoidance_radius or 0.0)
@@ -155,8 +212,15 @@ def plot_top_views(results: Sequence[Labelled], path: str, avoidance_radius: Opt
     # One legend for every panel, under them, so that it hides no path.
     handles, labels = axes[0, 0].get_legend_handles_labels()
     if handles:
-        figure.legend(handles, labels, loc="lower center", ncol=min(len(labels), 7), fontsize=7, frameon=False,
-                      bbox_to_anchor=(0.5, 0.0))
+        figure.legend(
+            handles,
+            labels,
+            loc="lower center",
+            ncol=min(len(labels), 7),
+            fontsize=7,
+            frameon=False,
+            bbox_to_anchor=(0.5, 0.0),
+        )
         figure.legend_rows = (len(labels) + 6) // 7  # type: ignore[attr-defined]
     if suptitle:
         _suptitle(figure, suptitle)
@@ -176,8 +240,14 @@ def plot_positions_and_velocities(result: "SimulationResult", path: str, title: 
             label = f"vehicle {vehicle}" if len(colours) <= 10 and column == 0 else None
             position_axes.plot(times, result.positions[:, vehicle, column], color=colour, lw=1.1, label=label)
             position_axes.plot(times, result.reference_positions[:, vehicle, column], color=colour, lw=0.6, ls=":")
-            position_axes.plot(times[0], result.positions[0, vehicle, column], marker="D", color=colour,
-                               markeredgecolor="black", ls="none")
+            position_axes.plot(
+                times[0],
+                result.positions[0, vehicle, column],
+                marker="D",
+                color=colour,
+                markeredgecolor="black",
+                ls="none",
+            )
             velocity_axes.plot(times, result.velocities[:, vehicle, column], color=colour, lw=1.0)
         for panel in (position_axes, velocity_axes):
             avoidance_spans(panel, times, active)
@@ -207,8 +277,9 @@ def plot_comparison_traces(results: Sequence[Labelled], path: str, title: str = 
     axes[0, 0].axhline(FORMATION_ERROR_THRESHOLD, color="tab:green", lw=0.8, ls="--")
     axes[1, 0].axhline(2 * radius, color="tab:red", lw=0.8)
     axes[2, 0].axhline(radius, color="tab:red", lw=0.8)
-    for row, label in enumerate(("formation error (m)", "smallest vehicle distance (m)",
-                                 "smallest obstacle clearance (m)")):
+    for row, label in enumerate(
+        ("formation error (m)", "smallest vehicle distance (m)", "smallest obstacle clearance (m)")
+    ):
         axes[row, 0].set_ylabel(label, fontsize=8)
         axes[row, 0].grid(True, alpha=0.3)
         axes[row, 0].legend(loc="best", fontsize=7)
@@ -224,12 +295,24 @@ def plot_comparison_traces(results: Sequence[Labelled], path: str, title: str = 
 
 SWEEP_QUANTITIES = (
     ("success_rate", "success rate", lambda summary: summary["success_rate"], "RdYlGn"),
-    ("min_inter_vehicle_distance", "worst smallest vehicle-vehicle distance (m)",
-     lambda summary: summary["min_inter_vehicle_distance_m"]["worst"], "viridis"),
-    ("min_obstacle_clearance", "worst smallest vehicle-obstacle clearance (m)",
-     lambda summary: summary["min_obstacle_clearance_m"]["worst"], "viridis"),
-    ("recovery_time", "mean recovery time after avoidance (s)",
-     lambda summary: summary["formation_recovery_time_s"]["mean"], "magma_r"),
+    (
+        "min_inter_vehicle_distance",
+        "worst smallest vehicle-vehicle distance (m)",
+        lambda summary: summary["min_inter_vehicle_distance_m"]["worst"],
+        "viridis",
+    ),
+    (
+        "min_obstacle_clearance",
+        "worst smallest vehicle-obstacle clearance (m)",
+        lambda summary: summary["min_obstacle_clearance_m"]["worst"],
+        "viridis",
+    ),
+    (
+        "recovery_time",
+        "mean recovery time after avoidance (s)",
+        lambda summary: summary["formation_recovery_time_s"]["mean"],
+        "magma_r",
+    ),
 )
 
 
@@ -255,16 +338,24 @@ def save_sweep_plots(result: "SweepResult", directory: str) -> List[str]:
             masked = np.ma.masked_invalid(values)
             limits = {"vmin": 0.0, "vmax": 1.0} if file_stem == "success_rate" else {}
             image = panel.imshow(masked, cmap=colour_map, aspect="auto", origin="lower", **limits)
-            panel.set_xticks(range(len(columns.values)), [f"{value:.3g}" for value in columns.values], fontsize=7,
-                             rotation=45)
+            panel.set_xticks(
+                range(len(columns.values)), [f"{value:.3g}" for value in columns.values], fontsize=7, rotation=45
+            )
             panel.set_yticks(range(len(rows.values)), [f"{value:.3g}" for value in rows.values], fontsize=7)
             panel.set_xlabel(columns.name)
             panel.set_ylabel(rows.name)
             for row in range(values.shape[0]):
                 for column in range(values.shape[1]):
                     value = values[row, column]
-                    panel.text(column, row, "-" if np.isnan(value) else f"{value:.2g}", ha="center", va="center",
-                               fontsize=6, color="black")
+                    panel.text(
+                        column,
+                        row,
+                        "-" if np.isnan(value) else f"{value:.2g}",
+                        ha="center",
+                        va="center",
+                        fontsize=6,
+                        color="black",
+                    )
             figure.colorbar(image, ax=panel, shrink=0.9)
         _suptitle(figure, f"{result.scenario}: {label} ({len(result.seeds)} seeds per cell)", 9)
         written.append(_save(figure, path))

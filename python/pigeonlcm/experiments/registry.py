@@ -22,28 +22,28 @@ from pigeonlcm.scenario.packaged import packaged_scenario_directory
 SCENARIO_DIRECTORY_VARIABLE = "PIGEONLCM_SCENARIOS"
 
 # Roles of a variant: what the runner and the report do with it.
-CLAIM = "claim"             # our law, judged against the paper's claim (asserted by the tests)
+CLAIM = "claim"  # our law, judged against the paper's claim (asserted by the tests)
 PAPER_GAINS = "paper gains"  # our law with the paper's gains where a tuned set is the claim: reported
-CASE = "case"               # a parameter case of our law: reported
-BASELINE = "baseline"       # APF or MPC: reported, never asserted
+CASE = "case"  # a parameter case of our law: reported
+BASELINE = "baseline"  # APF or MPC: reported, never asserted
 SENSITIVITY = "sensitivity"  # another geometry the paper leaves open: reported
 
 
 @dataclass(frozen=True)
 class Variant:
     label: str
-    scenario: str                                   # file name in the scenarios directory
+    scenario: str  # file name in the scenarios directory
     role: str = CLAIM
-    tuned: bool = False                             # fly the scenario's gains_tuned
+    tuned: bool = False  # fly the scenario's gains_tuned
     overrides: Mapping[str, Any] = field(default_factory=dict)  # merged into the scenario's mapping
-    recovery_bound_s: Optional[float] = None        # the claim's recovery bound, when it has one
+    recovery_bound_s: Optional[float] = None  # the claim's recovery bound, when it has one
 
 
 @dataclass(frozen=True)
 class Figure:
-    kind: str                  # top_views | positions | distances | formation_error | traces
+    kind: str  # top_views | positions | distances | formation_error | traces
     variants: Tuple[str, ...]  # labels of the variants drawn (first seed of each)
-    stem: str                  # file name without .png
+    stem: str  # file name without .png
     caption: str
 
 
@@ -81,12 +81,23 @@ _CENTROID_CROSSING = {"formation": {"center": {"start": [0.0, 8.0, 2.0]}}}
 
 def _moving_obstacle_figures(paths: str, positions: str, distances: str) -> Tuple[Figure, ...]:
     """The four figures of a moving-obstacle experiment; the arguments name the paper's figures."""
-    return (Figure("top_views", ("paper gains", "tuned"), "top_views",
-                   f"Paths with the obstacle's track and the swarm at the closest approach (cf. {paths})"),
-            Figure("positions", ("tuned",), "positions_velocities", f"Positions and velocities, tuned (cf. {positions})"),
-            Figure("distances", ("tuned",), "distances", f"Inter-vehicle distances, tuned (cf. {distances})"),
-            Figure("formation_error", ("tuned",), "formation_error",
-                   f"Formation error, the avoidance and the recovery, tuned (cf. {distances})"))
+    return (
+        Figure(
+            "top_views",
+            ("paper gains", "tuned"),
+            "top_views",
+            f"Paths with the obstacle's track and the swarm at the closest approach (cf. {paths})",
+        ),
+        Figure("positions", ("tuned",), "positions_velocities", f"Positions and velocities, tuned (cf. {positions})"),
+        Figure("distances", ("tuned",), "distances", f"Inter-vehicle distances, tuned (cf. {distances})"),
+        Figure(
+            "formation_error",
+            ("tuned",),
+            "formation_error",
+            f"Formation error, the avoidance and the recovery, tuned (cf. {distances})",
+        ),
+    )
+
 
 EXPERIMENTS: Tuple[Experiment, ...] = (
     Experiment(
@@ -95,8 +106,10 @@ EXPERIMENTS: Tuple[Experiment, ...] = (
         title="Two vehicles past two parked quadrotors 4 m apart",
         paper_outcome="no collision",
         variants=(Variant("paper gains", "two-vehicle-static.yaml"),),
-        figures=(Figure("top_views", ("paper gains",), "top_view", "Paths (cf. Fig. 7)"),
-                 Figure("distances", ("paper gains",), "distances", "Inter-vehicle distance")),
+        figures=(
+            Figure("top_views", ("paper gains",), "top_view", "Paths (cf. Fig. 7)"),
+            Figure("distances", ("paper gains",), "distances", "Inter-vehicle distance"),
+        ),
     ),
     Experiment(
         name="fig08-10-four-square",
@@ -104,27 +117,36 @@ EXPERIMENTS: Tuple[Experiment, ...] = (
         title="Four vehicles in the square through obstacles 4 m apart",
         paper_outcome="crosses the obstacles 4 m apart in formation, no collision",
         variants=(Variant("paper gains", "four-square-static.yaml"),),
-        figures=(Figure("top_views", ("paper gains",), "top_view", "Paths (cf. Fig. 8)"),
-                 Figure("positions", ("paper gains",), "positions_velocities",
-                        "Positions and velocities (cf. Figs. 9-10)"),
-                 Figure("distances", ("paper gains",), "distances", "Inter-vehicle distances")),
+        figures=(
+            Figure("top_views", ("paper gains",), "top_view", "Paths (cf. Fig. 8)"),
+            Figure("positions", ("paper gains",), "positions_velocities", "Positions and velocities (cf. Figs. 9-10)"),
+            Figure("distances", ("paper gains",), "distances", "Inter-vehicle distances"),
+        ),
     ),
     Experiment(
         name="fig11-ten-triangle",
         figures_of_paper="Fig. 11",
         title="Ten vehicles in a triangle through ten obstacles at least 5 m apart (directed topology)",
         paper_outcome="no collision; smallest vehicle-obstacle distance 0.785 m (q10), "
-                      "smallest vehicle-vehicle distance 0.690 m (q4-q5)",
+        "smallest vehicle-vehicle distance 0.690 m (q4-q5)",
         paper_values={"min_obstacle_clearance_m": 0.785, "min_inter_vehicle_distance_m": 0.690},
-        variants=(Variant("paper gains", "ten-triangle-static.yaml", role=PAPER_GAINS),
-                  Variant("tuned", "ten-triangle-static.yaml", tuned=True)),
-        figures=(Figure("top_views", ("paper gains", "tuned"), "top_views", "Paths with the paper's and the tuned "
-                        "gains (cf. Fig. 11)"),
-                 Figure("distances", ("tuned",), "distances", "Inter-vehicle distances, tuned (the smallest in black)")),
+        variants=(
+            Variant("paper gains", "ten-triangle-static.yaml", role=PAPER_GAINS),
+            Variant("tuned", "ten-triangle-static.yaml", tuned=True),
+        ),
+        figures=(
+            Figure(
+                "top_views",
+                ("paper gains", "tuned"),
+                "top_views",
+                "Paths with the paper's and the tuned gains (cf. Fig. 11)",
+            ),
+            Figure("distances", ("tuned",), "distances", "Inter-vehicle distances, tuned (the smallest in black)"),
+        ),
         notes="The paper measures its distances in Gazebo and does not say between what; ours are from the "
-              "vehicle's centre to the pole's surface and between vehicle centres. Why the paper's gains fail under "
-              "our reading: |k_y_v| = 2.2 brakes the front rows in the field while the rows behind run into them, "
-              "and R_c = 1.8 m leaves a formation of 2 m spacing 0.2 m of slack (docs/experiments.md).",
+        "vehicle's centre to the pole's surface and between vehicle centres. Why the paper's gains fail under "
+        "our reading: |k_y_v| = 2.2 brakes the front rows in the field while the rows behind run into them, "
+        "and R_c = 1.8 m leaves a formation of 2 m spacing 0.2 m of slack (docs/experiments.md).",
     ),
     Experiment(
         name="fig12-14-fixed-triangle",
@@ -132,18 +154,29 @@ EXPERIMENTS: Tuple[Experiment, ...] = (
         title="A fixed triangle of three avoids a quadrotor crossing its path at 1 m/s",
         paper_outcome="no collision; formation recovered less than 5 s after the avoidance",
         paper_values={"formation_recovery_time_s": 5.0},
-        variants=(Variant("paper gains", "three-triangle-moving-obstacle.yaml", role=PAPER_GAINS),
-                  Variant("tuned", "three-triangle-moving-obstacle.yaml", tuned=True, recovery_bound_s=5.0),
-                  Variant("paper gains, aimed at the centroid", "three-triangle-moving-obstacle.yaml",
-                          role=SENSITIVITY, overrides=_CENTROID_CROSSING),
-                  Variant("tuned, aimed at the centroid", "three-triangle-moving-obstacle.yaml", tuned=True,
-                          role=SENSITIVITY, overrides=_CENTROID_CROSSING)),
+        variants=(
+            Variant("paper gains", "three-triangle-moving-obstacle.yaml", role=PAPER_GAINS),
+            Variant("tuned", "three-triangle-moving-obstacle.yaml", tuned=True, recovery_bound_s=5.0),
+            Variant(
+                "paper gains, aimed at the centroid",
+                "three-triangle-moving-obstacle.yaml",
+                role=SENSITIVITY,
+                overrides=_CENTROID_CROSSING,
+            ),
+            Variant(
+                "tuned, aimed at the centroid",
+                "three-triangle-moving-obstacle.yaml",
+                tuned=True,
+                role=SENSITIVITY,
+                overrides=_CENTROID_CROSSING,
+            ),
+        ),
         figures=_moving_obstacle_figures("Fig. 12", "Figs. 13, 14(a)", "Fig. 14(b)"),
         notes="Why a tuned set although the paper's gains may pass every seed shown: they are not robust. The "
-              "lateral term of (9) pushes a vehicle away from the side the crossing obstacle is on now, which is the "
-              "side it is heading for, so with k_x_v = 0.65 a vehicle can race it and be caught: see the centroid "
-              "variants, and docs/experiments.md for more seeds. With a weak lateral push the along-track term "
-              "brakes and lets the obstacle pass.",
+        "lateral term of (9) pushes a vehicle away from the side the crossing obstacle is on now, which is the "
+        "side it is heading for, so with k_x_v = 0.65 a vehicle can race it and be caught: see the centroid "
+        "variants, and docs/experiments.md for more seeds. With a weak lateral push the along-track term "
+        "brakes and lets the obstacle pass.",
     ),
     Experiment(
         name="fig15-17-rotating-circle",
@@ -151,67 +184,142 @@ EXPERIMENTS: Tuple[Experiment, ...] = (
         title="A rotating circle of three avoids a quadrotor moving at 1 m/s",
         paper_outcome="no collision; formation recovered less than 4 s after the avoidance",
         paper_values={"formation_recovery_time_s": 4.0},
-        variants=(Variant("paper gains", "three-circle-moving-obstacle.yaml", role=PAPER_GAINS),
-                  Variant("tuned", "three-circle-moving-obstacle.yaml", tuned=True, recovery_bound_s=4.0)),
+        variants=(
+            Variant("paper gains", "three-circle-moving-obstacle.yaml", role=PAPER_GAINS),
+            Variant("tuned", "three-circle-moving-obstacle.yaml", tuned=True, recovery_bound_s=4.0),
+        ),
         figures=_moving_obstacle_figures("Fig. 15", "Figs. 16, 17(a)", "Fig. 17(b)"),
         notes="Why a tuned set: as for Figs. 12-14, the obstacle flies toward the side the lateral push sends the "
-              "leading vehicle to (docs/experiments.md).",
+        "leading vehicle to (docs/experiments.md).",
     ),
     Experiment(
         name="fig18-parameter-cases",
         figures_of_paper="Fig. 18",
         title="Steering strengths k_x_v >, =, < |k_y_v| in the dense field and against the moving obstacle",
         paper_outcome="all cases avoid the obstacles; k_x_v > |k_y_v| is best for static obstacles (larger "
-                      "|k_y_v| hinders adjusting the formation); |k_y_v| > k_x_v keeps the formation better "
-                      "and converges faster against a moving obstacle",
-        variants=(Variant("static, k_x_v > |k_y_v| (0.6, -0.2)", "dense-field-static.yaml",
-                          overrides=_gains(k_x_v=0.6, k_y_v=-0.2)),
-                  Variant("static, k_x_v = |k_y_v| (0.4, -0.4)", "dense-field-static.yaml",
-                          overrides=_gains(k_x_v=0.4, k_y_v=-0.4)),
-                  Variant("static, k_x_v < |k_y_v| (0.2, -0.6)", "dense-field-static.yaml",
-                          overrides=_gains(k_x_v=0.2, k_y_v=-0.6)),
-                  Variant("moving, k_x_v > |k_y_v| (1.5, -0.5)", "three-triangle-moving-obstacle.yaml",
-                          role=CASE, overrides=_gains(k_x_v=1.5, k_y_v=-0.5)),
-                  Variant("moving, k_x_v = |k_y_v| (1.0, -1.0)", "three-triangle-moving-obstacle.yaml",
-                          role=CASE, overrides=_gains(k_x_v=1.0, k_y_v=-1.0)),
-                  Variant("moving, k_x_v < |k_y_v| (0.5, -1.5)", "three-triangle-moving-obstacle.yaml",
-                          role=CASE, overrides=_gains(k_x_v=0.5, k_y_v=-1.5))),
-        figures=(Figure("top_views", ("static, k_x_v > |k_y_v| (0.6, -0.2)", "static, k_x_v = |k_y_v| (0.4, -0.4)",
-                                      "static, k_x_v < |k_y_v| (0.2, -0.6)"), "top_views_static",
-                        "The three cases in the dense field (cf. Fig. 18)"),
-                 Figure("top_views", ("moving, k_x_v > |k_y_v| (1.5, -0.5)", "moving, k_x_v = |k_y_v| (1.0, -1.0)",
-                                      "moving, k_x_v < |k_y_v| (0.5, -1.5)"), "top_views_moving",
-                        "The three cases against the moving obstacle"),
-                 Figure("traces", ("static, k_x_v > |k_y_v| (0.6, -0.2)", "static, k_x_v = |k_y_v| (0.4, -0.4)",
-                                   "static, k_x_v < |k_y_v| (0.2, -0.6)"), "traces_static",
-                        "Formation error and separations of the three static cases")),
+        "|k_y_v| hinders adjusting the formation); |k_y_v| > k_x_v keeps the formation better "
+        "and converges faster against a moving obstacle",
+        variants=(
+            Variant(
+                "static, k_x_v > |k_y_v| (0.6, -0.2)",
+                "dense-field-static.yaml",
+                overrides=_gains(k_x_v=0.6, k_y_v=-0.2),
+            ),
+            Variant(
+                "static, k_x_v = |k_y_v| (0.4, -0.4)",
+                "dense-field-static.yaml",
+                overrides=_gains(k_x_v=0.4, k_y_v=-0.4),
+            ),
+            Variant(
+                "static, k_x_v < |k_y_v| (0.2, -0.6)",
+                "dense-field-static.yaml",
+                overrides=_gains(k_x_v=0.2, k_y_v=-0.6),
+            ),
+            Variant(
+                "moving, k_x_v > |k_y_v| (1.5, -0.5)",
+                "three-triangle-moving-obstacle.yaml",
+                role=CASE,
+                overrides=_gains(k_x_v=1.5, k_y_v=-0.5),
+            ),
+            Variant(
+                "moving, k_x_v = |k_y_v| (1.0, -1.0)",
+                "three-triangle-moving-obstacle.yaml",
+                role=CASE,
+                overrides=_gains(k_x_v=1.0, k_y_v=-1.0),
+            ),
+            Variant(
+                "moving, k_x_v < |k_y_v| (0.5, -1.5)",
+                "three-triangle-moving-obstacle.yaml",
+                role=CASE,
+                overrides=_gains(k_x_v=0.5, k_y_v=-1.5),
+            ),
+        ),
+        figures=(
+            Figure(
+                "top_views",
+                (
+                    "static, k_x_v > |k_y_v| (0.6, -0.2)",
+                    "static, k_x_v = |k_y_v| (0.4, -0.4)",
+                    "static, k_x_v < |k_y_v| (0.2, -0.6)",
+                ),
+                "top_views_static",
+                "The three cases in the dense field (cf. Fig. 18)",
+            ),
+            Figure(
+                "top_views",
+                (
+                    "moving, k_x_v > |k_y_v| (1.5, -0.5)",
+                    "moving, k_x_v = |k_y_v| (1.0, -1.0)",
+                    "moving, k_x_v < |k_y_v| (0.5, -1.5)",
+                ),
+                "top_views_moving",
+                "The three cases against the moving obstacle",
+            ),
+            Figure(
+                "traces",
+                (
+                    "static, k_x_v > |k_y_v| (0.6, -0.2)",
+                    "static, k_x_v = |k_y_v| (0.4, -0.4)",
+                    "static, k_x_v < |k_y_v| (0.2, -0.6)",
+                ),
+                "traces_static",
+                "Formation error and separations of the three static cases",
+            ),
+        ),
     ),
     Experiment(
         name="fig19-21-comparison",
         figures_of_paper="Figs. 19-21",
         title="The paper's law against the modified APF and the nonlinear MPC",
         paper_outcome="APF: not smooth in the dense field, responds slowly and collides with the moving obstacle; "
-                      "MPC: avoids well but does not keep the formation consistent and is slow to regain it",
-        variants=(Variant("paper's law, dense field", "dense-field-static.yaml"),
-                  Variant("APF, dense field", "dense-field-static.yaml", role=BASELINE, overrides=_controller("apf")),
-                  Variant("MPC, dense field", "dense-field-static.yaml", role=BASELINE, overrides=_controller("mpc")),
-                  Variant("paper's law (paper gains), moving obstacle", "three-triangle-moving-obstacle.yaml",
-                          role=PAPER_GAINS),
-                  Variant("paper's law (tuned), moving obstacle", "three-triangle-moving-obstacle.yaml", tuned=True),
-                  Variant("APF, moving obstacle", "three-triangle-moving-obstacle.yaml", role=BASELINE,
-                          overrides=_controller("apf")),
-                  Variant("MPC, moving obstacle", "three-triangle-moving-obstacle.yaml", role=BASELINE,
-                          overrides=_controller("mpc"))),
-        figures=(Figure("top_views", ("paper's law, dense field", "APF, dense field", "MPC, dense field"),
-                        "top_views_static", "Dense field: the paper's law, APF, MPC (cf. Fig. 19)"),
-                 Figure("traces", ("paper's law, dense field", "APF, dense field", "MPC, dense field"),
-                        "traces_static", "Dense field: formation error and separations"),
-                 Figure("top_views", ("paper's law (tuned), moving obstacle", "APF, moving obstacle",
-                                      "MPC, moving obstacle"), "top_views_moving",
-                        "Moving obstacle: the paper's law (tuned), APF, MPC (cf. Figs. 20-21)"),
-                 Figure("traces", ("paper's law (tuned), moving obstacle", "APF, moving obstacle",
-                                   "MPC, moving obstacle"), "traces_moving",
-                        "Moving obstacle: formation error and separations")),
+        "MPC: avoids well but does not keep the formation consistent and is slow to regain it",
+        variants=(
+            Variant("paper's law, dense field", "dense-field-static.yaml"),
+            Variant("APF, dense field", "dense-field-static.yaml", role=BASELINE, overrides=_controller("apf")),
+            Variant("MPC, dense field", "dense-field-static.yaml", role=BASELINE, overrides=_controller("mpc")),
+            Variant(
+                "paper's law (paper gains), moving obstacle", "three-triangle-moving-obstacle.yaml", role=PAPER_GAINS
+            ),
+            Variant("paper's law (tuned), moving obstacle", "three-triangle-moving-obstacle.yaml", tuned=True),
+            Variant(
+                "APF, moving obstacle",
+                "three-triangle-moving-obstacle.yaml",
+                role=BASELINE,
+                overrides=_controller("apf"),
+            ),
+            Variant(
+                "MPC, moving obstacle",
+                "three-triangle-moving-obstacle.yaml",
+                role=BASELINE,
+                overrides=_controller("mpc"),
+            ),
+        ),
+        figures=(
+            Figure(
+                "top_views",
+                ("paper's law, dense field", "APF, dense field", "MPC, dense field"),
+                "top_views_static",
+                "Dense field: the paper's law, APF, MPC (cf. Fig. 19)",
+            ),
+            Figure(
+                "traces",
+                ("paper's law, dense field", "APF, dense field", "MPC, dense field"),
+                "traces_static",
+                "Dense field: formation error and separations",
+            ),
+            Figure(
+                "top_views",
+                ("paper's law (tuned), moving obstacle", "APF, moving obstacle", "MPC, moving obstacle"),
+                "top_views_moving",
+                "Moving obstacle: the paper's law (tuned), APF, MPC (cf. Figs. 20-21)",
+            ),
+            Figure(
+                "traces",
+                ("paper's law (tuned), moving obstacle", "APF, moving obstacle", "MPC, moving obstacle"),
+                "traces_moving",
+                "Moving obstacle: formation error and separations",
+            ),
+        ),
     ),
 )
 

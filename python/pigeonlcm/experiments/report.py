@@ -62,24 +62,42 @@ def _tuned_description(result: VariantResult) -> str:
     original = Scenario.from_file(scenario_directory() / result.variant.scenario)
     tuned = original.gains_tuned or {}
     paper = {name: law_parameter(original, name) for name in tuned}
-    return (f"tuned: {_gains_text(tuned)} (the paper's: "
-            f"{_gains_text({name: value for name, value in paper.items() if value is not None})})")
+    return (
+        f"tuned: {_gains_text(tuned)} (the paper's: "
+        f"{_gains_text({name: value for name, value in paper.items() if value is not None})})"
+    )
 
 
 def variant_table(result: ExperimentResult, paper_values: Dict[str, float]) -> List[str]:
-    header = ("| variant | success | no collision | collisions v-v / v-o | smallest v-v distance (m) | "
-              "smallest v-o clearance (m) | recovery (s) | regain (s) | squared jerk (m²/s⁵) | "
-              "largest shape error (m) |")
+    header = (
+        "| variant | success | no collision | collisions v-v / v-o | smallest v-v distance (m) | "
+        "smallest v-o clearance (m) | recovery (s) | regain (s) | squared jerk (m²/s⁵) | "
+        "largest shape error (m) |"
+    )
     lines = [header, "|" + "|".join(["---"] * 10) + "|"]
     if paper_values:
-        lines.append(_row(["**paper**", "", "", "",
-                           _number(paper_values["min_inter_vehicle_distance_m"], 3)
-                           if "min_inter_vehicle_distance_m" in paper_values else "",
-                           _number(paper_values["min_obstacle_clearance_m"], 3)
-                           if "min_obstacle_clearance_m" in paper_values else "",
-                           f"< {paper_values['formation_recovery_time_s']:g}"
-                           if "formation_recovery_time_s" in paper_values else "",
-                           "", "", ""]))
+        lines.append(
+            _row(
+                [
+                    "**paper**",
+                    "",
+                    "",
+                    "",
+                    _number(paper_values["min_inter_vehicle_distance_m"], 3)
+                    if "min_inter_vehicle_distance_m" in paper_values
+                    else "",
+                    _number(paper_values["min_obstacle_clearance_m"], 3)
+                    if "min_obstacle_clearance_m" in paper_values
+                    else "",
+                    f"< {paper_values['formation_recovery_time_s']:g}"
+                    if "formation_recovery_time_s" in paper_values
+                    else "",
+                    "",
+                    "",
+                    "",
+                ]
+            )
+        )
     for variant_result in result.variants:
         summary = variant_result.summary
         label = variant_result.variant.label
@@ -89,15 +107,22 @@ def variant_table(result: ExperimentResult, paper_values: Dict[str, float]) -> L
             lines.append(_row([label, f"not flown: {variant_result.skipped}"] + [""] * 8))
             continue
         collisions = summary["collisions"]
-        lines.append(_row([
-            label, _rate(summary, "success_rate"), _rate(summary, "collision_free_rate"),
-            f"{collisions['vehicle_vehicle']} / {collisions['vehicle_obstacle']}",
-            _mean_worst(summary, "min_inter_vehicle_distance_m"), _mean_worst(summary, "min_obstacle_clearance_m"),
-            _time(summary, "formation_recovery_time_s", "not_recovered"),
-            _time(summary, "regain_time_s", "not_regained"),
-            _mean_worst(summary, "integrated_squared_jerk", 0),
-            _mean_worst(summary, "max_formation_error_m"),
-        ]))
+        lines.append(
+            _row(
+                [
+                    label,
+                    _rate(summary, "success_rate"),
+                    _rate(summary, "collision_free_rate"),
+                    f"{collisions['vehicle_vehicle']} / {collisions['vehicle_obstacle']}",
+                    _mean_worst(summary, "min_inter_vehicle_distance_m"),
+                    _mean_worst(summary, "min_obstacle_clearance_m"),
+                    _time(summary, "formation_recovery_time_s", "not_recovered"),
+                    _time(summary, "regain_time_s", "not_regained"),
+                    _mean_worst(summary, "integrated_squared_jerk", 0),
+                    _mean_worst(summary, "max_formation_error_m"),
+                ]
+            )
+        )
     return lines
 
 
@@ -119,22 +144,31 @@ def _ours_sentence(result: ExperimentResult) -> str:
             continue
         summary = variant.summary
         collisions = summary["collisions"]
-        text = (f"{variant.variant.label}: {_rate(summary, 'collision_free_rate')} without collision "
-                f"({collisions['vehicle_vehicle']} v-v, {collisions['vehicle_obstacle']} v-o)")
+        text = (
+            f"{variant.variant.label}: {_rate(summary, 'collision_free_rate')} without collision "
+            f"({collisions['vehicle_vehicle']} v-v, {collisions['vehicle_obstacle']} v-o)"
+        )
         if variant.variant.recovery_bound_s is not None or result.experiment.paper_values:
-            text += (f", recovery {_mean_worst(summary, 'formation_recovery_time_s')} s"
-                     if variant.variant.recovery_bound_s is not None else "")
+            text += (
+                f", recovery {_mean_worst(summary, 'formation_recovery_time_s')} s"
+                if variant.variant.recovery_bound_s is not None
+                else ""
+            )
             if "min_obstacle_clearance_m" in result.experiment.paper_values:
-                text += (f", smallest v-o {_mean_worst(summary, 'min_obstacle_clearance_m')} m, "
-                         f"v-v {_mean_worst(summary, 'min_inter_vehicle_distance_m')} m")
+                text += (
+                    f", smallest v-o {_mean_worst(summary, 'min_obstacle_clearance_m')} m, "
+                    f"v-v {_mean_worst(summary, 'min_inter_vehicle_distance_m')} m"
+                )
         parts.append(text)
     return "; ".join(parts) or "-"
 
 
 def comparison_table(results: Sequence[ExperimentResult]) -> List[str]:
-    lines = ["| scenario | controller | success | no collision | time to regain (s) | squared jerk (m²/s⁵) | "
-             "largest shape error (m) | smallest v-o clearance (m) |",
-             "|" + "|".join(["---"] * 8) + "|"]
+    lines = [
+        "| scenario | controller | success | no collision | time to regain (s) | squared jerk (m²/s⁵) | "
+        "largest shape error (m) | smallest v-o clearance (m) |",
+        "|" + "|".join(["---"] * 8) + "|",
+    ]
     for result in results:
         if result.experiment.name != "fig19-21-comparison":
             continue
@@ -143,11 +177,20 @@ def comparison_table(results: Sequence[ExperimentResult]) -> List[str]:
                 continue
             controller, _, scenario = variant.variant.label.partition(", ")
             summary = variant.summary
-            lines.append(_row([
-                scenario, controller, _rate(summary, "success_rate"), _rate(summary, "collision_free_rate"),
-                _time(summary, "regain_time_s", "not_regained"), _mean_worst(summary, "integrated_squared_jerk", 0),
-                _mean_worst(summary, "max_formation_error_m"), _mean_worst(summary, "min_obstacle_clearance_m"),
-            ]))
+            lines.append(
+                _row(
+                    [
+                        scenario,
+                        controller,
+                        _rate(summary, "success_rate"),
+                        _rate(summary, "collision_free_rate"),
+                        _time(summary, "regain_time_s", "not_regained"),
+                        _mean_worst(summary, "integrated_squared_jerk", 0),
+                        _mean_worst(summary, "max_formation_error_m"),
+                        _mean_worst(summary, "min_obstacle_clearance_m"),
+                    ]
+                )
+            )
     if len(lines) <= 2:
         return []
     return lines + [""] + comparison_sentences(results)
@@ -170,11 +213,15 @@ def comparison_sentences(results: Sequence[ExperimentResult]) -> List[str]:
                 continue
             controller, _, scenario = variant.variant.label.partition(", ")
             summary, law = variant.summary, ours.get(scenario)
-            text = (f"- {controller}, {scenario}: {_rate(summary, 'collision_free_rate')} runs without collision "
-                    f"({summary['collisions']['vehicle_obstacle']} vehicle-obstacle, "
-                    f"{summary['collisions']['vehicle_vehicle']} vehicle-vehicle contacts)")
-            jerk, law_jerk = summary["integrated_squared_jerk"]["mean"], (law or {}).get(
-                "integrated_squared_jerk", {}).get("mean")
+            text = (
+                f"- {controller}, {scenario}: {_rate(summary, 'collision_free_rate')} runs without collision "
+                f"({summary['collisions']['vehicle_obstacle']} vehicle-obstacle, "
+                f"{summary['collisions']['vehicle_vehicle']} vehicle-vehicle contacts)"
+            )
+            jerk, law_jerk = (
+                summary["integrated_squared_jerk"]["mean"],
+                (law or {}).get("integrated_squared_jerk", {}).get("mean"),
+            )
             if jerk is not None and law_jerk:
                 text += f"; squared jerk {jerk / law_jerk:.2f} times the paper's law's"
             regain, law_regain = summary["regain_time_s"]["mean"], (law or {}).get("regain_time_s", {}).get("mean")
@@ -182,13 +229,21 @@ def comparison_sentences(results: Sequence[ExperimentResult]) -> List[str]:
                 text += f"; regains the formation in {regain:.2f} s on average (the paper's law: {law_regain:.2f} s)"
             sentences.append(text + ".")
     if sentences:
-        sentences += ["", "The squared jerk includes the response to sensor noise, which the paper's law also feeds "
-                          "through its consensus term from every neighbour's noisy state; see experiments.md."]
+        sentences += [
+            "",
+            "The squared jerk includes the response to sensor noise, which the paper's law also feeds "
+            "through its consensus term from every neighbour's noisy state; see experiments.md.",
+        ]
     return sentences
 
 
-def write_report(results: Sequence[ExperimentResult], path: str, seeds: Sequence[int], command: str,
-                 figures_directory: Optional[str] = None) -> str:
+def write_report(
+    results: Sequence[ExperimentResult],
+    path: str,
+    seeds: Sequence[int],
+    command: str,
+    figures_directory: Optional[str] = None,
+) -> str:
     """Writes the Markdown report to path. The figures are copied into figures_directory (default:
     a directory named after the report, beside it) and linked relative to the report."""
     from pigeonlcm import __version__
@@ -218,19 +273,42 @@ def write_report(results: Sequence[ExperimentResult], path: str, seeds: Sequence
     ]
     for result in results:
         experiment = result.experiment
-        lines.append(_row([f"[{experiment.figures_of_paper}](#{_anchor(experiment)}) {experiment.title}",
-                           experiment.paper_outcome, _ours_sentence(result), claim_sentence(result)]))
+        lines.append(
+            _row(
+                [
+                    f"[{experiment.figures_of_paper}](#{_anchor(experiment)}) {experiment.title}",
+                    experiment.paper_outcome,
+                    _ours_sentence(result),
+                    claim_sentence(result),
+                ]
+            )
+        )
     comparison = comparison_table(results)
     if comparison:
-        lines += ["", "## The paper's law against the baselines (Figs. 19-21)", "",
-                  f"Paper: {get_experiment('fig19-21-comparison').paper_outcome}. Ours, over the seeds:", ""] + comparison
+        lines += [
+            "",
+            "## The paper's law against the baselines (Figs. 19-21)",
+            "",
+            f"Paper: {get_experiment('fig19-21-comparison').paper_outcome}. Ours, over the seeds:",
+            "",
+        ] + comparison
     for result in results:
         experiment = result.experiment
-        lines += ["", f"## {experiment.figures_of_paper}: {experiment.title}", "",
-                  f"Experiment `{experiment.name}`; paper: {experiment.paper_outcome}.", ""]
+        lines += [
+            "",
+            f"## {experiment.figures_of_paper}: {experiment.title}",
+            "",
+            f"Experiment `{experiment.name}`; paper: {experiment.paper_outcome}.",
+            "",
+        ]
         scenarios = sorted({variant.variant.scenario for variant in result.variants})
-        lines.append("Scenario" + ("s" if len(scenarios) > 1 else "") + ": " +
-                     ", ".join(f"`scenarios/{name}`" for name in scenarios) + ".")
+        lines.append(
+            "Scenario"
+            + ("s" if len(scenarios) > 1 else "")
+            + ": "
+            + ", ".join(f"`scenarios/{name}`" for name in scenarios)
+            + "."
+        )
         tuned = sorted({_tuned_description(variant) for variant in result.variants if variant.variant.tuned})
         for text in tuned:
             lines += ["", text[:1].upper() + text[1:] + "."]

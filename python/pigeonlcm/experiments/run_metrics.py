@@ -27,7 +27,7 @@ if TYPE_CHECKING:
     from pigeonlcm.scenario import Scenario
     from pigeonlcm.sim.lockstep import SimulationResult
 
-DEFAULT_ENCOUNTER_CLEARANCE = 2.0   # m, the paper's R_o (our reading) when a scenario sets none
+DEFAULT_ENCOUNTER_CLEARANCE = 2.0  # m, the paper's R_o (our reading) when a scenario sets none
 DEFAULT_ENCOUNTER_SEPARATION = 1.8  # m, the paper's R_c
 
 EXTRA_METRIC_KEYS = ("integrated_squared_jerk", "regain_time_s", "formation_regained", "max_formation_error_m")
@@ -47,8 +47,12 @@ def integrated_squared_jerk(times: np.ndarray, velocities: np.ndarray) -> float:
     return float(np.mean(per_vehicle))
 
 
-def encounter_active(obstacle_clearances: Optional[np.ndarray], positions: np.ndarray, encounter_clearance: float,
-                     encounter_separation: float) -> np.ndarray:
+def encounter_active(
+    obstacle_clearances: Optional[np.ndarray],
+    positions: np.ndarray,
+    encounter_clearance: float,
+    encounter_separation: float,
+) -> np.ndarray:
     """(T,) True while any vehicle is within encounter_clearance of an obstacle's surface or two
     vehicles are closer than encounter_separation (horizontally, as (5) measures it)."""
     positions = np.asarray(positions, dtype=float)
@@ -63,11 +67,16 @@ def encounter_active(obstacle_clearances: Optional[np.ndarray], positions: np.nd
     return active
 
 
-def regain_time(times: np.ndarray, positions: np.ndarray, reference_positions: np.ndarray,
-                obstacle_clearances: Optional[np.ndarray], encounter_clearance: float = DEFAULT_ENCOUNTER_CLEARANCE,
-                encounter_separation: float = DEFAULT_ENCOUNTER_SEPARATION,
-                threshold: float = FORMATION_ERROR_THRESHOLD,
-                hold_time: float = RECOVERY_HOLD_TIME) -> "tuple[Optional[float], Optional[bool]]":
+def regain_time(
+    times: np.ndarray,
+    positions: np.ndarray,
+    reference_positions: np.ndarray,
+    obstacle_clearances: Optional[np.ndarray],
+    encounter_clearance: float = DEFAULT_ENCOUNTER_CLEARANCE,
+    encounter_separation: float = DEFAULT_ENCOUNTER_SEPARATION,
+    threshold: float = FORMATION_ERROR_THRESHOLD,
+    hold_time: float = RECOVERY_HOLD_TIME,
+) -> "tuple[Optional[float], Optional[bool]]":
     """(time to regain formation after the last encounter, regained): (None, None) without any
     encounter, (None, False) when the formation never holds below the threshold for hold_time
     after it."""
@@ -79,12 +88,24 @@ def regain_time(times: np.ndarray, positions: np.ndarray, reference_positions: n
 
 def extra_metrics(result: "SimulationResult") -> Dict[str, Any]:
     """The comparison metrics of one lockstep run (EXTRA_METRIC_KEYS)."""
-    return extra_metrics_of_arrays(result.scenario, result.times, result.positions, result.velocities,
-                                   result.reference_positions, result.obstacle_clearances)
+    return extra_metrics_of_arrays(
+        result.scenario,
+        result.times,
+        result.positions,
+        result.velocities,
+        result.reference_positions,
+        result.obstacle_clearances,
+    )
 
 
-def extra_metrics_of_arrays(scenario: "Scenario", times: np.ndarray, positions: np.ndarray, velocities: np.ndarray,
-                            reference_positions: np.ndarray, obstacle_clearances: np.ndarray) -> Dict[str, Any]:
+def extra_metrics_of_arrays(
+    scenario: "Scenario",
+    times: np.ndarray,
+    positions: np.ndarray,
+    velocities: np.ndarray,
+    reference_positions: np.ndarray,
+    obstacle_clearances: np.ndarray,
+) -> Dict[str, Any]:
     """The comparison metrics from recorded arrays (a lockstep run's, or the trajectories.npz of a
     distributed run). The encounter distances are the scenario's R_o and R_c (the law's, whatever
     controller flew), so every controller flying one scenario is timed alike."""
@@ -93,8 +114,9 @@ def extra_metrics_of_arrays(scenario: "Scenario", times: np.ndarray, positions: 
     encounter_clearance = float(gains.get("R_o", DEFAULT_ENCOUNTER_CLEARANCE))
     encounter_separation = float(gains.get("R_c", DEFAULT_ENCOUNTER_SEPARATION))
     clearances = obstacle_clearances if scenario.obstacles else None
-    regained_after, regained = regain_time(times, positions, reference_positions, clearances,
-                                           encounter_clearance, encounter_separation)
+    regained_after, regained = regain_time(
+        times, positions, reference_positions, clearances, encounter_clearance, encounter_separation
+    )
     error = formation_error(positions, reference_positions)
     # The first seconds are the gathering from the seeded spread, not a loss of formation.
     settled = times >= scenario.formation.center_start_time_s
@@ -146,9 +168,11 @@ def aggregate_runs(runs: "list[Dict[str, Any]]") -> Dict[str, Any]:
     }
     for key, worst in AGGREGATED_KEYS:
         values = [float(run[key]) for run in runs if run.get(key) is not None]
-        result[key] = {"mean": float(np.mean(values)) if values else None,
-                       "worst": float(worst(values)) if values else None,
-                       "count": len(values)}
+        result[key] = {
+            "mean": float(np.mean(values)) if values else None,
+            "worst": float(worst(values)) if values else None,
+            "count": len(values),
+        }
     return result
 
 

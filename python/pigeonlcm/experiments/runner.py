@@ -25,10 +25,10 @@ class VariantResult:
     variant: Variant
     scenario: Scenario
     seeds: List[int]
-    runs: List[Dict[str, Any]]                     # metrics per seed (with the comparison metrics)
-    summary: Dict[str, Any]                        # aggregate_runs(runs)
-    example: Any = None                            # the SimulationResult of the first seed (lockstep only)
-    skipped: str = ""                              # why it was not flown (e.g. a baseline under launch)
+    runs: List[Dict[str, Any]]  # metrics per seed (with the comparison metrics)
+    summary: Dict[str, Any]  # aggregate_runs(runs)
+    example: Any = None  # the SimulationResult of the first seed (lockstep only)
+    skipped: str = ""  # why it was not flown (e.g. a baseline under launch)
 
 
 @dataclass
@@ -78,9 +78,11 @@ def _run_launched(scenario: Scenario, seed: int, directory: str) -> Dict[str, An
     metrics computed from the trajectories it wrote."""
     launch = launch_available()
     if launch is None:
-        raise RuntimeUnavailable("--runtime launch is not available: pigeonlcm.runtime.launcher has no launch() in this "
-                                 "installation; use --runtime lockstep")
-    from pigeonlcm.runtime.launcher import LaunchOptions
+        raise RuntimeUnavailable(
+            "--runtime launch is not available: pigeonlcm.runtime.launcher has no launch() in this "
+            "installation; use --runtime lockstep"
+        )
+    from pigeonlcm.runtime.launch_options import LaunchOptions
 
     result = launch(scenario, directory, LaunchOptions(seed=seed, plots=True))
     summary = result.summary or {}
@@ -92,19 +94,31 @@ def _run_launched(scenario: Scenario, seed: int, directory: str) -> Dict[str, An
         from pigeonlcm.experiments.run_metrics import extra_metrics_of_arrays
 
         with np.load(trajectories) as arrays:
-            metrics.update(extra_metrics_of_arrays(scenario, arrays["times"], arrays["positions"],
-                                                   arrays["velocities"], arrays["reference_positions"],
-                                                   arrays["obstacle_clearances"]))
+            metrics.update(
+                extra_metrics_of_arrays(
+                    scenario,
+                    arrays["times"],
+                    arrays["positions"],
+                    arrays["velocities"],
+                    arrays["reference_positions"],
+                    arrays["obstacle_clearances"],
+                )
+            )
     if result.exit_code != 0 or not metrics:
         metrics["success"] = False
         metrics["launch_failure"] = result.end_reason or f"exit status {result.exit_code}"
     return metrics
 
 
-def run_experiment(experiment: Experiment, seeds: Sequence[int], jobs: int = 1, runtime: str = "lockstep",
-                   launch_directory: Optional[str] = None,
-                   on_run: Optional[Callable[[str, int, float], None]] = None,
-                   directory: Optional[pathlib.Path] = None) -> ExperimentResult:
+def run_experiment(
+    experiment: Experiment,
+    seeds: Sequence[int],
+    jobs: int = 1,
+    runtime: str = "lockstep",
+    launch_directory: Optional[str] = None,
+    on_run: Optional[Callable[[str, int, float], None]] = None,
+    directory: Optional[pathlib.Path] = None,
+) -> ExperimentResult:
     """Flies every variant of experiment with every seed; on_run(variant label, seed, simulated
     seconds) after each run. With runtime 'launch', the paper's-law variants fly through the
     distributed launcher (one process per vehicle, real time) into launch_directory, and the
@@ -121,25 +135,34 @@ def run_experiment(experiment: Experiment, seeds: Sequence[int], jobs: int = 1, 
         def done(index: int, metrics: Dict[str, Any]) -> None:
             if on_run is not None:
                 variant_index, seed_index = divmod(index, len(seeds))
-                on_run(experiment.variants[variant_index].label, seeds[seed_index],
-                       scenarios[variant_index].duration_s)
+                on_run(experiment.variants[variant_index].label, seeds[seed_index], scenarios[variant_index].duration_s)
 
         outcomes = run_tasks(tasks, jobs, done)
         for variant_index, (variant, scenario) in enumerate(zip(experiment.variants, scenarios)):
-            block = outcomes[variant_index * len(seeds):(variant_index + 1) * len(seeds)]
+            block = outcomes[variant_index * len(seeds) : (variant_index + 1) * len(seeds)]
             runs = [metrics for metrics, _ in block]
             results.append(VariantResult(variant, scenario, seeds, runs, aggregate_runs(runs), example=block[0][1]))
         return ExperimentResult(experiment, runtime, results)
     if runtime != "launch":
         raise ValueError(f"runtime: {runtime!r}: expected lockstep or launch")
     if launch_available() is None:
-        raise RuntimeUnavailable("--runtime launch is not available: pigeonlcm.runtime.launcher has no launch() in this "
-                                 "installation; use --runtime lockstep")
+        raise RuntimeUnavailable(
+            "--runtime launch is not available: pigeonlcm.runtime.launcher has no launch() in this "
+            "installation; use --runtime lockstep"
+        )
     base = launch_directory or os.path.join("out", "experiments-launch")
     for variant, scenario in zip(experiment.variants, scenarios):
         if scenario.controller.kind != "paper":
-            results.append(VariantResult(variant, scenario, [], [], aggregate_runs([]),
-                                         skipped="the vehicle processes run the paper's law only"))
+            results.append(
+                VariantResult(
+                    variant,
+                    scenario,
+                    [],
+                    [],
+                    aggregate_runs([]),
+                    skipped="the vehicle processes run the paper's law only",
+                )
+            )
             continue
         runs = []
         for seed in seeds:
@@ -156,10 +179,16 @@ def _slug(text: str) -> str:
     return "-".join(part for part in "".join(keep).split("-") if part)
 
 
-def total_simulated_seconds(experiments: Sequence[Experiment], seed_count: int,
-                            directory: Optional[pathlib.Path] = None) -> float:
-    return float(sum(variant_scenario(variant, directory).duration_s * seed_count
-                     for experiment in experiments for variant in experiment.variants))
+def total_simulated_seconds(
+    experiments: Sequence[Experiment], seed_count: int, directory: Optional[pathlib.Path] = None
+) -> float:
+    return float(
+        sum(
+            variant_scenario(variant, directory).duration_s * seed_count
+            for experiment in experiments
+            for variant in experiment.variants
+        )
+    )
 
 
 # -------------------------------------------------------------------------------------------------
@@ -190,8 +219,11 @@ def draw_figures(result: ExperimentResult, directory: str) -> Dict[str, str]:
         elif figure.kind == "positions":
             plot_positions_and_velocities(first, path, title)
         elif figure.kind == "distances":
-            compact_png(plot_inter_vehicle_distance(first, path, law_parameter(first.scenario, "R_c"),
-                                                    first.scenario.vehicle_radius()))
+            compact_png(
+                plot_inter_vehicle_distance(
+                    first, path, law_parameter(first.scenario, "R_c"), first.scenario.vehicle_radius()
+                )
+            )
         elif figure.kind == "formation_error":
             compact_png(plot_formation_error(first, path))
         elif figure.kind == "traces":
@@ -209,9 +241,14 @@ def result_to_dict(result: ExperimentResult) -> Dict[str, Any]:
     for variant_result in result.variants:
         variant = variant_result.variant
         entry: Dict[str, Any] = {
-            "label": variant.label, "role": variant.role, "scenario": variant.scenario, "tuned": variant.tuned,
-            "overrides": copy.deepcopy(dict(variant.overrides)), "seeds": variant_result.seeds,
-            "summary": variant_result.summary, "runs": variant_result.runs,
+            "label": variant.label,
+            "role": variant.role,
+            "scenario": variant.scenario,
+            "tuned": variant.tuned,
+            "overrides": copy.deepcopy(dict(variant.overrides)),
+            "seeds": variant_result.seeds,
+            "summary": variant_result.summary,
+            "runs": variant_result.runs,
         }
         if variant_result.skipped:
             entry["skipped"] = variant_result.skipped
@@ -221,10 +258,16 @@ def result_to_dict(result: ExperimentResult) -> Dict[str, Any]:
             if why:
                 entry["claim_problems"] = why
         variants.append(entry)
-    return {"experiment": experiment.name, "figures_of_paper": experiment.figures_of_paper, "title": experiment.title,
-            "runtime": result.runtime, "paper_outcome": experiment.paper_outcome,
-            "paper_values": dict(experiment.paper_values), "variants": variants,
-            "figures": {stem: os.path.basename(path) for stem, path in result.figures.items()}}
+    return {
+        "experiment": experiment.name,
+        "figures_of_paper": experiment.figures_of_paper,
+        "title": experiment.title,
+        "runtime": result.runtime,
+        "paper_outcome": experiment.paper_outcome,
+        "paper_values": dict(experiment.paper_values),
+        "variants": variants,
+        "figures": {stem: os.path.basename(path) for stem, path in result.figures.items()},
+    }
 
 
 def write_experiment(result: ExperimentResult, directory: str) -> List[str]:

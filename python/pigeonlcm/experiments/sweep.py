@@ -29,7 +29,7 @@ _PATH_TOKEN = re.compile(r"([A-Za-z_][A-Za-z0-9_]*)|\[(\d+)\]")
 
 @dataclass
 class GridAxis:
-    name: str            # as given: k_x_v, controller.obstacle_gain, ...
+    name: str  # as given: k_x_v, controller.obstacle_gain, ...
     values: List[float]
 
 
@@ -55,8 +55,10 @@ def parse_grid(text: str) -> GridAxis:
         else:
             values = [float(part) for part in spec.split(",")]
     except ValueError:
-        raise ValueError(f"--grid: {text!r}: expected NAME=START:STOP:COUNT (COUNT a whole number >= 1) "
-                         "or NAME=V1,V2,... with numbers") from None
+        raise ValueError(
+            f"--grid: {text!r}: expected NAME=START:STOP:COUNT (COUNT a whole number >= 1) "
+            "or NAME=V1,V2,... with numbers"
+        ) from None
     if not all(math.isfinite(value) for value in values):
         raise ValueError(f"--grid: {text!r}: expected finite numbers")
     return GridAxis(name=name, values=values)
@@ -138,8 +140,9 @@ class SweepResult:
             "scenario": self.scenario,
             "axes": [{"name": axis.name, "values": axis.values} for axis in self.axes],
             "seeds": self.seeds,
-            "cells": [{"parameters": cell.parameters, "summary": cell.summary, "runs": cell.runs}
-                      for cell in self.cells],
+            "cells": [
+                {"parameters": cell.parameters, "summary": cell.summary, "runs": cell.runs} for cell in self.cells
+            ],
         }
 
     def grid(self, quantity: Callable[[Dict[str, Any]], Optional[float]]) -> np.ndarray:
@@ -153,8 +156,13 @@ def _none_to_nan(value: Optional[float]) -> float:
     return float("nan") if value is None else float(value)
 
 
-def sweep(scenario: Scenario, axes: Sequence[GridAxis], seeds: Iterable[int], jobs: int = 1,
-          on_run: Optional[Callable[[int, int], None]] = None) -> SweepResult:
+def sweep(
+    scenario: Scenario,
+    axes: Sequence[GridAxis],
+    seeds: Iterable[int],
+    jobs: int = 1,
+    on_run: Optional[Callable[[int, int], None]] = None,
+) -> SweepResult:
     """Flies scenario at every point of the grid (the product of the axes, the last axis fastest)
     with every seed; on_run(done, total) after each run. Every grid point is checked as a scenario
     before anything runs (ScenarioError naming the field)."""
@@ -182,6 +190,6 @@ def sweep(scenario: Scenario, axes: Sequence[GridAxis], seeds: Iterable[int], jo
 
     results = run_tasks(tasks, jobs, count)
     for index, cell in enumerate(cells):
-        cell.runs = [metrics for metrics, _ in results[index * len(seeds):(index + 1) * len(seeds)]]
+        cell.runs = [metrics for metrics, _ in results[index * len(seeds) : (index + 1) * len(seeds)]]
         cell.summary = aggregate_runs(cell.runs)
     return SweepResult(scenario=scenario.name, axes=list(axes), seeds=seeds, cells=cells)

@@ -27,13 +27,16 @@ def format_sweep_table(result: SweepResult) -> str:
     rows = [header]
     for cell in result.cells:
         summary = cell.summary
-        rows.append([f"{cell.parameters[name]:g}" for name in names] + [
-            f"{summary['success_rate']:.2f}",
-            _show(summary["min_inter_vehicle_distance_m"]["worst"]),
-            _show(summary["min_obstacle_clearance_m"]["worst"]),
-            _show(summary["formation_recovery_time_s"]["mean"]),
-            _show(summary["regain_time_s"]["mean"]),
-        ])
+        rows.append(
+            [f"{cell.parameters[name]:g}" for name in names]
+            + [
+                f"{summary['success_rate']:.2f}",
+                _show(summary["min_inter_vehicle_distance_m"]["worst"]),
+                _show(summary["min_obstacle_clearance_m"]["worst"]),
+                _show(summary["formation_recovery_time_s"]["mean"]),
+                _show(summary["regain_time_s"]["mean"]),
+            ]
+        )
     widths = [max(len(row[column]) for row in rows) for column in range(len(header))]
     return "\n".join("  ".join(value.rjust(width) for value, width in zip(row, widths)) for row in rows)
 

@@ -35,8 +35,11 @@ def run_one(task: Tuple[Dict[str, Any], int, bool]) -> Tuple[Dict[str, Any], Any
     return run_metrics(result), (result if keep else None)
 
 
-def run_tasks(tasks: Sequence[Tuple[Dict[str, Any], int, bool]], jobs: int = 1,
-              on_done: Optional[Callable[[int, Dict[str, Any]], None]] = None) -> List[Tuple[Dict[str, Any], Any]]:
+def run_tasks(
+    tasks: Sequence[Tuple[Dict[str, Any], int, bool]],
+    jobs: int = 1,
+    on_done: Optional[Callable[[int, Dict[str, Any]], None]] = None,
+) -> List[Tuple[Dict[str, Any], Any]]:
     """Runs every task (in order when jobs is 1, else in a pool of `jobs` processes); on_done(index,
     metrics) after each. The results come back in the order of the tasks."""
     results: List[Any] = [None] * len(tasks)

@@ -18,12 +18,13 @@ from pigeonlcm.messages.types import (
 
 # --------------------------------------------------------------------------------------------- check
 
+
 @dataclass
 class SenderStream:
     last_sequence: int
     messages: int = 1
-    gaps: int = 0          # times the sequence jumped forward by more than one
-    missing: int = 0       # sequence numbers never seen
+    gaps: int = 0  # times the sequence jumped forward by more than one
+    missing: int = 0  # sequence numbers never seen
     repeated_or_old: int = 0
 
 
@@ -32,7 +33,7 @@ class CheckReport:
     path: str
     integrity: LogIntegrity
     events: int = 0
-    event_number_gaps: int = 0            # places where the event number did not go up by one
+    event_number_gaps: int = 0  # places where the event number did not go up by one
     event_numbers_missing: int = 0
     timestamp_regressions: int = 0
     largest_regression_us: int = 0
@@ -58,22 +59,39 @@ class CheckReport:
         """Findings that do not make the file unreadable but deserve a look, one per kind and
         place: each unknown fingerprint, timestamps going backwards, event numbers skipping, and
         each (channel, sender) whose sequence numbers have gaps or go back."""
-        return (len(self.unknown_fingerprints) + (self.timestamp_regressions > 0) + (self.event_number_gaps > 0)
-                + sum(1 for stream in self.streams.values() if stream.gaps or stream.repeated_or_old))
+        return (
+            len(self.unknown_fingerprints)
+            + (self.timestamp_regressions > 0)
+            + (self.event_number_gaps > 0)
+            + sum(1 for stream in self.streams.values() if stream.gaps or stream.repeated_or_old)
+        )
 
     def as_dict(self) -> Dict[str, Any]:
         return {
-            "path": self.path, "damaged": self.damaged, "warnings": self.warnings, "events": self.events,
+            "path": self.path,
+            "damaged": self.damaged,
+            "warnings": self.warnings,
+            "events": self.events,
             "integrity": self.integrity.as_dict(),
-            "event_number_gaps": self.event_number_gaps, "event_numbers_missing": self.event_numbers_missing,
-            "timestamp_regressions": self.timestamp_regressions, "largest_regression_us": self.largest_regression_us,
+            "event_number_gaps": self.event_number_gaps,
+            "event_numbers_missing": self.event_numbers_missing,
+            "timestamp_regressions": self.timestamp_regressions,
+            "largest_regression_us": self.largest_regression_us,
             "regression_examples": self.regression_examples,
             "unknown_fingerprints": self.unknown_fingerprints,
-            "decode_errors": self.decode_errors, "decode_error_examples": self.decode_error_examples,
+            "decode_errors": self.decode_errors,
+            "decode_error_examples": self.decode_error_examples,
             "sequence_streams": [
-                {"channel": channel, "sender": sender, "messages": stream.messages, "gaps": stream.gaps,
-                 "missing": stream.missing, "repeated_or_old": stream.repeated_or_old}
-                for (channel, sender), stream in sorted(self.streams.items(), key=lambda item: str(item[0]))],
+                {
+                    "channel": channel,
+                    "sender": sender,
+                    "messages": stream.messages,
+                    "gaps": stream.gaps,
+                    "missing": stream.missing,
+                    "repeated_or_old": stream.repeated_or_old,
+                }
+                for (channel, sender), stream in sorted(self.streams.items(), key=lambda item: str(item[0]))
+            ],
             "type_problems": self.type_problems,
         }
 
@@ -97,8 +115,9 @@ def check_log(path: str, registry: TypeRegistry) -> CheckReport:
                     backwards = previous.timestamp - event.timestamp
                     report.largest_regression_us = max(report.largest_regression_us, backwards)
                     if len(report.regression_examples) < MAX_EXAMPLES:
-                        report.regression_examples.append({"offset": event.offset, "channel": event.channel,
-                                                           "backwards_us": backwards})
+                        report.regression_examples.append(
+                            {"offset": event.offset, "channel": event.channel, "backwards_us": backwards}
+                        )
             previous = event
             _check_message(report, event, registry)
     return report
@@ -115,8 +134,7 @@ def _check_message(report: CheckReport, event: LogEvent, registry: TypeRegistry)
     except MessageDecodeError as error:
         report.decode_errors += 1
         if len(report.decode_error_examples) < MAX_EXAMPLES:
-            report.decode_error_examples.append({"offset": event.offset, "channel": event.channel,
-                                                 "error": str(error)})
+            report.decode_error_examples.append({"offset": event.offset, "channel": event.channel, "error": str(error)})
         return
     sequence = sequence_number(message)
     if sequence is None:
@@ -143,22 +161,31 @@ def format_check(report: CheckReport) -> str:
     lines.extend(format_integrity(integrity))
     if report.decode_errors:
         lines.append(f"undecodable: {report.decode_errors} message(s) of a known type do not decode as it")
-        lines.extend(f"  at byte {example['offset']} on {example['channel']}: {example['error']}"
-                     for example in report.decode_error_examples)
+        lines.extend(
+            f"  at byte {example['offset']} on {example['channel']}: {example['error']}"
+            for example in report.decode_error_examples
+        )
     for fingerprint, entry in report.unknown_fingerprints.items():
-        lines.append(f"unknown fingerprint {fingerprint}: {entry['count']} message(s) on "
-                     f"{', '.join(entry['channels'])}")
+        lines.append(
+            f"unknown fingerprint {fingerprint}: {entry['count']} message(s) on {', '.join(entry['channels'])}"
+        )
     if report.event_number_gaps:
-        lines.append(f"event numbers: {report.event_number_gaps} discontinuit(ies), "
-                     f"{report.event_numbers_missing} number(s) missing")
+        lines.append(
+            f"event numbers: {report.event_number_gaps} discontinuit(ies), "
+            f"{report.event_numbers_missing} number(s) missing"
+        )
     if report.timestamp_regressions:
-        lines.append(f"timestamps: {report.timestamp_regressions} step(s) backwards, the largest "
-                     f"{report.largest_regression_us / 1e6:.6f} s")
+        lines.append(
+            f"timestamps: {report.timestamp_regressions} step(s) backwards, the largest "
+            f"{report.largest_regression_us / 1e6:.6f} s"
+        )
     gapped = [(key, stream) for key, stream in report.streams.items() if stream.gaps or stream.repeated_or_old]
     for (channel, sender), stream in sorted(gapped, key=lambda item: str(item[0])):
         who = f" sender {sender}" if sender is not None else ""
-        lines.append(f"sequence on {channel}{who}: {stream.gaps} gap(s), {stream.missing} missing, "
-                     f"{stream.repeated_or_old} repeated or older, of {stream.messages} messages")
+        lines.append(
+            f"sequence on {channel}{who}: {stream.gaps} gap(s), {stream.missing} missing, "
+            f"{stream.repeated_or_old} repeated or older, of {stream.messages} messages"
+        )
     lines.extend(f"note: {problem}" for problem in report.type_problems)
     verdict = "DAMAGED" if report.damaged else "ok"
     lines.append(f"verdict: {verdict} ({report.warnings} warning(s))")

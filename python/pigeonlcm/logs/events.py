@@ -20,6 +20,7 @@ from pigeonlcm.messages.types import (
 # Examples kept per kind of finding in a check report (all are counted).
 MAX_EXAMPLES = 10
 
+
 def compile_channel_pattern(pattern: Optional[str]) -> Optional["re.Pattern[str]"]:
     """The channel filter: a Python regular expression that must match the whole channel name,
     as LCM subscriptions do (`TELEMETRY_.*`). ValueError naming the pattern when it is invalid."""
@@ -38,10 +39,10 @@ def channel_matches(pattern: Optional["re.Pattern[str]"], channel: str) -> bool:
 @dataclass
 class DecodedEvent:
     event: LogEvent
-    message_type: Optional[MessageType]   # None: unknown fingerprint
-    message: Optional[Dict[str, Any]]     # None: unknown, or could not be decoded (then error is set)
+    message_type: Optional[MessageType]  # None: unknown fingerprint
+    message: Optional[Dict[str, Any]]  # None: unknown, or could not be decoded (then error is set)
     error: Optional[str] = None
-    self_test: bool = False               # LCM's own self-test packet (no type, not a problem)
+    self_test: bool = False  # LCM's own self-test packet (no type, not a problem)
 
     @property
     def type_name(self) -> Optional[str]:
@@ -58,8 +59,9 @@ def decode_event(event: LogEvent, registry: TypeRegistry) -> DecodedEvent:
         return DecodedEvent(event, message_type, None, str(error))
 
 
-def decoded_events(reader: LogReader, registry: TypeRegistry,
-                   channel_pattern: Optional["re.Pattern[str]"] = None) -> Iterator[DecodedEvent]:
+def decoded_events(
+    reader: LogReader, registry: TypeRegistry, channel_pattern: Optional["re.Pattern[str]"] = None
+) -> Iterator[DecodedEvent]:
     for event in reader:
         if channel_matches(channel_pattern, event.channel):
             yield decode_event(event, registry)
@@ -75,11 +77,15 @@ def note_unknown_fingerprint(table: Dict[str, Dict[str, Any]], event: LogEvent) 
 def format_integrity(integrity: LogIntegrity) -> List[str]:
     lines = []
     if integrity.corrupt_events:
-        lines.append(f"corrupt: {integrity.corrupt_events} damaged region(s), {integrity.corrupt_bytes} bytes "
-                     f"skipped by resynchronising on the sync word")
+        lines.append(
+            f"corrupt: {integrity.corrupt_events} damaged region(s), {integrity.corrupt_bytes} bytes "
+            f"skipped by resynchronising on the sync word"
+        )
         for region in integrity.skipped_regions[:MAX_EXAMPLES]:
             lines.append(f"  at byte {region.offset}: {region.length} bytes ({region.reason})")
     if integrity.truncated:
-        lines.append(f"truncated: the last event (at byte {integrity.truncated_offset}) is incomplete, "
-                     f"{integrity.truncated_bytes} bytes ignored")
+        lines.append(
+            f"truncated: the last event (at byte {integrity.truncated_offset}) is incomplete, "
+            f"{integrity.truncated_bytes} bytes ignored"
+        )
     return lines

@@ -32,8 +32,10 @@ def require_pyarrow():
         import pyarrow
         import pyarrow.parquet  # noqa: F401
     except ImportError:
-        raise MissingDependency("--format parquet needs the Python package 'pyarrow', which is not installed "
-                                "(pip install pyarrow), or use --format csv") from None
+        raise MissingDependency(
+            "--format parquet needs the Python package 'pyarrow', which is not installed "
+            "(pip install pyarrow), or use --format csv"
+        ) from None
     return pyarrow
 
 
@@ -60,8 +62,9 @@ def _csv_cell(value: Any) -> Any:
     if isinstance(value, bool):
         return int(value)
     if isinstance(value, float):
-        return repr(value) if math.isfinite(value) else ("nan" if math.isnan(value) else
-                                                        ("inf" if value > 0 else "-inf"))
+        return (
+            repr(value) if math.isfinite(value) else ("nan" if math.isnan(value) else ("inf" if value > 0 else "-inf"))
+        )
     return value
 
 
@@ -100,13 +103,18 @@ class _ParquetTable:
 
 @dataclass
 class ExportResult:
-    files: Dict[str, int] = field(default_factory=dict)   # file name -> rows
+    files: Dict[str, int] = field(default_factory=dict)  # file name -> rows
     unknown_skipped: int = 0
     undecodable_skipped: int = 0
 
 
-def export_log(path: str, directory: str, output_format: str, registry: TypeRegistry,
-               channel_pattern: Optional["re.Pattern[str]"] = None) -> ExportResult:
+def export_log(
+    path: str,
+    directory: str,
+    output_format: str,
+    registry: TypeRegistry,
+    channel_pattern: Optional["re.Pattern[str]"] = None,
+) -> ExportResult:
     """One file per channel (per channel and type when a channel carries several) with a row per
     message: t_s (log time), timestamp_us, event_number, then the flattened fields."""
     if output_format not in EXPORT_FORMATS:
@@ -137,8 +145,10 @@ def export_log(path: str, directory: str, output_format: str, registry: TypeRegi
                     columns = ["t_s", "timestamp_us", "event_number"] + decoded.message_type.layout.columns
                     table = tables[key] = table_class(os.path.join(directory, name), columns)
                     result.files[name] = 0
-                table.append([(event.timestamp - origin) / 1e6, event.timestamp, event.event_number]
-                             + decoded.message_type.layout.row(decoded.message))
+                table.append(
+                    [(event.timestamp - origin) / 1e6, event.timestamp, event.event_number]
+                    + decoded.message_type.layout.row(decoded.message)
+                )
                 result.files[table.file_name] += 1
     finally:
         for table in tables.values():

@@ -21,6 +21,7 @@ from pigeonlcm.messages.types import (
 
 # ---------------------------------------------------------------------------------------------- info
 
+
 @dataclass
 class ChannelStatistics:
     channel: str
@@ -54,9 +55,16 @@ class ChannelStatistics:
         return self.bytes * (self.count - 1) / self.count / span if self.count >= 2 and span > 0 else None
 
     def as_dict(self) -> Dict[str, Any]:
-        return {"channel": self.channel, "types": dict(self.types), "count": self.count, "bytes": self.bytes,
-                "first_timestamp_us": self.first_timestamp, "last_timestamp_us": self.last_timestamp,
-                "rate_hz": self.rate_hz, "bandwidth_bytes_per_s": self.bandwidth_bytes_per_second}
+        return {
+            "channel": self.channel,
+            "types": dict(self.types),
+            "count": self.count,
+            "bytes": self.bytes,
+            "first_timestamp_us": self.first_timestamp,
+            "last_timestamp_us": self.last_timestamp,
+            "rate_hz": self.rate_hz,
+            "bandwidth_bytes_per_s": self.bandwidth_bytes_per_second,
+        }
 
 
 @dataclass
@@ -77,11 +85,17 @@ class LogInfo:
         return (self.last_timestamp - self.first_timestamp) / 1e6
 
     def as_dict(self) -> Dict[str, Any]:
-        return {"path": self.path, "events": self.events, "duration_s": self.duration_seconds,
-                "first_timestamp_us": self.first_timestamp, "last_timestamp_us": self.last_timestamp,
-                "channels": [statistics.as_dict() for statistics in self.sorted_channels()],
-                "unknown_fingerprints": self.unknown_fingerprints, "integrity": self.integrity.as_dict(),
-                "type_problems": self.type_problems}
+        return {
+            "path": self.path,
+            "events": self.events,
+            "duration_s": self.duration_seconds,
+            "first_timestamp_us": self.first_timestamp,
+            "last_timestamp_us": self.last_timestamp,
+            "channels": [statistics.as_dict() for statistics in self.sorted_channels()],
+            "unknown_fingerprints": self.unknown_fingerprints,
+            "integrity": self.integrity.as_dict(),
+            "type_problems": self.type_problems,
+        }
 
     def sorted_channels(self) -> List[ChannelStatistics]:
         return [self.channels[name] for name in sorted(self.channels)]
@@ -112,24 +126,37 @@ def read_log_info(path: str, registry: TypeRegistry) -> LogInfo:
 
 
 def format_log_info(summary: LogInfo) -> str:
-    start = (time.strftime("%Y-%m-%d %H:%M:%S", time.gmtime(summary.first_timestamp / 1e6)) + " UTC"
-             if summary.first_timestamp is not None else "-")
-    lines = [f"{summary.path}: {summary.events} events, {format_size(summary.integrity.file_size)}, "
-             f"{summary.duration_seconds:.3f} s from {start}"]
+    start = (
+        time.strftime("%Y-%m-%d %H:%M:%S", time.gmtime(summary.first_timestamp / 1e6)) + " UTC"
+        if summary.first_timestamp is not None
+        else "-"
+    )
+    lines = [
+        f"{summary.path}: {summary.events} events, {format_size(summary.integrity.file_size)}, "
+        f"{summary.duration_seconds:.3f} s from {start}"
+    ]
     rows = [("channel", "type", "count", "rate Hz", "bandwidth", "first s", "last s")]
     origin = summary.first_timestamp or 0
     for statistics in summary.sorted_channels():
         types = ", ".join(name for name, _ in statistics.types.most_common())
         rate = statistics.rate_hz
         bandwidth = statistics.bandwidth_bytes_per_second
-        rows.append((statistics.channel, types, str(statistics.count), f"{rate:.2f}" if rate is not None else "-",
-                     f"{format_size(bandwidth)}/s" if bandwidth is not None else "-",
-                     f"{(statistics.first_timestamp - origin) / 1e6:.3f}",
-                     f"{(statistics.last_timestamp - origin) / 1e6:.3f}"))
+        rows.append(
+            (
+                statistics.channel,
+                types,
+                str(statistics.count),
+                f"{rate:.2f}" if rate is not None else "-",
+                f"{format_size(bandwidth)}/s" if bandwidth is not None else "-",
+                f"{(statistics.first_timestamp - origin) / 1e6:.3f}",
+                f"{(statistics.last_timestamp - origin) / 1e6:.3f}",
+            )
+        )
     lines.extend(format_rows(rows, right_aligned={2, 3, 4, 5, 6}))
     for fingerprint, entry in summary.unknown_fingerprints.items():
-        lines.append(f"unknown fingerprint {fingerprint}: {entry['count']} message(s) on "
-                     f"{', '.join(entry['channels'])}")
+        lines.append(
+            f"unknown fingerprint {fingerprint}: {entry['count']} message(s) on {', '.join(entry['channels'])}"
+        )
     lines.extend(f"note: {problem}" for problem in summary.type_problems)
     lines.extend(format_integrity(summary.integrity) or ["integrity: every event complete"])
     return "\n".join(lines)

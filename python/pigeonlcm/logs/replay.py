@@ -14,19 +14,25 @@ from pigeonlcm.messages.event_log import LogIntegrity, LogReader
 
 # -------------------------------------------------------------------------------------------- replay
 
+
 @dataclass
 class ReplayResult:
     published: int = 0
     skipped: int = 0
     log_seconds: float = 0.0
     wall_seconds: float = 0.0
-    latest_seconds: float = 0.0   # how far behind its schedule the worst publication was
+    latest_seconds: float = 0.0  # how far behind its schedule the worst publication was
 
 
-def replay_log(path: str, publish: Callable[[str, bytes], None], speed: float = 1.0,
-               channel_pattern: Optional["re.Pattern[str]"] = None,
-               clock: Callable[[], float] = time.monotonic, sleep: Callable[[float], None] = time.sleep,
-               integrity_out: Optional[List[LogIntegrity]] = None) -> ReplayResult:
+def replay_log(
+    path: str,
+    publish: Callable[[str, bytes], None],
+    speed: float = 1.0,
+    channel_pattern: Optional["re.Pattern[str]"] = None,
+    clock: Callable[[], float] = time.monotonic,
+    sleep: Callable[[float], None] = time.sleep,
+    integrity_out: Optional[List[LogIntegrity]] = None,
+) -> ReplayResult:
     """Publishes every matching event at its original time offset divided by speed, like
     lcm-logplayer; timestamps going backwards publish at once."""
     if not (speed > 0 and math.isfinite(speed)):

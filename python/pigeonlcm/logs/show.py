@@ -19,8 +19,13 @@ class MessageTable:
     message with the log time, the channel and the chosen top-level fields. Columns are as wide as
     the header and the first row of each block (later rows widen them when needed)."""
 
-    def __init__(self, stream: TextIO, origin_timestamp: Optional[int], fields: Optional[Sequence[str]] = None,
-                 max_items: int = 6) -> None:
+    def __init__(
+        self,
+        stream: TextIO,
+        origin_timestamp: Optional[int],
+        fields: Optional[Sequence[str]] = None,
+        max_items: int = 6,
+    ) -> None:
         self._stream = stream
         self._origin = origin_timestamp
         self._fields = list(fields) if fields else None
@@ -35,15 +40,15 @@ class MessageTable:
             self._origin = event.timestamp
         time_cell = f"{(event.timestamp - self._origin) / 1e6:.6f}"
         if decoded.message is None:
-            why = decoded.error or (LCM_SELF_TEST_LABEL if decoded.self_test
-                                    else f"unknown type, fingerprint {fingerprint_hex(event.data)}")
+            why = decoded.error or (
+                LCM_SELF_TEST_LABEL if decoded.self_test else f"unknown type, fingerprint {fingerprint_hex(event.data)}"
+            )
             self._block(None, [])
             self._row([time_cell, event.channel, f"({len(event.data)} bytes: {why})"])
             return
         names = [name for name in decoded.message if self._fields is None or name in self._fields]
         self._block(decoded.type_name, names)
-        self._row([time_cell, event.channel] + [format_value(decoded.message[name], self._max_items)
-                                                  for name in names])
+        self._row([time_cell, event.channel] + [format_value(decoded.message[name], self._max_items) for name in names])
 
     def _block(self, type_name: Optional[str], names: List[str]) -> None:
         if type_name == self._current_type:
@@ -72,9 +77,13 @@ class MessageTable:
 
 def event_as_json(decoded: DecodedEvent, origin_timestamp: int, fields: Optional[Sequence[str]] = None) -> str:
     event = decoded.event
-    record: Dict[str, Any] = {"t_s": (event.timestamp - origin_timestamp) / 1e6, "timestamp_us": event.timestamp,
-                              "event_number": event.event_number, "channel": event.channel,
-                              "type": decoded.type_name}
+    record: Dict[str, Any] = {
+        "t_s": (event.timestamp - origin_timestamp) / 1e6,
+        "timestamp_us": event.timestamp,
+        "event_number": event.event_number,
+        "channel": event.channel,
+        "type": decoded.type_name,
+    }
     if decoded.message is not None:
         message = decoded.message
         if fields:

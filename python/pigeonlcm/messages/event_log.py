@@ -50,8 +50,10 @@ class LogEvent:
         return HEADER_SIZE + len(self.channel.encode("utf-8")) + len(self.data)
 
     def __repr__(self) -> str:
-        return (f"LogEvent(offset={self.offset}, event_number={self.event_number}, timestamp={self.timestamp}, "
-                f"channel={self.channel!r}, data=<{len(self.data)} bytes>)")
+        return (
+            f"LogEvent(offset={self.offset}, event_number={self.event_number}, timestamp={self.timestamp}, "
+            f"channel={self.channel!r}, data=<{len(self.data)} bytes>)"
+        )
 
 
 @dataclass
@@ -68,12 +70,12 @@ class LogIntegrity:
     file_size: int = 0
     events: int = 0
     bytes_in_events: int = 0
-    corrupt_events: int = 0           # regions skipped by resynchronising on the sync word
+    corrupt_events: int = 0  # regions skipped by resynchronising on the sync word
     corrupt_bytes: int = 0
     skipped_regions: List[SkippedRegion] = field(default_factory=list)  # the first MAX_RECORDED_REGIONS
     truncated: bool = False
     truncated_offset: Optional[int] = None
-    truncated_bytes: int = 0          # bytes of the incomplete last event
+    truncated_bytes: int = 0  # bytes of the incomplete last event
 
     @property
     def damaged(self) -> bool:
@@ -86,11 +88,17 @@ class LogIntegrity:
             self.skipped_regions.append(SkippedRegion(offset, length, reason))
 
     def as_dict(self) -> dict:
-        return {"file_size": self.file_size, "events": self.events, "bytes_in_events": self.bytes_in_events,
-                "corrupt_events": self.corrupt_events, "corrupt_bytes": self.corrupt_bytes,
-                "skipped_regions": [vars(region) for region in self.skipped_regions],
-                "truncated": self.truncated, "truncated_offset": self.truncated_offset,
-                "truncated_bytes": self.truncated_bytes}
+        return {
+            "file_size": self.file_size,
+            "events": self.events,
+            "bytes_in_events": self.bytes_in_events,
+            "corrupt_events": self.corrupt_events,
+            "corrupt_bytes": self.corrupt_bytes,
+            "skipped_regions": [vars(region) for region in self.skipped_regions],
+            "truncated": self.truncated,
+            "truncated_offset": self.truncated_offset,
+            "truncated_bytes": self.truncated_bytes,
+        }
 
 
 class _WindowedFile:
@@ -110,7 +118,7 @@ class _WindowedFile:
         """Up to `length` bytes at `offset` (fewer at the end of the file)."""
         start = offset - self.window_offset
         if 0 <= start and start + length <= len(self.window):
-            return self.window[start:start + length]
+            return self.window[start : start + length]
         self._stream.seek(offset)
         if length > self._window_size:
             return self._stream.read(length)  # a large event: read it alone, keep the window small
@@ -175,9 +183,14 @@ class LogReader:
                     sync, event_number, timestamp, channel_length, data_length = HEADER.unpack_from(window, start)
                     body = start + HEADER_SIZE
                     stop = body + channel_length + data_length
-                    if not (sync == SYNC_WORD and 0 < channel_length <= MAX_CHANNEL_LENGTH and data_length >= 0
-                            and stop <= window_end and window.startswith(SYNC_BYTES, stop)
-                            and window.find(SYNC_BYTES, body, stop) < 0):
+                    if not (
+                        sync == SYNC_WORD
+                        and 0 < channel_length <= MAX_CHANNEL_LENGTH
+                        and data_length >= 0
+                        and stop <= window_end
+                        and window.startswith(SYNC_BYTES, stop)
+                        and window.find(SYNC_BYTES, body, stop) < 0
+                    ):
                         break
                     data_start = body + channel_length
                     name = window[body:data_start]
@@ -191,8 +204,7 @@ class LogReader:
                             channel_names[name] = channel
                     events += 1
                     start = stop
-                    yield LogEvent(base + body - HEADER_SIZE, event_number, timestamp, channel,
-                                   window[data_start:stop])
+                    yield LogEvent(base + body - HEADER_SIZE, event_number, timestamp, channel, window[data_start:stop])
             finally:
                 if events:
                     integrity.events += events
@@ -212,20 +224,21 @@ class LogReader:
         header = file.read_at(offset, HEADER_SIZE)
         if not header:
             return None, -1
-        if header[:4] != SYNC_BYTES[:len(header[:4])]:
+        if header[:4] != SYNC_BYTES[: len(header[:4])]:
             return None, self._skip_to_sync(offset, offset + 1, "no sync word")
         if len(header) < HEADER_SIZE:
             return None, self._cut_or_skip(offset)
         _, event_number, timestamp, channel_length, data_length = HEADER.unpack(header)
         if not 0 < channel_length <= MAX_CHANNEL_LENGTH or data_length < 0:
-            return None, self._skip_to_sync(offset, offset + 4, f"implausible header (channel length "
-                                                                f"{channel_length}, data length {data_length})")
+            return None, self._skip_to_sync(
+                offset, offset + 4, f"implausible header (channel length {channel_length}, data length {data_length})"
+            )
         end = offset + HEADER_SIZE + channel_length + data_length
         following = file.read_at(end, 4)
         if following != SYNC_BYTES:
             if file.size() < end:
                 return None, self._cut_or_skip(offset)
-            if (len(following) == 4 or following != SYNC_BYTES[:len(following)]) and not self._event_shaped(end):
+            if (len(following) == 4 or following != SYNC_BYTES[: len(following)]) and not self._event_shaped(end):
                 return None, self._skip_to_sync(offset, offset + 4, "event not followed by a sync word")
         body = file.read_at(offset + HEADER_SIZE, channel_length + data_length)
         swallowed = self._embedded_event(body, offset + HEADER_SIZE, end)
@@ -261,7 +274,7 @@ class LogReader:
         index = body.find(SYNC_BYTES)
         while index >= 0:
             position = index
-            while position + HEADER_SIZE <= len(body) and body[position:position + 4] == SYNC_BYTES:
+            while position + HEADER_SIZE <= len(body) and body[position : position + 4] == SYNC_BYTES:
                 _, _, _, channel_length, data_length = HEADER.unpack_from(body, position)
                 if not 0 < channel_length <= MAX_CHANNEL_LENGTH or data_length < 0:
                     break
@@ -305,8 +318,9 @@ class LogWriter:
         self.next_event_number = 0
         self.events_written = 0
 
-    def write(self, channel: str, data: bytes, timestamp: Optional[int] = None,
-              event_number: Optional[int] = None) -> None:
+    def write(
+        self, channel: str, data: bytes, timestamp: Optional[int] = None, event_number: Optional[int] = None
+    ) -> None:
         encoded_channel = channel.encode("utf-8")
         if not 0 < len(encoded_channel) <= MAX_CHANNEL_LENGTH:
             raise ValueError(f"channel: {channel!r}: expected 1 to {MAX_CHANNEL_LENGTH} bytes of UTF-8")

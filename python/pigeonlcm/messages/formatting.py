@@ -17,8 +17,13 @@ def format_size(size: float) -> str:
 def format_rows(rows: Sequence[Sequence[str]], right_aligned: Iterable[int] = ()) -> List[str]:
     right = set(right_aligned)
     widths = [max(len(row[column]) for row in rows) for column in range(len(rows[0]))]
-    return ["  ".join(cell.rjust(widths[column]) if column in right else cell.ljust(widths[column])
-                      for column, cell in enumerate(row)).rstrip() for row in rows]
+    return [
+        "  ".join(
+            cell.rjust(widths[column]) if column in right else cell.ljust(widths[column])
+            for column, cell in enumerate(row)
+        ).rstrip()
+        for row in rows
+    ]
 
 
 def format_value(value: Any, max_items: int = 6) -> str:

@@ -40,9 +40,12 @@ class MessageDecodeError(ValueError):
 
 
 def is_lcm_class(candidate: Any) -> bool:
-    return (isinstance(candidate, type) and hasattr(candidate, "__slots__")
-            and callable(getattr(candidate, "_get_packed_fingerprint", None))
-            and callable(getattr(candidate, "decode", None)))
+    return (
+        isinstance(candidate, type)
+        and hasattr(candidate, "__slots__")
+        and callable(getattr(candidate, "_get_packed_fingerprint", None))
+        and callable(getattr(candidate, "decode", None))
+    )
 
 
 def message_to_dict(message: Any) -> Dict[str, Any]:
@@ -331,7 +334,11 @@ def filled_example(message_class: type, variant: int = 0) -> Any:
                     fill_object(item, f"{path}[{index}]")
                 continue
             counter[0] += 1
-            setattr(target, name, _filled_like(current, path, counter[0], lambda value, name=name: _probe(target, name, value)))
+            setattr(
+                target,
+                name,
+                _filled_like(current, path, counter[0], lambda value, name=name: _probe(target, name, value)),
+            )
 
     def _probe(target: Any, name: str, value: Any) -> bool:
         previous = getattr(target, name)
@@ -364,8 +371,12 @@ def _filled_like(template: Any, path: str, number: int, probe) -> Any:
     if leaves is str:
         return _map_leaves(template, lambda index: f"{path.rsplit('.', 1)[-1]}-{number}-{index}-é")
     if leaves is bytes:
-        return _map_leaves(template, lambda index: bytes((number * 31 + 7 * position + index) % 256
-                                                         for position in range(len(_first_leaf(template)))))
+        return _map_leaves(
+            template,
+            lambda index: bytes(
+                (number * 31 + 7 * position + index) % 256 for position in range(len(_first_leaf(template)))
+            ),
+        )
     if leaves is int:
         for limit in _INTEGER_LIMITS:
             value = _map_leaves(template, lambda index, limit=limit: _integer_near(limit, number + index))

@@ -33,7 +33,7 @@ def vehicle_url(template: str, vehicle: int) -> str:
 @dataclass
 class LiveState:
     flight_time: Optional[float] = None
-    separation: Optional[float] = None          # m, now
+    separation: Optional[float] = None  # m, now
     smallest_separation: Optional[float] = None  # m, since the start
     stop_seen: bool = False
     heartbeats: Dict[int, float] = field(default_factory=dict)  # sender's process id -> monotonic time
@@ -49,7 +49,7 @@ class LiveState:
         for sender, message in self.loop_timing.items():
             if sender < 0:
                 continue
-            for statistics in message.loops[:int(message.loop_count)]:
+            for statistics in message.loops[: int(message.loop_count)]:
                 name = str(statistics.name)
                 worst[name] = max(worst.get(name, 0.0), float(statistics.wake_latency_p99_us))
                 overruns[name] += int(statistics.overruns)
@@ -57,7 +57,8 @@ class LiveState:
         if not worst:
             return "loops: -"
         return "loops wake p99, overruns: " + ", ".join(
-            f"{name} {worst[name] / 1000.0:.2f} ms {overruns[name]}/{periods[name]}" for name in worst)
+            f"{name} {worst[name] / 1000.0:.2f} ms {overruns[name]}/{periods[name]}" for name in worst
+        )
 
 
 class SharedBus:
@@ -97,8 +98,11 @@ class SharedBus:
             positions = np.asarray(message.position, dtype=float)[:count]
             if count >= 2 and np.isfinite(positions).all():
                 state.separation = float(pairwise_distances(positions[None])[0].min())
-                state.smallest_separation = (state.separation if state.smallest_separation is None
-                                             else min(state.smallest_separation, state.separation))
+                state.smallest_separation = (
+                    state.separation
+                    if state.smallest_separation is None
+                    else min(state.smallest_separation, state.separation)
+                )
         elif kind == "loop_timing_t":
             state.loop_timing[int(message.sender_id)] = message
         elif kind == "heartbeat_t":
@@ -109,8 +113,11 @@ class SharedBus:
                 state.modes[process_id] = mode
                 if mode in FAILSAFE_MODES:
                     state.failsafe_seen.setdefault(process_id, float(message.flight_time))
-        elif kind == "command_t" and int(message.command) == COMMAND_STOP \
-                and int(message.sender_id) != LAUNCHER_SENDER_ID:
+        elif (
+            kind == "command_t"
+            and int(message.command) == COMMAND_STOP
+            and int(message.sender_id) != LAUNCHER_SENDER_ID
+        ):
             state.stop_seen = True
 
     def handle(self, timeout_seconds: float) -> None:

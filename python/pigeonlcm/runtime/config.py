@@ -20,9 +20,22 @@ import numpy as np
 from pigeonlcm.scenario import Scenario, ScenarioError
 
 # Top-level fields of the runtime configuration, in the order they are written.
-RUNTIME_CONFIG_FIELDS = ("vehicle_count", "initial_positions", "initial_yaws", "duration", "physics_rate_hz",
-                         "seed", "neighbour_timeout", "formation", "edges", "obstacles", "law", "vehicle",
-                         "sensors", "wind")
+RUNTIME_CONFIG_FIELDS = (
+    "vehicle_count",
+    "initial_positions",
+    "initial_yaws",
+    "duration",
+    "physics_rate_hz",
+    "seed",
+    "neighbour_timeout",
+    "formation",
+    "edges",
+    "obstacles",
+    "law",
+    "vehicle",
+    "sensors",
+    "wind",
+)
 CONFIG_FILE_NAME = "config.json"
 
 
@@ -110,9 +123,12 @@ def resized_scenario(scenario: Scenario, vehicle_count: int) -> Scenario:
         raise ScenarioError("vehicles.count", vehicle_count, "at least one vehicle")
     formation = scenario.formation
     if formation.shape is None:
-        raise ScenarioError("formation.offsets", f"{scenario.vehicle_count} offsets",
-                            f"a formation shape to fly {vehicle_count} vehicles (this scenario gives one offset per "
-                            f"vehicle for {scenario.vehicle_count}); edit its vehicles.count and offsets instead")
+        raise ScenarioError(
+            "formation.offsets",
+            f"{scenario.vehicle_count} offsets",
+            f"a formation shape to fly {vehicle_count} vehicles (this scenario gives one offset per "
+            f"vehicle for {scenario.vehicle_count}); edit its vehicles.count and offsets instead",
+        )
     data = scenario.to_dict()
     data["vehicles"] = {"count": vehicle_count}
     if formation.shape in ("polygon", "circle") and formation.size_m is not None:

@@ -31,12 +31,26 @@ COMMAND_NAMES = {COMMAND_START: "start", COMMAND_LAND: "land", COMMAND_STOP: "st
 LAUNCHER_SENDER_ID = -1
 FLIGHT_WAITING = 0  # sensor_sample_t.FLIGHT_WAITING: the plant's physics frozen before COMMAND start
 NO_OBSTACLE_CLEARANCE = 1e8  # ground_truth_t.obstacle_clearance is 1e9 when there are no obstacles
-TELEMETRY_COUNTERS = ("neighbour_messages_accepted", "rejected_non_finite", "rejected_unknown_sender",
-                      "rejected_duplicate", "rejected_older_sequence", "rejected_malformed", "law_inputs_rejected",
-                      "sensor_samples_received", "sensor_samples_rejected", "sensor_silence_episodes",
-                      "obstacle_lists_received")
-REJECTION_COUNTERS = ("rejected_non_finite", "rejected_unknown_sender", "rejected_duplicate",
-                      "rejected_older_sequence", "rejected_malformed")
+TELEMETRY_COUNTERS = (
+    "neighbour_messages_accepted",
+    "rejected_non_finite",
+    "rejected_unknown_sender",
+    "rejected_duplicate",
+    "rejected_older_sequence",
+    "rejected_malformed",
+    "law_inputs_rejected",
+    "sensor_samples_received",
+    "sensor_samples_rejected",
+    "sensor_silence_episodes",
+    "obstacle_lists_received",
+)
+REJECTION_COUNTERS = (
+    "rejected_non_finite",
+    "rejected_unknown_sender",
+    "rejected_duplicate",
+    "rejected_older_sequence",
+    "rejected_malformed",
+)
 # controller_telemetry_t.MODE_*: the failsafe's two modes, and the one a vehicle flies normally in.
 MODE_FORMATION, FAILSAFE_MODES = 1, (2, 3)
 ON_GROUND_HEIGHT = 0.1  # m: a vehicle lower than this at the end is on the ground (the vehicles' landed height)
@@ -83,8 +97,11 @@ def mode_names() -> Dict[int, str]:
         from pigeon_msgs import controller_telemetry_t
     except ImportError:
         return {}
-    return {int(getattr(controller_telemetry_t, name)): name[len("MODE_"):].lower()
-            for name in dir(controller_telemetry_t) if name.startswith("MODE_")}
+    return {
+        int(getattr(controller_telemetry_t, name)): name[len("MODE_") :].lower()
+        for name in dir(controller_telemetry_t)
+        if name.startswith("MODE_")
+    }
 
 
 # The hot-path inputs that the vehicles and the plant screen for non-finite values.
@@ -120,11 +137,16 @@ class ChannelCounter:
         """sent: per sender, the last sequence number seen minus the first plus one; received: the
         distinct sequence numbers in the log; lost: the difference. Losses before a sender's first
         logged message cannot be seen. Without sequence numbers only what was logged is known."""
-        result: Dict[str, Any] = {"type": self.type_name, "logged": self.events, "undecodable": self.undecodable,
-                                  "non_finite": self.non_finite}
+        result: Dict[str, Any] = {
+            "type": self.type_name,
+            "logged": self.events,
+            "undecodable": self.undecodable,
+            "non_finite": self.non_finite,
+        }
         if not self.sequences:
-            result.update(sent=None, received=self.events - self.undecodable - self.non_finite, lost=None,
-                          duplicates=0, senders=0)
+            result.update(
+                sent=None, received=self.events - self.undecodable - self.non_finite, lost=None, duplicates=0, senders=0
+            )
             return result
         sent = received = duplicates = 0
         for numbers in self.sequences.values():
@@ -132,8 +154,9 @@ class ChannelCounter:
             sent += max(numbers) - min(numbers) + 1
             received += distinct
             duplicates += len(numbers) - distinct
-        result.update(sent=sent, received=received, lost=sent - received, duplicates=duplicates,
-                      senders=len(self.sequences))
+        result.update(
+            sent=sent, received=received, lost=sent - received, duplicates=duplicates, senders=len(self.sequences)
+        )
         return result
 
 
@@ -141,22 +164,22 @@ class ChannelCounter:
 class FlightLog:
     """What one log holds; the arrays are over the ground-truth samples of the flight."""
 
-    times: np.ndarray                       # (T,) s, the plant's flight clock (the scenario's t)
-    positions: np.ndarray                   # (T, N, 3) m
-    velocities: np.ndarray                  # (T, N, 3) m/s
-    roll_pitch_yaw: np.ndarray              # (T, N, 3) rad
-    reference_positions: np.ndarray         # (T, N, 3) m, c_i(t) as the plant evaluates it
-    obstacle_clearances: np.ndarray         # (T, N) m (FCL, by the plant); +inf without obstacles
-    obstacle_times: np.ndarray              # (S,) s
-    obstacle_centres: np.ndarray            # (S, K, 3) m
-    last_truth: Optional[Any]               # the last ground_truth_t (its cumulative motor counters)
-    telemetry: Dict[int, List[Any]]         # vehicle -> its controller_telemetry_t, in log order
-    loop_timing: Dict[int, Any]             # sender id (-1 the plant) -> its last loop_timing_t
+    times: np.ndarray  # (T,) s, the plant's flight clock (the scenario's t)
+    positions: np.ndarray  # (T, N, 3) m
+    velocities: np.ndarray  # (T, N, 3) m/s
+    roll_pitch_yaw: np.ndarray  # (T, N, 3) rad
+    reference_positions: np.ndarray  # (T, N, 3) m, c_i(t) as the plant evaluates it
+    obstacle_clearances: np.ndarray  # (T, N) m (FCL, by the plant); +inf without obstacles
+    obstacle_times: np.ndarray  # (S,) s
+    obstacle_centres: np.ndarray  # (S, K, 3) m
+    last_truth: Optional[Any]  # the last ground_truth_t (its cumulative motor counters)
+    telemetry: Dict[int, List[Any]]  # vehicle -> its controller_telemetry_t, in log order
+    loop_timing: Dict[int, Any]  # sender id (-1 the plant) -> its last loop_timing_t
     channels: Dict[str, ChannelCounter]
-    neighbour_latencies: np.ndarray         # s, NEIGHBOUR_STATE's arrival at the logger minus its utime
-    commands: List[Tuple[int, int, str]]    # (log timestamp us, sender id, command)
+    neighbour_latencies: np.ndarray  # s, NEIGHBOUR_STATE's arrival at the logger minus its utime
+    commands: List[Tuple[int, int, str]]  # (log timestamp us, sender id, command)
     heartbeats: Dict[Tuple[str, int], int]  # (process name, sender id) -> count
-    realtime: Dict[int, Dict[str, Any]]     # sender id (-1 the plant) -> real-time settings by its last heartbeat
+    realtime: Dict[int, Dict[str, Any]]  # sender id (-1 the plant) -> real-time settings by its last heartbeat
 
     @property
     def vehicle_count(self) -> int:
@@ -206,24 +229,42 @@ def read_flight_log(path: str, vehicle_count: Optional[int] = None) -> FlightLog
             if 0.0 <= latency < 10.0:  # both CLOCK_REALTIME on one host; else another host's clock
                 latencies.append(latency)
         elif kind == "command_t":
-            commands.append((int(event.timestamp), int(message.sender_id),
-                             COMMAND_NAMES.get(int(message.command), str(message.command))))
+            commands.append(
+                (
+                    int(event.timestamp),
+                    int(message.sender_id),
+                    COMMAND_NAMES.get(int(message.command), str(message.command)),
+                )
+            )
         elif kind == "heartbeat_t":
             heartbeats[(str(message.process_name), int(message.sender_id))] += 1
             realtime[int(message.sender_id)] = realtime_settings(message)
 
     arrays = _ground_truth_arrays(truth, vehicle_count)
     obstacle_times, obstacle_centres = _obstacle_arrays(obstacles)
-    return FlightLog(*arrays, obstacle_times=obstacle_times, obstacle_centres=obstacle_centres,
-                     last_truth=truth[-1] if truth else None, telemetry=dict(telemetry), loop_timing=loop_timing,
-                     channels=dict(channels), neighbour_latencies=np.asarray(latencies, dtype=float),
-                     commands=commands, heartbeats=dict(heartbeats), realtime=realtime)
+    return FlightLog(
+        *arrays,
+        obstacle_times=obstacle_times,
+        obstacle_centres=obstacle_centres,
+        last_truth=truth[-1] if truth else None,
+        telemetry=dict(telemetry),
+        loop_timing=loop_timing,
+        channels=dict(channels),
+        neighbour_latencies=np.asarray(latencies, dtype=float),
+        commands=commands,
+        heartbeats=dict(heartbeats),
+        realtime=realtime,
+    )
 
 
 def realtime_settings(heartbeat: Any) -> Dict[str, Any]:
     """What of --realtime took effect in the process that sent this heartbeat_t."""
-    return {"sched_fifo_priority": int(heartbeat.sched_priority), "memory_locked": bool(heartbeat.memory_locked),
-            "cpu": int(heartbeat.cpu), "cpu_dma_latency_us": int(heartbeat.cpu_dma_latency_us)}
+    return {
+        "sched_fifo_priority": int(heartbeat.sched_priority),
+        "memory_locked": bool(heartbeat.memory_locked),
+        "cpu": int(heartbeat.cpu),
+        "cpu_dma_latency_us": int(heartbeat.cpu_dma_latency_us),
+    }
 
 
 def _flight_samples(messages: List[Any]) -> List[Any]:
@@ -251,8 +292,14 @@ def _ground_truth_arrays(messages: List[Any], vehicle_count: Optional[int]):
 
     clearances = stack("obstacle_clearance")
     clearances[clearances >= NO_OBSTACLE_CLEARANCE] = np.inf
-    return (np.array([message.flight_time for message in kept], dtype=float), stack("position"), stack("velocity"),
-            stack("roll_pitch_yaw"), stack("reference_position"), clearances)
+    return (
+        np.array([message.flight_time for message in kept], dtype=float),
+        stack("position"),
+        stack("velocity"),
+        stack("roll_pitch_yaw"),
+        stack("reference_position"),
+        clearances,
+    )
 
 
 def _obstacle_arrays(messages: List[Any]):
@@ -260,8 +307,10 @@ def _obstacle_arrays(messages: List[Any]):
     if not kept:
         return np.zeros(0), np.zeros((0, 0, 3))
     count = int(kept[0].obstacle_count)
-    return (np.array([message.flight_time for message in kept], dtype=float),
-            np.stack([np.asarray(message.centre, dtype=float)[:count].reshape(count, 3) for message in kept]))
+    return (
+        np.array([message.flight_time for message in kept], dtype=float),
+        np.stack([np.asarray(message.centre, dtype=float)[:count].reshape(count, 3) for message in kept]),
+    )
 
 
 def _hold(sample_times: np.ndarray, times: np.ndarray, values: np.ndarray, before: float) -> np.ndarray:
@@ -279,8 +328,9 @@ def _hold(sample_times: np.ndarray, times: np.ndarray, values: np.ndarray, befor
 # Metrics and plots, as simulate's
 
 
-def flight_result(flight: FlightLog, scenario: Scenario, seed: Optional[int] = None,
-                  vehicles: Optional[List[int]] = None):
+def flight_result(
+    flight: FlightLog, scenario: Scenario, seed: Optional[int] = None, vehicles: Optional[List[int]] = None
+):
     """A SimulationResult of the flown run, so that analysis/metrics.py and analysis/plots.py apply unchanged.
     vehicles: only these (ids, ascending). The law's avoidance telemetry (detected obstacles,
     neighbours within R_c) comes from TELEMETRY_<I>, held between its 20 Hz samples."""
@@ -289,8 +339,9 @@ def flight_result(flight: FlightLog, scenario: Scenario, seed: Optional[int] = N
     times = flight.times
     count = flight.vehicle_count
     obstacle_count = len(scenario.obstacles)
-    static_centres = np.array([tuple(spec.center) + (0.0,) * (3 - len(spec.center)) for spec in scenario.obstacles],
-                              dtype=float).reshape(obstacle_count, 3)
+    static_centres = np.array(
+        [tuple(spec.center) + (0.0,) * (3 - len(spec.center)) for spec in scenario.obstacles], dtype=float
+    ).reshape(obstacle_count, 3)
     if flight.obstacle_centres.ndim == 3 and flight.obstacle_centres.shape[1] == obstacle_count and obstacle_count:
         centres = _hold(flight.obstacle_times, times, flight.obstacle_centres, np.nan)
         centres = np.where(np.isnan(centres), static_centres[None], centres)
@@ -311,15 +362,28 @@ def flight_result(flight: FlightLog, scenario: Scenario, seed: Optional[int] = N
 
     selected = list(range(count)) if vehicles is None else list(vehicles)
     result = SimulationResult(
-        scenario=scenario, seed=scenario.seed if seed is None else seed, times=times,
-        positions=flight.positions[:, selected], velocities=flight.velocities[:, selected],
-        roll_pitch_yaw=flight.roll_pitch_yaw[:, selected], reference_positions=flight.reference_positions[:, selected],
-        obstacle_centres=centres, obstacle_clearances=flight.obstacle_clearances[:, selected],
-        detected_obstacles=detected[:, selected], collision_active=collision[:, selected],
-        commanded_accelerations=accelerations[:, selected])
+        scenario=scenario,
+        seed=scenario.seed if seed is None else seed,
+        times=times,
+        positions=flight.positions[:, selected],
+        velocities=flight.velocities[:, selected],
+        roll_pitch_yaw=flight.roll_pitch_yaw[:, selected],
+        reference_positions=flight.reference_positions[:, selected],
+        obstacle_centres=centres,
+        obstacle_clearances=flight.obstacle_clearances[:, selected],
+        detected_obstacles=detected[:, selected],
+        collision_active=collision[:, selected],
+        commanded_accelerations=accelerations[:, selected],
+    )
     if len(times):
         result.metrics = compute_metrics(
-            result.times, result.positions, result.velocities, result.reference_positions,
-            result.obstacle_clearances if obstacle_count else None, result.detected_obstacles,
-            result.collision_active, vehicle_radius=scenario.vehicle_radius())
+            result.times,
+            result.positions,
+            result.velocities,
+            result.reference_positions,
+            result.obstacle_clearances if obstacle_count else None,
+            result.detected_obstacles,
+            result.collision_active,
+            vehicle_radius=scenario.vehicle_radius(),
+        )
     return result

@@ -42,8 +42,12 @@ def percentiles(values: Any, scale: float = 1.0) -> Dict[str, Optional[float]]:
     values = values[np.isfinite(values)]
     if values.size == 0:
         return {"p50": None, "p99": None, "max": None, "samples": 0}
-    return {"p50": float(np.percentile(values, 50)) * scale, "p99": float(np.percentile(values, 99)) * scale,
-            "max": float(values.max()) * scale, "samples": int(values.size)}
+    return {
+        "p50": float(np.percentile(values, 50)) * scale,
+        "p99": float(np.percentile(values, 99)) * scale,
+        "max": float(values.max()) * scale,
+        "samples": int(values.size),
+    }
 
 
 def loop_statistics(message: Any) -> Dict[str, Dict[str, Any]]:
@@ -51,14 +55,20 @@ def loop_statistics(message: Any) -> Dict[str, Dict[str, Any]]:
     compute time p50/p99/max in microseconds, periods, overruns, skipped deadlines and the
     overrun fraction."""
     result = {}
-    for statistics in message.loops[:int(message.loop_count)]:
+    for statistics in message.loops[: int(message.loop_count)]:
         periods, overruns = int(statistics.periods), int(statistics.overruns)
         result[str(statistics.name)] = {
             "period_us": float(statistics.period_us),
-            "wakeup_latency_us": {"p50": statistics.wake_latency_p50_us, "p99": statistics.wake_latency_p99_us,
-                                  "max": statistics.wake_latency_max_us},
-            "compute_us": {"p50": statistics.compute_p50_us, "p99": statistics.compute_p99_us,
-                           "max": statistics.compute_max_us},
+            "wakeup_latency_us": {
+                "p50": statistics.wake_latency_p50_us,
+                "p99": statistics.wake_latency_p99_us,
+                "max": statistics.wake_latency_max_us,
+            },
+            "compute_us": {
+                "p50": statistics.compute_p50_us,
+                "p99": statistics.compute_p99_us,
+                "max": statistics.compute_max_us,
+            },
             "periods": periods,
             "overruns": overruns,
             "skipped": int(statistics.skipped),
@@ -100,9 +110,17 @@ def telemetry_statistics(messages: List[Any], vehicle: int) -> Dict[str, Any]:
     }
 
 
-def summarise_flight(log_path: str, scenario: Scenario, directory: str, seed: Optional[int] = None,
-              processes: Optional[List[Dict[str, Any]]] = None, completed: bool = True,
-              end_reason: str = "", plots: bool = True, vehicle_urls_logged: bool = True) -> Dict[str, Any]:
+def summarise_flight(
+    log_path: str,
+    scenario: Scenario,
+    directory: str,
+    seed: Optional[int] = None,
+    processes: Optional[List[Dict[str, Any]]] = None,
+    completed: bool = True,
+    end_reason: str = "",
+    plots: bool = True,
+    vehicle_urls_logged: bool = True,
+) -> Dict[str, Any]:
     """Reads the log; writes summary.json, metrics.json, trajectories.npz and the plots into
     directory; returns the summary. processes: what the launcher knows of its children (name, role,
     vehicle, exit status, died_during_flight); vehicles whose process died during the flight are
@@ -112,8 +130,13 @@ def summarise_flight(log_path: str, scenario: Scenario, directory: str, seed: Op
 
     flight = read_flight_log(log_path, scenario.vehicle_count)
     processes = list(processes or [])
-    failed = sorted({int(process["vehicle"]) for process in processes
-                     if process.get("vehicle") is not None and process.get("died_during_flight")})
+    failed = sorted(
+        {
+            int(process["vehicle"])
+            for process in processes
+            if process.get("vehicle") is not None and process.get("died_during_flight")
+        }
+    )
     plant_timing = flight.loop_timing.get(-1)
     summary: Dict[str, Any] = {
         "scenario": scenario.name,
@@ -128,28 +151,36 @@ def summarise_flight(log_path: str, scenario: Scenario, directory: str, seed: Op
         "failed_vehicles": failed,
         "surviving_metrics": None,
         "vehicles": {},
-        "plant": {"loops": loop_statistics(plant_timing) if plant_timing is not None else None,
-                  "realtime": flight.realtime.get(-1)},
+        "plant": {
+            "loops": loop_statistics(plant_timing) if plant_timing is not None else None,
+            "realtime": flight.realtime.get(-1),
+        },
         "channels": {name: counter.statistics() for name, counter in sorted(flight.channels.items())},
-        "missing_channels": sorted(set(expected_channels(scenario.vehicle_count, vehicle_urls_logged))
-                                   - set(flight.channels)),
+        "missing_channels": sorted(
+            set(expected_channels(scenario.vehicle_count, vehicle_urls_logged)) - set(flight.channels)
+        ),
         "neighbour_state_latency_ms": percentiles(flight.neighbour_latencies, 1000.0),
-        "commands": [{"log_utime": utime, "sender_id": sender, "command": name}
-                     for utime, sender, name in flight.commands],
+        "commands": [
+            {"log_utime": utime, "sender_id": sender, "command": name} for utime, sender, name in flight.commands
+        ],
         "processes": processes,
         "machine_stalls": read_machine_stalls(directory),
     }
     truth = flight.last_truth
     for vehicle in range(scenario.vehicle_count):
         timing = flight.loop_timing.get(vehicle)
-        entry = {"loops": loop_statistics(timing) if timing is not None else None,
-                 "realtime": flight.realtime.get(vehicle),
-                 **telemetry_statistics(flight.telemetry.get(vehicle, []), vehicle)}
+        entry = {
+            "loops": loop_statistics(timing) if timing is not None else None,
+            "realtime": flight.realtime.get(vehicle),
+            **telemetry_statistics(flight.telemetry.get(vehicle, []), vehicle),
+        }
         if truth is not None and vehicle < int(truth.vehicle_count):
-            entry["plant"] = {"stale_motor_episodes": int(truth.stale_motor_episodes[vehicle]),
-                              "motor_commands_received": int(truth.motor_commands_received[vehicle]),
-                              "motor_commands_rejected": int(truth.motor_commands_rejected[vehicle]),
-                              "final_motor_state": int(truth.motor_state[vehicle])}
+            entry["plant"] = {
+                "stale_motor_episodes": int(truth.stale_motor_episodes[vehicle]),
+                "motor_commands_received": int(truth.motor_commands_received[vehicle]),
+                "motor_commands_rejected": int(truth.motor_commands_rejected[vehicle]),
+                "final_motor_state": int(truth.motor_state[vehicle]),
+            }
         summary["vehicles"][str(vehicle)] = entry
     summary.update(flight_health(summary["vehicles"], flight, failed))
     if len(flight.times):
@@ -163,8 +194,12 @@ def summarise_flight(log_path: str, scenario: Scenario, directory: str, seed: Op
         write_json(os.path.join(directory, "metrics.json"), result.metrics)
         np.savez_compressed(os.path.join(directory, "trajectories.npz"), **result.arrays())
         if plots:
-            save_plots(result, directory, collision_trigger_distance=law_parameter(scenario, "R_c"),
-                       avoidance_radius=law_parameter(scenario, "R_o"))
+            save_plots(
+                result,
+                directory,
+                collision_trigger_distance=law_parameter(scenario, "R_c"),
+                avoidance_radius=law_parameter(scenario, "R_o"),
+            )
     metrics_success = bool(summary["metrics"] and summary["metrics"].get("success"))
     summary["success_conditions"]["metrics"] = metrics_success
     summary["success"] = bool(completed) and metrics_success and summary["success_conditions"]["every_vehicle_nominal"]
@@ -181,14 +216,17 @@ def flight_health(vehicles: Dict[str, Dict[str, Any]], flight: FlightLog, failed
     nominal, failsafe, not_nominal = [], [], {}
     for key, entry in vehicles.items():
         vehicle = int(key)
-        height = (float(flight.positions[-1, vehicle, 2])
-                  if len(flight.times) and vehicle < flight.vehicle_count else None)
+        height = (
+            float(flight.positions[-1, vehicle, 2]) if len(flight.times) and vehicle < flight.vehicle_count else None
+        )
         entry["final_height_m"] = height
         entry["on_ground_at_end"] = height is not None and height < ON_GROUND_HEIGHT
         reasons = []
         if entry["failsafe"]["episodes"]:
             failsafe.append(vehicle)
-            reasons.append(f"failsafe {entry['failsafe']['episodes']}x from t = {entry['failsafe']['first_time_s']:.1f} s")
+            reasons.append(
+                f"failsafe {entry['failsafe']['episodes']}x from t = {entry['failsafe']['first_time_s']:.1f} s"
+            )
         if entry["final_mode"] is None:
             reasons.append("no telemetry")
         elif entry["final_mode"] != mode_names().get(MODE_FORMATION, str(MODE_FORMATION)):
@@ -202,8 +240,12 @@ def flight_health(vehicles: Dict[str, Dict[str, Any]], flight: FlightLog, failed
             not_nominal[key] = reasons
         else:
             nominal.append(vehicle)
-    return {"nominal_vehicles": nominal, "failsafe_vehicles": failsafe, "not_nominal": not_nominal,
-            "success_conditions": {"every_vehicle_nominal": not not_nominal}}
+    return {
+        "nominal_vehicles": nominal,
+        "failsafe_vehicles": failsafe,
+        "not_nominal": not_nominal,
+        "success_conditions": {"every_vehicle_nominal": not not_nominal},
+    }
 
 
 def write_json(path: str, data: Any) -> None:
@@ -231,8 +273,17 @@ def _json_ready(value: Any) -> Any:
 
 def format_runtime_table(summary: Dict[str, Any]) -> str:
     """The loop health of a summary as a text table, one row per vehicle and loop."""
-    rows = [("vehicle", "loop", "wake p50/p99/max us", "compute p50/p99/max us", "overruns/periods",
-             "neighbour age p99 ms", "rejected")]
+    rows = [
+        (
+            "vehicle",
+            "loop",
+            "wake p50/p99/max us",
+            "compute p50/p99/max us",
+            "overruns/periods",
+            "neighbour age p99 ms",
+            "rejected",
+        )
+    ]
 
     def show(value: Optional[float]) -> str:
         return "-" if value is None else f"{value:.0f}"
@@ -242,11 +293,16 @@ def format_runtime_table(summary: Dict[str, Any]) -> str:
             wake, compute = stats["wakeup_latency_us"], stats["compute_us"]
             age = data.get("neighbour_age_ms", {}).get("p99")
             last = loop == "law"
-            rows.append((vehicle, f"{loop} {1e6 / stats['period_us']:.0f} Hz" if stats["period_us"] else loop,
-                         "/".join(show(wake[key]) for key in ("p50", "p99", "max")),
-                         "/".join(show(compute[key]) for key in ("p50", "p99", "max")),
-                         f"{stats['overruns']}/{stats['periods']}",
-                         f"{age:.1f}" if last and age is not None else "",
-                         "" if not last or data.get("rejected_messages") is None else str(data["rejected_messages"])))
+            rows.append(
+                (
+                    vehicle,
+                    f"{loop} {1e6 / stats['period_us']:.0f} Hz" if stats["period_us"] else loop,
+                    "/".join(show(wake[key]) for key in ("p50", "p99", "max")),
+                    "/".join(show(compute[key]) for key in ("p50", "p99", "max")),
+                    f"{stats['overruns']}/{stats['periods']}",
+                    f"{age:.1f}" if last and age is not None else "",
+                    "" if not last or data.get("rejected_messages") is None else str(data["rejected_messages"]),
+                )
+            )
     widths = [max(len(row[column]) for row in rows) for column in range(len(rows[0]))]
     return "\n".join("  ".join(cell.ljust(width) for cell, width in zip(row, widths)).rstrip() for row in rows)

@@ -20,13 +20,9 @@ import signal
 import sys
 import time
 from collections import defaultdict
-from dataclasses import dataclass, field
 from typing import Any, Dict, List, Optional, TextIO
 
 from pigeonlcm.runtime.bus import (
-    DEFAULT_LCM_URL,
-    DEFAULT_MONITOR_URL,
-    DEFAULT_VEHICLE_URL_TEMPLATE,
     LiveState,
     SharedBus,
     vehicle_url,
@@ -41,6 +37,7 @@ from pigeonlcm.runtime.flight_log import (
     mode_names,
 )
 from pigeonlcm.runtime.flight_summary import format_runtime_table, summarise_flight
+from pigeonlcm.runtime.launch_options import LaunchOptions, LaunchResult
 from pigeonlcm.runtime.machine_stalls import STALL_THRESHOLD_MS, WITNESS_FILE_NAME, describe_machine_stalls
 from pigeonlcm.runtime.processes import (
     EXIT_FAILURE,
@@ -59,38 +56,14 @@ from pigeonlcm.scenario import Scenario
 # The run
 
 
-@dataclass
-class LaunchOptions:
-    lcm_url: str = DEFAULT_LCM_URL
-    monitor_url: str = DEFAULT_MONITOR_URL
-    vehicle_url_template: str = DEFAULT_VEHICLE_URL_TEMPLATE
-    realtime: bool = False
-    seed: Optional[int] = None
-    bin_directories: Optional[List[str]] = None
-    start_timeout: Optional[float] = None  # s for every process's first heartbeat (None: 20 + N / 2)
-    end_slack: float = 30.0           # s past the scenario's duration before the launcher ends it itself
-    stop_grace: float = 5.0           # s for a child to exit on COMMAND "stop", then again on SIGTERM
-    progress_interval: float = 1.0    # s between progress lines (redrawn in place on a terminal)
-    summary: bool = True
-    plots: bool = True
-    log_vehicle_urls: bool = True     # also log SENSORS_<I> and MOTORS_<I> (2 x 250 Hz per vehicle)
-    vehicle_arguments: List[str] = field(default_factory=list)
-    plant_arguments: List[str] = field(default_factory=list)
-
-
-@dataclass
-class LaunchResult:
-    exit_code: int
-    end_reason: str
-    completed: bool
-    children: List[Dict[str, Any]]
-    summary: Optional[Dict[str, Any]]
-    directory: str
-
-
 class Launcher:
-    def __init__(self, scenario: Scenario, directory: str, options: Optional[LaunchOptions] = None,
-                 stream: Optional[TextIO] = None) -> None:
+    def __init__(
+        self,
+        scenario: Scenario,
+        directory: str,
+        options: Optional[LaunchOptions] = None,
+        stream: Optional[TextIO] = None,
+    ) -> None:
         self.scenario = scenario
         self.directory = directory
         self.options = options or LaunchOptions()
@@ -114,10 +87,12 @@ class Launcher:
         flight = "-" if state.flight_time is None else f"{max(state.flight_time, 0.0):5.1f}"
         now = "-" if state.separation is None else f"{state.separation:.2f}"
         smallest = "-" if state.smallest_separation is None else f"{state.smallest_separation:.2f}"
-        line = (f"t {flight}/{self.scenario.duration_s:.0f} s | separation {now} m (min {smallest} m) | "
-                f"vehicles {self._vehicle_health(state)} | {state.loop_health()}")
+        line = (
+            f"t {flight}/{self.scenario.duration_s:.0f} s | separation {now} m (min {smallest} m) | "
+            f"vehicles {self._vehicle_health(state)} | {state.loop_health()}"
+        )
         if self.interactive:
-            line = line[:max(shutil.get_terminal_size().columns - 1, 20)]  # a wrapped line cannot be redrawn
+            line = line[: max(shutil.get_terminal_size().columns - 1, 20)]  # a wrapped line cannot be redrawn
             padding = " " * max(self._progress_line_length - len(line), 0)
             self.stream.write("\r" + line + padding)
             self._progress_line_length = len(line)
@@ -126,7 +101,7 @@ class Launcher:
         self.stream.flush()
 
     def _vehicle_health(self, state: LiveState) -> str:
-        """"3/4 nominal, 1 failsafe": vehicles flying normally by their last heartbeat's mode (before
+        """ "3/4 nominal, 1 failsafe": vehicles flying normally by their last heartbeat's mode (before
         the start, waiting counts as normal), then the others by what they are doing."""
         others: Dict[str, int] = defaultdict(int)
         nominal = 0
@@ -143,7 +118,8 @@ class Launcher:
             else:
                 others[mode_names().get(mode, f"mode {mode}")] += 1
         return f"{nominal}/{self.scenario.vehicle_count} nominal" + "".join(
-            f", {count} {name}" for name, count in sorted(others.items()))
+            f", {count} {name}" for name, count in sorted(others.items())
+        )
 
     def _report_vehicle_health(self, summary: Optional[Dict[str, Any]]) -> None:
         """Every vehicle that did not fly the whole flight normally, as a failure of the run: from the
@@ -158,16 +134,20 @@ class Launcher:
             failsafe = summary.get("failsafe_vehicles") or []
         else:
             state = self._bus.state
-            failsafe = [child.vehicle for child in self.children
-                        if child.role == "vehicle" and child.pid in state.failsafe_seen]
+            failsafe = [
+                child.vehicle for child in self.children if child.role == "vehicle" and child.pid in state.failsafe_seen
+            ]
             for child in self.children:
                 if child.role == "vehicle" and child.pid in state.failsafe_seen:
-                    self.failures.append(f"vehicle {child.vehicle} entered the failsafe at "
-                                         f"t = {state.failsafe_seen[child.pid]:.1f} s")
+                    self.failures.append(
+                        f"vehicle {child.vehicle} entered the failsafe at t = {state.failsafe_seen[child.pid]:.1f} s"
+                    )
                     self.say(self.failures[-1])
         if failsafe:
-            self.say(f"vehicles in failsafe: {', '.join(str(vehicle) for vehicle in failsafe)} of "
-                     f"{self.scenario.vehicle_count}: the flight is no success")
+            self.say(
+                f"vehicles in failsafe: {', '.join(str(vehicle) for vehicle in failsafe)} of "
+                f"{self.scenario.vehicle_count}: the flight is no success"
+            )
 
     # -- signals -----------------------------------------------------------------------------
     def _on_signal(self, number: int, _frame: Any) -> None:
@@ -184,8 +164,16 @@ class Launcher:
         shared = options.lcm_url
         template = options.vehicle_url_template
         count = self.scenario.vehicle_count
-        common = ["--config", config_path, "--lcm-url", shared, "--monitor-url", options.monitor_url,
-                  "--vehicle-url-template", template]
+        common = [
+            "--config",
+            config_path,
+            "--lcm-url",
+            shared,
+            "--monitor-url",
+            options.monitor_url,
+            "--vehicle-url-template",
+            template,
+        ]
         realtime = ["--realtime"] if options.realtime else []
         urls = [shared] + ([options.monitor_url] if options.monitor_url != shared else [])
         if options.log_vehicle_urls:
@@ -196,20 +184,43 @@ class Launcher:
         self.children.append(Child("logger", "logger", logger, os.path.join(logs, "logger.log")))
         witness = os.path.join(os.path.dirname(executables["plant"]), WITNESS_EXECUTABLE)
         if options.realtime and os.access(witness, os.X_OK):
-            self.children.append(Child("stall witness", "witness",
-                                       [witness, "--output", os.path.join(self.directory, WITNESS_FILE_NAME),
-                                        "--sched-deadline", "--sched-fifo", "99", "--mlockall", "--threshold-ms",
-                                        str(STALL_THRESHOLD_MS)],
-                                       os.path.join(logs, "stall-witness.log")))
-        self.children.append(Child("plant", "plant", [executables["plant"], *common, *realtime,
-                                                      *options.plant_arguments],
-                                   os.path.join(logs, "plant.log")))
+            self.children.append(
+                Child(
+                    "stall witness",
+                    "witness",
+                    [
+                        witness,
+                        "--output",
+                        os.path.join(self.directory, WITNESS_FILE_NAME),
+                        "--sched-deadline",
+                        "--sched-fifo",
+                        "99",
+                        "--mlockall",
+                        "--threshold-ms",
+                        str(STALL_THRESHOLD_MS),
+                    ],
+                    os.path.join(logs, "stall-witness.log"),
+                )
+            )
+        self.children.append(
+            Child(
+                "plant",
+                "plant",
+                [executables["plant"], *common, *realtime, *options.plant_arguments],
+                os.path.join(logs, "plant.log"),
+            )
+        )
         vehicle_executable = executables["vehicle"]
         for vehicle in range(count):
-            self.children.append(Child(f"vehicle {vehicle}", "vehicle",
-                                       [vehicle_executable, "--id", str(vehicle), *common, *realtime,
-                                        *options.vehicle_arguments],
-                                       os.path.join(logs, f"vehicle-{vehicle}.log"), vehicle=vehicle))
+            self.children.append(
+                Child(
+                    f"vehicle {vehicle}",
+                    "vehicle",
+                    [vehicle_executable, "--id", str(vehicle), *common, *realtime, *options.vehicle_arguments],
+                    os.path.join(logs, f"vehicle-{vehicle}.log"),
+                    vehicle=vehicle,
+                )
+            )
 
     def _check_children(self) -> bool:
         """Reports children that died since the last check; False when the plant is gone."""
@@ -223,8 +234,12 @@ class Launcher:
             noticed_at = state.flight_time
             if child.returncode == 0 and child.role in ("plant", "vehicle") and self._stop_arrives(0.5):
                 continue  # it heard the plant's COMMAND "stop" at the scenario's end before we did
-            if child.role == "plant" and child.returncode == 0 and state.flight_time is not None \
-                    and state.flight_time >= self.scenario.duration_s - 0.1:
+            if (
+                child.role == "plant"
+                and child.returncode == 0
+                and state.flight_time is not None
+                and state.flight_time >= self.scenario.duration_s - 0.1
+            ):
                 return False  # it reached the end and exited (its COMMAND "stop" is still on the way)
             child.died_during_flight = True
             when = f" at t = {noticed_at:.1f} s" if noticed_at is not None else ""
@@ -286,7 +301,7 @@ class Launcher:
             if child.stopped_by == "SIGKILL" or not cleanly:
                 message = f"{child.name} (pid {child.pid}) {describe_exit(child.returncode)} when stopped"
                 if child.stopped_by in ("SIGTERM", "SIGKILL"):
-                    message += f" (it did not exit on COMMAND \"stop\"; sent {child.stopped_by})"
+                    message += f' (it did not exit on COMMAND "stop"; sent {child.stopped_by})'
                 self.failures.append(message)
                 self.say(message)
 
@@ -298,10 +313,12 @@ class Launcher:
         try:
             self._bus = SharedBus(self.options.lcm_url, self.scenario.vehicle_count, self.options.monitor_url)
         except RuntimeError as error:  # LCM has printed why on stderr (usually: no multicast route)
-            raise LaunchError(f"--lcm-url {self.options.lcm_url} / --monitor-url {self.options.monitor_url}: "
-                              f"LCM cannot open it ({error}); UDP multicast "
-                              "needs a route, e.g. `sudo ip route add 224.0.0.0/4 dev lo` for this host only "
-                              "(docs/launch.md)") from None
+            raise LaunchError(
+                f"--lcm-url {self.options.lcm_url} / --monitor-url {self.options.monitor_url}: "
+                f"LCM cannot open it ({error}); UDP multicast "
+                "needs a route, e.g. `sudo ip route add 224.0.0.0/4 dev lo` for this host only "
+                "(docs/launch.md)"
+            ) from None
         os.makedirs(os.path.join(self.directory, "processes"), exist_ok=True)
         write_runtime_config(self.scenario, config_path, self.options.seed)
         self._write_scenario()
@@ -315,9 +332,11 @@ class Launcher:
         try:
             for child in self.children:
                 child.start()
-            self.say(f"{self.scenario.name}: {self.scenario.vehicle_count} vehicles, "
-                     f"{self.scenario.duration_s:g} s; log {log_path}; process output in "
-                     f"{os.path.join(self.directory, 'processes')}")
+            self.say(
+                f"{self.scenario.name}: {self.scenario.vehicle_count} vehicles, "
+                f"{self.scenario.duration_s:g} s; log {log_path}; process output in "
+                f"{os.path.join(self.directory, 'processes')}"
+            )
             end_reason, completed = self._fly()
         finally:
             self._stop_children(command_already_sent=self._bus.state.stop_seen)
@@ -335,9 +354,14 @@ class Launcher:
             code = EXIT_INTERRUPTED if self._signal_received == signal.SIGINT else 128 + self._signal_received
         else:
             code = EXIT_FAILURE if self.failures or not completed else EXIT_OK
-        return LaunchResult(exit_code=code, end_reason=end_reason, completed=completed,
-                            children=[child.record() for child in self.children], summary=summary,
-                            directory=self.directory)
+        return LaunchResult(
+            exit_code=code,
+            end_reason=end_reason,
+            completed=completed,
+            children=[child.record() for child in self.children],
+            summary=summary,
+            directory=self.directory,
+        )
 
     def _write_scenario(self) -> None:
         import yaml
@@ -385,7 +409,7 @@ class Launcher:
                 last_start_sent = now
             plant_alive = self._check_children()
             if state.stop_seen:
-                return "the scenario's end (COMMAND \"stop\" from the plant)", True
+                return 'the scenario\'s end (COMMAND "stop" from the plant)', True
             if not plant_alive:
                 plant = next(child for child in self.children if child.role == "plant")
                 if not plant.died_during_flight:
@@ -394,8 +418,9 @@ class Launcher:
             if self._signal_received is not None:
                 return f"interrupted ({signal.Signals(self._signal_received).name})", False
             if now > end_by:
-                self.failures.append(f"no COMMAND \"stop\" from the plant {options.end_slack:g} s after the "
-                                     "scenario's end")
+                self.failures.append(
+                    f'no COMMAND "stop" from the plant {options.end_slack:g} s after the scenario\'s end'
+                )
                 self.say(self.failures[-1])
                 return "timed out waiting for the scenario's end", False
             if now >= next_progress:
@@ -411,10 +436,17 @@ class Launcher:
             self.say(self.failures[-1])
             return None
         try:
-            summary = summarise_flight(log_path, self.scenario, self.directory, self.options.seed,
-                                processes=[child.record() for child in self.children], completed=completed,
-                                end_reason=end_reason, plots=self.options.plots,
-                                vehicle_urls_logged=self.options.log_vehicle_urls)
+            summary = summarise_flight(
+                log_path,
+                self.scenario,
+                self.directory,
+                self.options.seed,
+                processes=[child.record() for child in self.children],
+                completed=completed,
+                end_reason=end_reason,
+                plots=self.options.plots,
+                vehicle_urls_logged=self.options.log_vehicle_urls,
+            )
         except Exception as error:  # noqa: BLE001 - the run happened; say why its summary did not
             self.failures.append(f"summary: {type(error).__name__}: {error}")
             self.say(self.failures[-1])
@@ -431,8 +463,9 @@ def _in_main_thread() -> bool:
     return threading.current_thread() is threading.main_thread()
 
 
-def launch(scenario: Scenario, directory: str, options: Optional[LaunchOptions] = None,
-           stream: Optional[TextIO] = None) -> LaunchResult:
+def launch(
+    scenario: Scenario, directory: str, options: Optional[LaunchOptions] = None, stream: Optional[TextIO] = None
+) -> LaunchResult:
     """Flies scenario with the distributed runtime; see Launcher."""
     return Launcher(scenario, directory, options, stream).run()
 
@@ -445,8 +478,9 @@ def print_summary(summary: Dict[str, Any], stream: TextIO) -> None:
     stream.write(format_runtime_table(summary) + "\n")
     latency = summary.get("neighbour_state_latency_ms") or {}
     if latency.get("p50") is not None:
-        stream.write(f"NEIGHBOUR_STATE age on arrival at the logger p50 {latency['p50']:.3f} ms, "
-                     f"p99 {latency['p99']:.3f} ms\n")
+        stream.write(
+            f"NEIGHBOUR_STATE age on arrival at the logger p50 {latency['p50']:.3f} ms, p99 {latency['p99']:.3f} ms\n"
+        )
     lost = {name: data["lost"] for name, data in summary.get("channels", {}).items() if data.get("lost")}
     stream.write("messages lost: " + (", ".join(f"{name} {count}" for name, count in lost.items()) or "none") + "\n")
     stream.write(describe_machine_stalls(summary.get("machine_stalls")) + "\n")

@@ -30,25 +30,40 @@ def read_machine_stalls(directory: str) -> Optional[Dict[str, Any]]:
         with open(path, encoding="utf-8") as stream:
             report = json.load(stream)
         start = float(report["monotonic_start_s"])
-        stalls = sorted(({"cpu": int(cpu["cpu"]), "seconds_after_start": round(float(stall["monotonic_s"]) - start, 3),
-                          "late_ms": round(float(stall["late_ms"]), 3)}
-                         for cpu in report["cpus"] for stall in cpu["stalls"]),
-                        key=lambda stall: stall["seconds_after_start"])
+        stalls = sorted(
+            (
+                {
+                    "cpu": int(cpu["cpu"]),
+                    "seconds_after_start": round(float(stall["monotonic_s"]) - start, 3),
+                    "late_ms": round(float(stall["late_ms"]), 3),
+                }
+                for cpu in report["cpus"]
+                for stall in cpu["stalls"]
+            ),
+            key=lambda stall: stall["seconds_after_start"],
+        )
         largest = float(report["largest_late_ms"])
         duration_s = max(float(report["monotonic_end_s"]) - start, 1e-9)
         # Periods a stall of L ms overruns: ceil(L / 4 ms); per watching thread, the worst of them.
-        stalled_periods = max((sum(math.ceil(float(stall["late_ms"]) / RATE_PERIOD_MS) for stall in cpu["stalls"])
-                               for cpu in report["cpus"]), default=0)
+        stalled_periods = max(
+            (
+                sum(math.ceil(float(stall["late_ms"]) / RATE_PERIOD_MS) for stall in cpu["stalls"])
+                for cpu in report["cpus"]
+            ),
+            default=0,
+        )
         stalled_share = stalled_periods / (duration_s * 1000.0 / RATE_PERIOD_MS)
-        return {"witness": f"{len(report['cpus'])} threads, {report['scheduling']}",
-                "problems": list(report["problems"]),
-                "threshold_ms": float(report["threshold_ms"]),
-                "stall_count": int(report["stall_count"]),
-                "largest_ms": largest,
-                "stalled_rate_period_share": stalled_share,
-                "disturbed": largest >= DISTURBING_STALL_MS or stalled_share >= DISTURBING_RATE_PERIOD_SHARE,
-                "wakeup_latency_us": {str(cpu["cpu"]): cpu["wakeup_latency_us"] for cpu in report["cpus"]},
-                "stalls": stalls}
+        return {
+            "witness": f"{len(report['cpus'])} threads, {report['scheduling']}",
+            "problems": list(report["problems"]),
+            "threshold_ms": float(report["threshold_ms"]),
+            "stall_count": int(report["stall_count"]),
+            "largest_ms": largest,
+            "stalled_rate_period_share": stalled_share,
+            "disturbed": largest >= DISTURBING_STALL_MS or stalled_share >= DISTURBING_RATE_PERIOD_SHARE,
+            "wakeup_latency_us": {str(cpu["cpu"]): cpu["wakeup_latency_us"] for cpu in report["cpus"]},
+            "stalls": stalls,
+        }
     except FileNotFoundError:
         return None
     except (OSError, ValueError, KeyError, TypeError) as error:
@@ -61,12 +76,16 @@ def describe_machine_stalls(stalls: Optional[Dict[str, Any]]) -> str:
         return "machine stalls: not measured (no stall witness; it runs with --realtime)"
     if "error" in stalls:
         return f"machine stalls: the witness's report is unreadable ({stalls['error']})"
-    line = (f"machine stalls (the witness, {stalls['witness']}): {stalls['stall_count']} of "
-            f"{stalls['threshold_ms']:g} ms or more, largest {stalls['largest_ms']:.1f} ms")
+    line = (
+        f"machine stalls (the witness, {stalls['witness']}): {stalls['stall_count']} of "
+        f"{stalls['threshold_ms']:g} ms or more, largest {stalls['largest_ms']:.1f} ms"
+    )
     if stalls["disturbed"]:
-        line += (f" - the machine itself stopped long enough to break a timing budget alone ({DISTURBING_STALL_MS:g} ms "
-                 f"at once, or {DISTURBING_RATE_PERIOD_SHARE:.1%} of the 4 ms periods): deadlines missed then are "
-                 "not the runtime's")
+        line += (
+            f" - the machine itself stopped long enough to break a timing budget alone ({DISTURBING_STALL_MS:g} ms "
+            f"at once, or {DISTURBING_RATE_PERIOD_SHARE:.1%} of the 4 ms periods): deadlines missed then are "
+            "not the runtime's"
+        )
     if stalls["problems"]:
         line += "; " + "; ".join(stalls["problems"])
     return line

@@ -32,8 +32,9 @@ class NamespaceError(RuntimeError):
 
 
 def ip_executable() -> Optional[str]:
-    return shutil.which("ip") or next((path for path in ("/usr/sbin/ip", "/sbin/ip", "/usr/bin/ip")
-                                       if os.access(path, os.X_OK)), None)
+    return shutil.which("ip") or next(
+        (path for path in ("/usr/sbin/ip", "/sbin/ip", "/usr/bin/ip") if os.access(path, os.X_OK)), None
+    )
 
 
 def namespace_unavailable_reason() -> Optional[str]:
@@ -71,7 +72,7 @@ class NetworkNamespace:
 
     def __init__(self, name: Optional[str] = None) -> None:
         if name is None:
-            name = NAME_PREFIX + uuid.uuid4().hex[:MAX_NAME_LENGTH - len(NAME_PREFIX)]
+            name = NAME_PREFIX + uuid.uuid4().hex[: MAX_NAME_LENGTH - len(NAME_PREFIX)]
         if not name or len(name) > MAX_NAME_LENGTH or not all(c.isalnum() or c in "-_." for c in name):
             raise ValueError(f"name: {name!r}: expected at most {MAX_NAME_LENGTH} letters, digits, '-', '_' or '.'")
         self.name = name
@@ -107,8 +108,9 @@ class NetworkNamespace:
         executable = ip_executable()
         if executable is None or not self.created:
             return []
-        completed = subprocess.run([executable, "netns", "pids", self.name], capture_output=True, text=True,
-                                   check=False)
+        completed = subprocess.run(
+            [executable, "netns", "pids", self.name], capture_output=True, text=True, check=False
+        )
         return [int(word) for word in completed.stdout.split() if word.isdigit()]
 
     def delete(self, grace_seconds: float = 2.0) -> None:

@@ -66,8 +66,10 @@ def find_executables(directories: Optional[Sequence[str]] = None) -> Dict[str, s
     for directory in searched:
         absent = [name for name in EXECUTABLES.values() if not os.access(os.path.join(directory, name), os.X_OK)]
         missing.append(f"{directory} lacks {', '.join(absent)}")
-    raise LaunchError(f"the runtime's executables were not found: {'; '.join(missing) or 'no directory to look in'} "
-                      f"(build them, or set {BIN_DIR_VARIABLE} to the directory that holds them)")
+    raise LaunchError(
+        f"the runtime's executables were not found: {'; '.join(missing) or 'no directory to look in'} "
+        f"(build them, or set {BIN_DIR_VARIABLE} to the directory that holds them)"
+    )
 
 
 def find_executable(role: str, directories: Optional[Sequence[str]] = None) -> str:
@@ -103,7 +105,7 @@ def describe_exit(returncode: int) -> str:
 
 @dataclass
 class Child:
-    name: str                       # "plant", "vehicle 3", "logger"
+    name: str  # "plant", "vehicle 3", "logger"
     role: str
     argv: List[str]
     output_path: str
@@ -111,7 +113,7 @@ class Child:
     process: Optional[subprocess.Popen] = None
     returncode: Optional[int] = None
     died_during_flight: bool = False
-    stopped_by: str = ""            # "", "command", "SIGTERM", "SIGKILL"
+    stopped_by: str = ""  # "", "command", "SIGTERM", "SIGKILL"
     cpu_seconds: Optional[float] = None  # user + system time, once it has ended
 
     @property
@@ -121,9 +123,15 @@ class Child:
     def start(self, environment: Optional[Dict[str, str]] = None) -> None:
         output = open(self.output_path, "wb")
         try:
-            self.process = subprocess.Popen(self.argv, stdin=subprocess.DEVNULL, stdout=output,
-                                            stderr=subprocess.STDOUT, start_new_session=True,
-                                            preexec_fn=_child_setup, env=environment)
+            self.process = subprocess.Popen(
+                self.argv,
+                stdin=subprocess.DEVNULL,
+                stdout=output,
+                stderr=subprocess.STDOUT,
+                start_new_session=True,
+                preexec_fn=_child_setup,
+                env=environment,
+            )
         finally:
             output.close()
 
@@ -160,9 +168,15 @@ class Child:
         return "\n".join(text.rstrip().splitlines()[-lines:])
 
     def record(self) -> Dict[str, Any]:
-        return {"name": self.name, "role": self.role, "vehicle": self.vehicle, "pid": self.pid,
-                "exit_status": self.returncode,
-                "exit": describe_exit(self.returncode) if self.returncode is not None else "running",
-                "died_during_flight": self.died_during_flight, "stopped_by": self.stopped_by,
-                "cpu_seconds": self.cpu_seconds,
-                "output": os.path.basename(self.output_path)}
+        return {
+            "name": self.name,
+            "role": self.role,
+            "vehicle": self.vehicle,
+            "pid": self.pid,
+            "exit_status": self.returncode,
+            "exit": describe_exit(self.returncode) if self.returncode is not None else "running",
+            "died_during_flight": self.died_during_flight,
+            "stopped_by": self.stopped_by,
+            "cpu_seconds": self.cpu_seconds,
+            "output": os.path.basename(self.output_path),
+        }

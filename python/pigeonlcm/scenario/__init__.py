@@ -3,22 +3,36 @@ gains, vehicle, sensors, wind, network) read into checked dataclasses (model, pa
 fields, specs), the formation shapes, whole-scenario transforms, and the scenarios that ship with
 the package (packaged). The format is documented in docs/scenarios.md."""
 
-from pigeonlcm.scenario.model import (
+from pigeonlcm.scenario.fields import (
     CONTROLLER_KINDS,
     LAW_PARAMETER_NAMES,
     SENSOR_FIELDS,
     VEHICLE_PARAMETER_NAMES,
     WIND_FIELDS,
+)
+from pigeonlcm.scenario.model import Scenario
+from pigeonlcm.scenario.schema import ScenarioError
+from pigeonlcm.scenario.specs import (
     ControllerSpec,
     FormationSpec,
     NetworkSpec,
     ObstacleSpec,
-    Scenario,
-    ScenarioError,
     seeded_spread,
     topology_edges,
 )
 
-__all__ = ["Scenario", "ScenarioError", "FormationSpec", "ObstacleSpec", "NetworkSpec", "ControllerSpec",
-           "LAW_PARAMETER_NAMES", "VEHICLE_PARAMETER_NAMES", "SENSOR_FIELDS", "WIND_FIELDS", "CONTROLLER_KINDS",
-           "seeded_spread", "topology_edges"]
+__all__ = [
+    "Scenario",
+    "ScenarioError",
+    "FormationSpec",
+    "ObstacleSpec",
+    "NetworkSpec",
+    "ControllerSpec",
+    "LAW_PARAMETER_NAMES",
+    "VEHICLE_PARAMETER_NAMES",
+    "SENSOR_FIELDS",
+    "WIND_FIELDS",
+    "CONTROLLER_KINDS",
+    "seeded_spread",
+    "topology_edges",
+]

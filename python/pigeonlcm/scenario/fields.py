@@ -13,22 +13,33 @@ DEFAULT_PHYSICS_RATE_HZ = 1000
 DEFAULT_RECORD_RATE_HZ = 50
 DEFAULT_SEED = 1
 QUADROTOR_OBSTACLE_RADIUS = 0.25  # m, a parked or scripted quadrotor's body with propellers
-SPREAD_RADIUS = 1.0               # m, the largest horizontal offset of a seeded start from its slot
-SPREAD_MINIMUM_SEPARATION = 1.0   # m, seeded starts are redrawn until no two are closer than this
+SPREAD_RADIUS = 1.0  # m, the largest horizontal offset of a seeded start from its slot
+SPREAD_MINIMUM_SEPARATION = 1.0  # m, seeded starts are redrawn until no two are closer than this
 SPREAD_ATTEMPTS = 200
 
 # The law's parameters by their paper names (cpp/include/pigeon/law_parameters.hpp). The checks
 # here only catch what no reading of the paper allows; the core validates the rest.
 finite_number = number()
 LAW_PARAMETER_PARSERS = {
-    "k1p": finite_number, "k1v": finite_number, "k2p": finite_number, "k2v": finite_number,
-    "R_c": number("m", strictly_positive=True), "k1c": finite_number, "k2c": finite_number,
-    "R_p": number("m", strictly_positive=True), "theta_p": number("rad", minimum=0.0, maximum=math.pi,
-                                                                   inclusive_minimum=False),
-    "k1o": finite_number, "k2o": finite_number, "k_x_v": finite_number, "k_y_v": finite_number,
+    "k1p": finite_number,
+    "k1v": finite_number,
+    "k2p": finite_number,
+    "k2v": finite_number,
+    "R_c": number("m", strictly_positive=True),
+    "k1c": finite_number,
+    "k2c": finite_number,
+    "R_p": number("m", strictly_positive=True),
+    "theta_p": number("rad", minimum=0.0, maximum=math.pi, inclusive_minimum=False),
+    "k1o": finite_number,
+    "k2o": finite_number,
+    "k_x_v": finite_number,
+    "k_y_v": finite_number,
     "R_o": number("m", strictly_positive=True),
-    "k1d": finite_number, "k2d": finite_number, "k3d": finite_number,
-    "v_max": number("m/s", strictly_positive=True), "a_max": number("m/s^2", strictly_positive=True),
+    "k1d": finite_number,
+    "k2d": finite_number,
+    "k3d": finite_number,
+    "v_max": number("m/s", strictly_positive=True),
+    "a_max": number("m/s^2", strictly_positive=True),
     "flight_direction_min_speed": number("m/s", minimum=0.0),
 }
 LAW_PARAMETER_NAMES = tuple(LAW_PARAMETER_PARSERS)
@@ -66,15 +77,50 @@ WIND_FIELDS = {
     "gust_time_constant": number("s", strictly_positive=True),
 }
 probability = number(minimum=0.0, maximum=1.0)
-NETWORK_FIELDS = ("latency_ms", "jitter_ms", "loss", "burst_enter_probability", "burst_exit_probability",
-                  "burst_loss_probability", "range_m", "neighbour_timeout_s")
-OBSTACLE_FIELDS = ("shape", "center", "radius", "height", "half_extents", "velocity", "waypoints", "speed",
-                   "loop", "start_time_s", "quadrotor")
+NETWORK_FIELDS = (
+    "latency_ms",
+    "jitter_ms",
+    "loss",
+    "burst_enter_probability",
+    "burst_exit_probability",
+    "burst_loss_probability",
+    "range_m",
+    "neighbour_timeout_s",
+)
+OBSTACLE_FIELDS = (
+    "shape",
+    "center",
+    "radius",
+    "height",
+    "half_extents",
+    "velocity",
+    "waypoints",
+    "speed",
+    "loop",
+    "start_time_s",
+    "quadrotor",
+)
 OBSTACLE_SHAPES = ("cylinder", "sphere", "box")
 TOPOLOGIES = ("complete", "ring")
-TOP_LEVEL_FIELDS = ("name", "description", "duration_s", "physics_rate_hz", "record_rate_hz", "seed",
-                    "vehicles", "formation", "topology", "obstacles", "gains", "gains_tuned", "controller", "vehicle",
-                    "sensors", "wind", "network")
+TOP_LEVEL_FIELDS = (
+    "name",
+    "description",
+    "duration_s",
+    "physics_rate_hz",
+    "record_rate_hz",
+    "seed",
+    "vehicles",
+    "formation",
+    "topology",
+    "obstacles",
+    "gains",
+    "gains_tuned",
+    "controller",
+    "vehicle",
+    "sensors",
+    "wind",
+    "network",
+)
 
 # The controller in each vehicle's 20 Hz slot: the paper's law (its parameters are `gains`) or a
 # baseline with its own parameters (cpp/include/pigeon/artificial_potential_field.hpp and

@@ -14,15 +14,10 @@ import numpy as np
 import yaml
 
 from pigeonlcm.scenario.fields import (
-    CONTROLLER_KINDS,
     DEFAULT_PHYSICS_RATE_HZ,
     DEFAULT_RECORD_RATE_HZ,
     DEFAULT_SEED,
-    LAW_PARAMETER_NAMES,
     NAME_PATTERN,
-    SENSOR_FIELDS,
-    VEHICLE_PARAMETER_NAMES,
-    WIND_FIELDS,
 )
 from pigeonlcm.scenario.parsing import StrictLoader, scenario_fields, scenario_to_dict
 from pigeonlcm.scenario.schema import MISSING, ScenarioError
@@ -36,11 +31,6 @@ from pigeonlcm.scenario.specs import (
     topology_edges,
 )
 
-__all__ = ["Scenario", "ScenarioError", "FormationSpec", "ObstacleSpec", "NetworkSpec", "ControllerSpec",
-           "LAW_PARAMETER_NAMES", "VEHICLE_PARAMETER_NAMES", "SENSOR_FIELDS", "WIND_FIELDS", "CONTROLLER_KINDS"]
-
-
-
 
 @dataclass
 class Scenario:
@@ -52,12 +42,12 @@ class Scenario:
     initial_positions: Optional[List[Vector3]] = None  # None: seeded spread about the slots
     initial_yaws_rad: Optional[List[float]] = None
     obstacles: List[ObstacleSpec] = field(default_factory=list)
-    gains: Dict[str, float] = field(default_factory=dict)      # overrides of the law's paper defaults
+    gains: Dict[str, float] = field(default_factory=dict)  # overrides of the law's paper defaults
     # A tuned set beside the paper's gains, for where these do not give the paper's outcome under
     # our reading (docs/experiments.md): not flown unless asked for with tuned().
     gains_tuned: Optional[Dict[str, float]] = None
     controller: ControllerSpec = field(default_factory=ControllerSpec)
-    vehicle: Dict[str, Any] = field(default_factory=dict)      # overrides of QuadrotorParameters
+    vehicle: Dict[str, Any] = field(default_factory=dict)  # overrides of QuadrotorParameters
     sensors: Dict[str, Any] = field(default_factory=dict)
     wind: Dict[str, Any] = field(default_factory=dict)
     network: NetworkSpec = field(default_factory=NetworkSpec)
@@ -114,5 +104,3 @@ class Scenario:
         if self.initial_positions is not None:
             return np.asarray(self.initial_positions, dtype=float).reshape(self.vehicle_count, 3)
         return seeded_spread(self.formation.slot_positions(), self.seed if seed is None else seed)
-
-

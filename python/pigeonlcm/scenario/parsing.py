@@ -59,8 +59,7 @@ def _construct_mapping_without_duplicates(loader: yaml.SafeLoader, node: yaml.Ma
         key = loader.construct_object(key_node)
         if key in seen:
             mark = key_node.start_mark
-            raise yaml.constructor.ConstructorError(
-                None, None, f"field '{key}' is given twice", mark)
+            raise yaml.constructor.ConstructorError(None, None, f"field '{key}' is given twice", mark)
         seen.add(key)
     return loader.construct_mapping(node)
 
@@ -76,32 +75,45 @@ def scenario_fields(data: Any, default_name: str) -> Dict[str, Any]:
     """The keyword arguments of Scenario for a scenario mapping (ScenarioError naming the first bad
     field)."""
     top = MappingReader(data, "", TOP_LEVEL_FIELDS)
-    name = top.take("name", text("a name of letters, digits, '.', '_' or '-' (used as a directory name)",
-                                 lambda value: bool(NAME_PATTERN.match(value))), default_name)
+    name = top.take(
+        "name",
+        text(
+            "a name of letters, digits, '.', '_' or '-' (used as a directory name)",
+            lambda value: bool(NAME_PATTERN.match(value)),
+        ),
+        default_name,
+    )
     description = top.take("description", text(), "")
     duration = top.take("duration_s", number("s", strictly_positive=True))
     physics_rate = top.take("physics_rate_hz", integer(minimum=1, unit="Hz"), DEFAULT_PHYSICS_RATE_HZ)
     if physics_rate % 500 != 0:
-        raise ScenarioError("physics_rate_hz", physics_rate, "a multiple of 500 (Hz), so that the 250 Hz rate "
-                            "loop and the 20 Hz law run at exact divisions of it")
+        raise ScenarioError(
+            "physics_rate_hz",
+            physics_rate,
+            "a multiple of 500 (Hz), so that the 250 Hz rate loop and the 20 Hz law run at exact divisions of it",
+        )
     record_rate = top.take("record_rate_hz", integer(minimum=1, unit="Hz"), DEFAULT_RECORD_RATE_HZ)
     if physics_rate % record_rate != 0:
         raise ScenarioError("record_rate_hz", record_rate, f"a divisor of physics_rate_hz ({physics_rate})")
     seed = top.take("seed", integer(minimum=0, maximum=2**63 - 1), DEFAULT_SEED)
 
-    vehicles = MappingReader(top.take("vehicles", _identity("a mapping with count and initial_positions")),
-                             "vehicles", ("count", "initial_positions", "initial_yaws_rad"))
+    vehicles = MappingReader(
+        top.take("vehicles", _identity("a mapping with count and initial_positions")),
+        "vehicles",
+        ("count", "initial_positions", "initial_yaws_rad"),
+    )
     count = vehicles.take("count", integer(minimum=1))
-    initial_positions = vehicles.take("initial_positions",
-                                      matrix_rows(3, count, "one [x, y, z] per vehicle, vehicles.count", "m"), None)
-    initial_yaws = vehicles.take("initial_yaws_rad",
-                                 list_of(number("rad"), length=count, length_name="one per vehicle, vehicles.count"),
-                                 None)
+    initial_positions = vehicles.take(
+        "initial_positions", matrix_rows(3, count, "one [x, y, z] per vehicle, vehicles.count", "m"), None
+    )
+    initial_yaws = vehicles.take(
+        "initial_yaws_rad", list_of(number("rad"), length=count, length_name="one per vehicle, vehicles.count"), None
+    )
 
-    formation = _parse_formation(top.take("formation", _identity("a mapping with offsets or shape, and center")),
-                                 count)
-    topology = _parse_topology(top.take("topology", _identity("complete, ring or a list of [j, i] edges"),
-                                        "complete"), count)
+    formation = _parse_formation(top.take("formation", _identity("a mapping with offsets or shape, and center")), count)
+    topology = _parse_topology(
+        top.take("topology", _identity("complete, ring or a list of [j, i] edges"), "complete"), count
+    )
     obstacles = [
         _parse_obstacle(entry, f"obstacles[{index}]")
         for index, entry in enumerate(top.take("obstacles", list_of(_identity("a mapping")), []))
@@ -110,16 +122,34 @@ def scenario_fields(data: Any, default_name: str) -> Dict[str, Any]:
     gains_tuned = top.take("gains_tuned", _identity("a mapping of the law's parameters"), None)
     gains_tuned = None if gains_tuned is None else _parse_gains(gains_tuned, "gains_tuned")
     controller = _parse_controller(top.take("controller", _identity("a mapping with kind and parameters"), {}))
-    vehicle = _parse_fields(top.take("vehicle", _identity("a mapping of QuadrotorParameters fields"), {}),
-                            "vehicle", VEHICLE_PARAMETER_PARSERS)
+    vehicle = _parse_fields(
+        top.take("vehicle", _identity("a mapping of QuadrotorParameters fields"), {}),
+        "vehicle",
+        VEHICLE_PARAMETER_PARSERS,
+    )
     sensors = _parse_fields(top.take("sensors", _identity("a mapping"), {}), "sensors", SENSOR_FIELDS)
     wind = _parse_fields(top.take("wind", _identity("a mapping"), {}), "wind", WIND_FIELDS)
     network = _parse_network(top.take("network", _identity("a mapping"), {}))
     return dict(
-        name=name, description=description, duration_s=duration, vehicle_count=count, formation=formation,
-        topology=topology, initial_positions=initial_positions, initial_yaws_rad=initial_yaws,
-        obstacles=obstacles, gains=gains, gains_tuned=gains_tuned, controller=controller, vehicle=vehicle, sensors=sensors, wind=wind, network=network,
-        physics_rate_hz=physics_rate, record_rate_hz=record_rate, seed=seed,
+        name=name,
+        description=description,
+        duration_s=duration,
+        vehicle_count=count,
+        formation=formation,
+        topology=topology,
+        initial_positions=initial_positions,
+        initial_yaws_rad=initial_yaws,
+        obstacles=obstacles,
+        gains=gains,
+        gains_tuned=gains_tuned,
+        controller=controller,
+        vehicle=vehicle,
+        sensors=sensors,
+        wind=wind,
+        network=network,
+        physics_rate_hz=physics_rate,
+        record_rate_hz=record_rate,
+        seed=seed,
     )
 
 
@@ -132,10 +162,14 @@ def _identity(description: str):
 
 
 def _parse_formation(data: Any, count: int) -> FormationSpec:
-    reader = MappingReader(data, "formation", ("offsets", "shape", "radius_m", "spacing_m",
-                                               "rotation_rate_rad_s", "center"))
-    center = MappingReader(reader.take("center", _identity("a mapping with start, velocity, start_time_s")),
-                           "formation.center", ("start", "velocity", "start_time_s"))
+    reader = MappingReader(
+        data, "formation", ("offsets", "shape", "radius_m", "spacing_m", "rotation_rate_rad_s", "center")
+    )
+    center = MappingReader(
+        reader.take("center", _identity("a mapping with start, velocity, start_time_s")),
+        "formation.center",
+        ("start", "velocity", "start_time_s"),
+    )
     start = center.take("start", vector((3,), "m"))
     velocity = center.take("velocity", vector((2, 3), "m/s"), (0.0, 0.0, 0.0))
     start_time = center.take("start_time_s", number("s", minimum=0.0), 0.0)
@@ -146,30 +180,45 @@ def _parse_formation(data: Any, count: int) -> FormationSpec:
     if isinstance(offsets_value, Mapping):
         # offsets: {shape: ..., radius_m: ...} is the same as giving those at formation level.
         if reader.has("shape"):
-            raise ScenarioError("formation.shape", reader.data["shape"],
-                                "the shape either in formation or in formation.offsets, not both")
-        shape_reader = MappingReader(offsets_value, "formation.offsets", ("shape", "radius_m", "spacing_m",
-                                                                           "rotation_rate_rad_s"))
+            raise ScenarioError(
+                "formation.shape",
+                reader.data["shape"],
+                "the shape either in formation or in formation.offsets, not both",
+            )
+        shape_reader = MappingReader(
+            offsets_value, "formation.offsets", ("shape", "radius_m", "spacing_m", "rotation_rate_rad_s")
+        )
         if shape_reader.has("rotation_rate_rad_s"):
             if reader.has("rotation_rate_rad_s"):
-                raise ScenarioError("formation.offsets.rotation_rate_rad_s",
-                                    shape_reader.data["rotation_rate_rad_s"],
-                                    "rotation_rate_rad_s in formation or in formation.offsets, not both")
+                raise ScenarioError(
+                    "formation.offsets.rotation_rate_rad_s",
+                    shape_reader.data["rotation_rate_rad_s"],
+                    "rotation_rate_rad_s in formation or in formation.offsets, not both",
+                )
             rotation_rate = shape_reader.take("rotation_rate_rad_s", number("rad/s"))
     elif reader.has("shape"):
         shape_reader = reader
     elif offsets_value is None:
-        raise ScenarioError("formation.offsets", MISSING,
-                            "offsets (a list of [dx, dy, dz], one per vehicle) or a shape (" + ", ".join(SHAPES) + ")")
+        raise ScenarioError(
+            "formation.offsets",
+            MISSING,
+            "offsets (a list of [dx, dy, dz], one per vehicle) or a shape (" + ", ".join(SHAPES) + ")",
+        )
 
     if shape_reader is None:
         if reader.has("radius_m") or reader.has("spacing_m"):
             key = "radius_m" if reader.has("radius_m") else "spacing_m"
             raise ScenarioError(f"formation.{key}", reader.data[key], "only with formation.shape")
         offsets = list_of(vector((2, 3), "m"), length=count, length_name="one per vehicle, vehicles.count")(
-            offsets_value, "formation.offsets")
-        return FormationSpec(offsets=offsets, center_start=start, center_velocity=velocity,
-                             center_start_time_s=start_time, rotation_rate_rad_s=rotation_rate)
+            offsets_value, "formation.offsets"
+        )
+        return FormationSpec(
+            offsets=offsets,
+            center_start=start,
+            center_velocity=velocity,
+            center_start_time_s=start_time,
+            rotation_rate_rad_s=rotation_rate,
+        )
 
     if offsets_value is not None and shape_reader is reader:
         raise ScenarioError("formation.offsets", offsets_value, "offsets or a shape, not both")
@@ -177,13 +226,22 @@ def _parse_formation(data: Any, count: int) -> FormationSpec:
     size_field = SHAPE_SIZE_FIELD[shape]
     other_field = "spacing_m" if size_field == "radius_m" else "radius_m"
     if shape_reader.has(other_field):
-        raise ScenarioError(shape_reader.field_path(other_field), shape_reader.data[other_field],
-                            f"{size_field} for a {shape} formation")
+        raise ScenarioError(
+            shape_reader.field_path(other_field),
+            shape_reader.data[other_field],
+            f"{size_field} for a {shape} formation",
+        )
     size = shape_reader.take(size_field, number("m", strictly_positive=True))
     offsets = [tuple(float(c) for c in row) for row in shape_offsets(shape, count, size, velocity)]
-    return FormationSpec(offsets=offsets, center_start=start, center_velocity=velocity,  # type: ignore[arg-type]
-                         center_start_time_s=start_time, rotation_rate_rad_s=rotation_rate, shape=shape,
-                         size_m=size)
+    return FormationSpec(
+        offsets=offsets,
+        center_start=start,
+        center_velocity=velocity,  # type: ignore[arg-type]
+        center_start_time_s=start_time,
+        rotation_rate_rad_s=rotation_rate,
+        shape=shape,
+        size_m=size,
+    )
 
 
 def _parse_topology(value: Any, count: int) -> Union[str, List[Tuple[int, int]]]:
@@ -213,8 +271,11 @@ def _parse_obstacle(data: Any, path: str) -> ObstacleSpec:
     point = vector((2, 3) if shape == "cylinder" else (3,), "m")
     waypoints = reader.take("waypoints", list_of(point, minimum_length=2), None)
     if waypoints is not None and reader.has("center"):
-        raise ScenarioError(f"{path}.center", reader.data["center"],
-                            "no center when waypoints are given (the first waypoint is the start)")
+        raise ScenarioError(
+            f"{path}.center",
+            reader.data["center"],
+            "no center when waypoints are given (the first waypoint is the start)",
+        )
     if waypoints is not None and reader.has("velocity"):
         raise ScenarioError(f"{path}.velocity", reader.data["velocity"], "either velocity or waypoints, not both")
     center = waypoints[0] if waypoints is not None else reader.take("center", point)
@@ -235,14 +296,25 @@ def _parse_obstacle(data: Any, path: str) -> ObstacleSpec:
     else:
         if reader.has("half_extents"):
             raise ScenarioError(f"{path}.half_extents", reader.data["half_extents"], f"radius for a {shape}")
-        radius = reader.take("radius", number("m", strictly_positive=True),
-                             QUADROTOR_OBSTACLE_RADIUS if quadrotor else MISSING)
+        radius = reader.take(
+            "radius", number("m", strictly_positive=True), QUADROTOR_OBSTACLE_RADIUS if quadrotor else MISSING
+        )
         if shape == "sphere" and reader.has("height"):
             raise ScenarioError(f"{path}.height", reader.data["height"], "height only for a cylinder")
         height = reader.take("height", number("m", strictly_positive=True), None)
-    return ObstacleSpec(shape=shape, center=center, radius=radius, height=height, half_extents=half_extents,
-                        velocity=velocity, waypoints=waypoints, speed=speed, loop=loop, start_time_s=start_time,
-                        quadrotor=quadrotor)
+    return ObstacleSpec(
+        shape=shape,
+        center=center,
+        radius=radius,
+        height=height,
+        half_extents=half_extents,
+        velocity=velocity,
+        waypoints=waypoints,
+        speed=speed,
+        loop=loop,
+        start_time_s=start_time,
+        quadrotor=quadrotor,
+    )
 
 
 def _parse_gains(data: Any, path: str = "gains") -> Dict[str, float]:
@@ -272,8 +344,11 @@ def _parse_controller(data: Any) -> ControllerSpec:
         extra = [key for key in data if key != "kind"]
         if extra:
             where = f"gains.{extra[0]}" if extra[0] in LAW_PARAMETER_PARSERS else "gains"
-            raise ScenarioError(f"controller.{extra[0]}", data[extra[0]],
-                                f"no other field for kind paper (the law's parameters go under {where})")
+            raise ScenarioError(
+                f"controller.{extra[0]}",
+                data[extra[0]],
+                f"no other field for kind paper (the law's parameters go under {where})",
+            )
     reader = MappingReader(data, "controller", ("kind",) + tuple(parsers))
     parameters = {name: reader.take(name, parser) for name, parser in parsers.items() if reader.has(name)}
     return ControllerSpec(kind=kind, parameters=parameters)
@@ -291,8 +366,7 @@ def _parse_network(data: Any) -> NetworkSpec:
         latency_ms=reader.take("latency_ms", number("ms", minimum=0.0), defaults.latency_ms),
         jitter_ms=reader.take("jitter_ms", number("ms", minimum=0.0), defaults.jitter_ms),
         loss=reader.take("loss", probability, defaults.loss),
-        burst_enter_probability=reader.take("burst_enter_probability", probability,
-                                            defaults.burst_enter_probability),
+        burst_enter_probability=reader.take("burst_enter_probability", probability, defaults.burst_enter_probability),
         burst_exit_probability=reader.take("burst_exit_probability", probability, defaults.burst_exit_probability),
         burst_loss_probability=reader.take("burst_loss_probability", probability, defaults.burst_loss_probability),
         range_m=reader.take("range_m", number("m, or null for unlimited", strictly_positive=True), None),
@@ -326,9 +400,11 @@ def scenario_to_dict(scenario: Any) -> Dict[str, Any]:
     else:
         formation_dict["offsets"] = _plain(formation.offsets)
     formation_dict["rotation_rate_rad_s"] = formation.rotation_rate_rad_s
-    formation_dict["center"] = {"start": _plain(formation.center_start),
-                                "velocity": _plain(formation.center_velocity),
-                                "start_time_s": formation.center_start_time_s}
+    formation_dict["center"] = {
+        "start": _plain(formation.center_start),
+        "velocity": _plain(formation.center_velocity),
+        "start_time_s": formation.center_start_time_s,
+    }
     vehicles: Dict[str, Any] = {"count": scenario.vehicle_count}
     if scenario.initial_positions is not None:
         vehicles["initial_positions"] = _plain(scenario.initial_positions)

@@ -26,8 +26,7 @@ class ScenarioError(ValueError):
         self.hint = hint
         self.suggestion = suggestion  # the closest valid name, for an unknown field
         if suggestion is not None:
-            text = (f"{path}: {describe_value(value)}: unknown field, did you mean '{suggestion}'? "
-                    f"(expected {expected})")
+            text = f"{path}: {describe_value(value)}: unknown field, did you mean '{suggestion}'? (expected {expected})"
         else:
             text = f"{path or '<scenario>'}: {describe_value(value)}: expected {expected}"
             if hint:
@@ -88,9 +87,13 @@ class MappingReader:
         if unknown:
             key = unknown[0]
             where = f"of {path}" if path else "at the top level"
-            raise ScenarioError(join_path(path, key), data[key],
-                                f"a known field {where}: " + ", ".join(self.known_keys),
-                                "unknown field", closest_name(key, self.known_keys))
+            raise ScenarioError(
+                join_path(path, key),
+                data[key],
+                f"a known field {where}: " + ", ".join(self.known_keys),
+                "unknown field",
+                closest_name(key, self.known_keys),
+            )
 
     def has(self, key: str) -> bool:
         return key in self.data and self.data[key] is not None
@@ -130,8 +133,13 @@ def _number_hint(value: Any) -> str:
     return ""
 
 
-def number(unit: str = "", minimum: Optional[float] = None, maximum: Optional[float] = None,
-           strictly_positive: bool = False, inclusive_minimum: bool = True) -> Parser[float]:
+def number(
+    unit: str = "",
+    minimum: Optional[float] = None,
+    maximum: Optional[float] = None,
+    strictly_positive: bool = False,
+    inclusive_minimum: bool = True,
+) -> Parser[float]:
     """A finite real number (not a boolean), optionally bounded."""
     parts = ["a finite number"]
     if strictly_positive:
@@ -215,8 +223,9 @@ def _is_sequence(value: Any) -> bool:
     return isinstance(value, (list, tuple, np.ndarray))
 
 
-def vector(lengths: Tuple[int, ...] = (3,), unit: str = "", element: Optional[Parser[float]] = None,
-           pad_to: int = 3) -> Parser[Tuple[float, ...]]:
+def vector(
+    lengths: Tuple[int, ...] = (3,), unit: str = "", element: Optional[Parser[float]] = None, pad_to: int = 3
+) -> Parser[Tuple[float, ...]]:
     """A list of numbers of one of the given lengths; shorter ones are padded with zeros to pad_to."""
     element_parser = element or number()
     names = " or ".join(str(length) for length in lengths)
@@ -233,8 +242,9 @@ def vector(lengths: Tuple[int, ...] = (3,), unit: str = "", element: Optional[Pa
     return _described(description, parse)
 
 
-def list_of(item: Parser[T], length: Optional[int] = None, length_name: str = "",
-            minimum_length: int = 0) -> Parser[list]:
+def list_of(
+    item: Parser[T], length: Optional[int] = None, length_name: str = "", minimum_length: int = 0
+) -> Parser[list]:
     """A list whose items are each parsed at path[index]; length checked first (a wrong count is
     reported on the list, naming what fixes the count)."""
     item_description = describe_parser(item)

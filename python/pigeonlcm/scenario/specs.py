@@ -24,7 +24,7 @@ class FormationSpec:
     center_velocity: Vector3 = (0.0, 0.0, 0.0)
     center_start_time_s: float = 0.0
     rotation_rate_rad_s: float = 0.0
-    shape: Optional[str] = None    # when the offsets come from a named shape
+    shape: Optional[str] = None  # when the offsets come from a named shape
     size_m: Optional[float] = None  # its radius_m or spacing_m
 
     def slot_positions(self) -> np.ndarray:
@@ -35,13 +35,13 @@ class FormationSpec:
 @dataclass
 class ObstacleSpec:
     shape: str
-    center: Vector3                      # m, at time 0 (the first waypoint when there are waypoints)
-    radius: Optional[float] = None       # m (cylinder, sphere)
-    height: Optional[float] = None       # m (cylinder; the core's default when None)
+    center: Vector3  # m, at time 0 (the first waypoint when there are waypoints)
+    radius: Optional[float] = None  # m (cylinder, sphere)
+    height: Optional[float] = None  # m (cylinder; the core's default when None)
     half_extents: Optional[Vector3] = None  # m (box)
-    velocity: Optional[Vector3] = None   # m/s, constant-velocity motion
+    velocity: Optional[Vector3] = None  # m/s, constant-velocity motion
     waypoints: Optional[List[Vector3]] = None
-    speed: Optional[float] = None        # m/s along the waypoints
+    speed: Optional[float] = None  # m/s along the waypoints
     loop: bool = False
     start_time_s: float = 0.0
     quadrotor: bool = False
@@ -124,5 +124,3 @@ def topology_edges(topology: Union[str, List[Tuple[int, int]]], vehicle_count: i
                     edges.append((j, i))
         return edges
     return [tuple(edge) for edge in topology]  # type: ignore[misc]
-
-

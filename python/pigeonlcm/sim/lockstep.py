@@ -19,8 +19,18 @@ from pigeonlcm.scenario import Scenario, ScenarioError
 ProgressCallback = Callable[[float], Optional[bool]]
 ScenarioLike = Union[Scenario, Mapping[str, Any], str, "os.PathLike[str]"]
 
-RECORD_ARRAYS = ("times", "positions", "velocities", "roll_pitch_yaw", "reference_positions", "obstacle_centres",
-                 "obstacle_clearances", "detected_obstacles", "collision_active", "commanded_accelerations")
+RECORD_ARRAYS = (
+    "times",
+    "positions",
+    "velocities",
+    "roll_pitch_yaw",
+    "reference_positions",
+    "obstacle_centres",
+    "obstacle_clearances",
+    "detected_obstacles",
+    "collision_active",
+    "commanded_accelerations",
+)
 
 
 @dataclass
@@ -144,11 +154,16 @@ def to_simulation_config(scenario: Scenario, seed: Optional[int] = None):
     config.formation = formation
     config.edges = [(int(j), int(i)) for j, i in scenario.edges]
 
-    shapes = {"cylinder": core.ObstacleShape.Cylinder, "sphere": core.ObstacleShape.Sphere,
-              "box": core.ObstacleShape.Box}
-    motions = {"static": core.ObstacleMotionKind.Static,
-               "constant_velocity": core.ObstacleMotionKind.ConstantVelocity,
-               "waypoints": core.ObstacleMotionKind.Waypoints}
+    shapes = {
+        "cylinder": core.ObstacleShape.Cylinder,
+        "sphere": core.ObstacleShape.Sphere,
+        "box": core.ObstacleShape.Box,
+    }
+    motions = {
+        "static": core.ObstacleMotionKind.Static,
+        "constant_velocity": core.ObstacleMotionKind.ConstantVelocity,
+        "waypoints": core.ObstacleMotionKind.Waypoints,
+    }
     obstacles = []
     for spec in scenario.obstacles:
         obstacle = core.ObstacleDescription()
@@ -173,9 +188,12 @@ def to_simulation_config(scenario: Scenario, seed: Optional[int] = None):
     config.obstacles = obstacles
 
     # Start from the core's defaults (the paper's values) and set what the scenario overrides.
-    for attribute, overrides, renames in (("law", scenario.gains, {}), ("vehicle", scenario.vehicle, {}),
-                                          ("sensors", scenario.sensors, {"noise": "enabled"}),
-                                          ("wind", scenario.wind, {})):
+    for attribute, overrides, renames in (
+        ("law", scenario.gains, {}),
+        ("vehicle", scenario.vehicle, {}),
+        ("sensors", scenario.sensors, {"noise": "enabled"}),
+        ("wind", scenario.wind, {}),
+    ):
         if overrides:
             setattr(config, attribute, _with_overrides(getattr(config, attribute), overrides, renames))
     _set_controller(core, config, scenario)
@@ -197,9 +215,11 @@ def to_simulation_config(scenario: Scenario, seed: Optional[int] = None):
 def _set_controller(core, config, scenario: Scenario) -> None:
     """The scenario's `controller`: which controller runs in the law's slot, and the baseline's
     parameters over the core's defaults (integers stay integers)."""
-    kinds = {"paper": (core.FormationController.PaperLaw, None),
-             "apf": (core.FormationController.ArtificialPotentialField, "potential_field"),
-             "mpc": (core.FormationController.ModelPredictive, "model_predictive")}
+    kinds = {
+        "paper": (core.FormationController.PaperLaw, None),
+        "apf": (core.FormationController.ArtificialPotentialField, "potential_field"),
+        "mpc": (core.FormationController.ModelPredictive, "model_predictive"),
+    }
     kind, attribute = kinds[scenario.controller.kind]
     config.controller = kind
     if attribute is not None and scenario.controller.parameters:
@@ -246,7 +266,7 @@ def scenario_error_from_core(message: str) -> ScenarioError:
             field_name = renamed
             break
     value, _, expected = rest.partition(": ")
-    expected = expected[len("expected "):] if expected.startswith("expected ") else expected or rest
+    expected = expected[len("expected ") :] if expected.startswith("expected ") else expected or rest
     error = ScenarioError(field_name, value, expected)
     error.args = (f"{field_name}: {rest}" if rest else message,)
     return error
@@ -259,8 +279,12 @@ def validate_config(config) -> None:
         raise scenario_error_from_core(message)
 
 
-def simulate(scenario: ScenarioLike, seed: Optional[int] = None, progress: Optional[ProgressCallback] = None,
-             progress_interval: float = 0.5) -> SimulationResult:
+def simulate(
+    scenario: ScenarioLike,
+    seed: Optional[int] = None,
+    progress: Optional[ProgressCallback] = None,
+    progress_interval: float = 0.5,
+) -> SimulationResult:
     """Runs scenario (a Scenario, a mapping as in YAML, or a YAML path) in the lockstep simulator.
 
     seed overrides the scenario's seed (it also draws the seeded initial spread). progress(t) is
@@ -294,7 +318,9 @@ def simulate(scenario: ScenarioLike, seed: Optional[int] = None, progress: Optio
     arrays["obstacle_centres"] = arrays["obstacle_centres"].reshape(sample_count, obstacle_count, 3)
     arrays["obstacle_clearances"] = arrays["obstacle_clearances"].reshape(sample_count, vehicle_count)
     result = SimulationResult(
-        scenario=checked, seed=run_seed, **arrays,
+        scenario=checked,
+        seed=run_seed,
+        **arrays,
         network={key: int(value) for key, value in dict(record.get("network", {})).items()},
         rejected_law_inputs=int(record.get("rejected_law_inputs", 0)),
         wall_time_seconds=float(record.get("wall_time_seconds", 0.0)),
@@ -302,7 +328,13 @@ def simulate(scenario: ScenarioLike, seed: Optional[int] = None, progress: Optio
     )
     if sample_count:
         result.metrics = compute_metrics(
-            result.times, result.positions, result.velocities, result.reference_positions,
-            result.obstacle_clearances if obstacle_count else None, result.detected_obstacles,
-            result.collision_active, vehicle_radius=checked.vehicle_radius())
+            result.times,
+            result.positions,
+            result.velocities,
+            result.reference_positions,
+            result.obstacle_clearances if obstacle_count else None,
+            result.detected_obstacles,
+            result.collision_active,
+            vehicle_radius=checked.vehicle_radius(),
+        )
     return result

@@ -91,11 +91,12 @@ class ChannelTraffic:
         self.last_time: Optional[float] = None
         self.last_data: bytes = b""
         self.last_type: Optional[MessageType] = None
-        self.type_counts: Counter = Counter()   # type name (or "unknown:<fingerprint>") -> messages
+        self.type_counts: Counter = Counter()  # type name (or "unknown:<fingerprint>") -> messages
         self.streams: Dict[Optional[int], MessageStream] = {}
 
-    def add(self, receive_time: float, data: bytes, message_type: Optional[MessageType],
-            sender: Optional[int] = None) -> None:
+    def add(
+        self, receive_time: float, data: bytes, message_type: Optional[MessageType], sender: Optional[int] = None
+    ) -> None:
         self.count += 1
         self.total_bytes += len(data)
         if self.first_time is None:
@@ -155,8 +156,16 @@ class ChannelTraffic:
 
     def as_dict(self, now: float) -> Dict[str, Any]:
         rate, bandwidth = self.rate_and_bandwidth(now)
-        return {"channel": self.channel, "type": self.type_name, "fingerprint": fingerprint_hex(self.last_data),
-                "types": dict(self.type_counts), "count": self.count, "bytes": self.total_bytes,
-                "rate_hz": rate, "bandwidth_bps": bandwidth, "age_s": self.age_seconds(now),
-                "senders": sorted(sender for sender in self.streams if sender is not None),
-                "undecodable": self.undecodable}
+        return {
+            "channel": self.channel,
+            "type": self.type_name,
+            "fingerprint": fingerprint_hex(self.last_data),
+            "types": dict(self.type_counts),
+            "count": self.count,
+            "bytes": self.total_bytes,
+            "rate_hz": rate,
+            "bandwidth_bps": bandwidth,
+            "age_s": self.age_seconds(now),
+            "senders": sorted(sender for sender in self.streams if sender is not None),
+            "undecodable": self.undecodable,
+        }

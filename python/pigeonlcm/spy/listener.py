@@ -22,8 +22,9 @@ class LcmListener:
     descriptors (and on `extra_fds`, e.g. the terminal) with select, so it never blocks longer
     than asked."""
 
-    def __init__(self, urls: Sequence[str], traffic: Traffic, clock: Callable[[], float] = time.monotonic,
-                 lcm_module: Any = None) -> None:
+    def __init__(
+        self, urls: Sequence[str], traffic: Traffic, clock: Callable[[], float] = time.monotonic, lcm_module: Any = None
+    ) -> None:
         if lcm_module is None:
             try:
                 import lcm as lcm_module
@@ -38,8 +39,10 @@ class LcmListener:
             try:
                 instance = lcm_module.LCM(url)
             except (RuntimeError, OSError, ValueError) as error:
-                raise ListenError(f"cannot open LCM URL {url!r} ({error}); for udpm:// the host needs a "
-                                  f"multicast route (ip route add 224.0.0.0/4 dev lo) — see docs/spy.md") from None
+                raise ListenError(
+                    f"cannot open LCM URL {url!r} ({error}); for udpm:// the host needs a "
+                    f"multicast route (ip route add 224.0.0.0/4 dev lo) — see docs/spy.md"
+                ) from None
             instance.subscribe(".*", self._handler)
             self._instances.append(instance)
         self._by_fd = {instance.fileno(): instance for instance in self._instances}

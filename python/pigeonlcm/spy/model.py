@@ -63,9 +63,13 @@ class Traffic:
         """Everything as one JSON-compatible dict (the `--once --json` output; docs/spy.md)."""
         plant = self.swarm.plant(now)
         snapshot = dict(extra)
-        snapshot.update({
-            "window_s": self.window_seconds, "messages": self.messages,
-            "channels": [traffic.as_dict(now) for traffic in self.sorted_channels()],
-            "vehicles": [status.as_dict() for status in self.swarm.vehicles(now)],
-            "plant": plant.as_dict() if plant is not None else None})
+        snapshot.update(
+            {
+                "window_s": self.window_seconds,
+                "messages": self.messages,
+                "channels": [traffic.as_dict(now) for traffic in self.sorted_channels()],
+                "vehicles": [status.as_dict() for status in self.swarm.vehicles(now)],
+                "plant": plant.as_dict() if plant is not None else None,
+            }
+        )
         return json_compatible(snapshot)

@@ -14,6 +14,7 @@ from pigeonlcm.spy.channels import STALE_SECONDS
 @dataclass
 class LoopHealth:
     """One loop of a LOOP_TIMING_<i> message (cumulative since the process started)."""
+
     name: str
     period_us: float
     periods: int
@@ -26,53 +27,81 @@ class LoopHealth:
     compute_max_us: float
 
     def as_dict(self) -> Dict[str, Any]:
-        return {"period_us": self.period_us, "periods": self.periods, "overruns": self.overruns,
-                "skipped": self.skipped, "wake_latency_p50_us": self.wake_latency_p50_us,
-                "wake_latency_p99_us": self.wake_latency_p99_us, "wake_latency_max_us": self.wake_latency_max_us,
-                "compute_p99_us": self.compute_p99_us, "compute_max_us": self.compute_max_us}
+        return {
+            "period_us": self.period_us,
+            "periods": self.periods,
+            "overruns": self.overruns,
+            "skipped": self.skipped,
+            "wake_latency_p50_us": self.wake_latency_p50_us,
+            "wake_latency_p99_us": self.wake_latency_p99_us,
+            "wake_latency_max_us": self.wake_latency_max_us,
+            "compute_p99_us": self.compute_p99_us,
+            "compute_max_us": self.compute_max_us,
+        }
 
 
 def loop_health(message: Dict[str, Any]) -> List[LoopHealth]:
     """The loops in use of a decoded loop_timing_t."""
     loops = []
-    for entry in message["loops"][:max(0, int(message["loop_count"]))]:
-        loops.append(LoopHealth(entry["name"], entry["period_us"], entry["periods"], entry["overruns"],
-                                entry["skipped"], entry["wake_latency_p50_us"], entry["wake_latency_p99_us"],
-                                entry["wake_latency_max_us"], entry["compute_p99_us"], entry["compute_max_us"]))
+    for entry in message["loops"][: max(0, int(message["loop_count"]))]:
+        loops.append(
+            LoopHealth(
+                entry["name"],
+                entry["period_us"],
+                entry["periods"],
+                entry["overruns"],
+                entry["skipped"],
+                entry["wake_latency_p50_us"],
+                entry["wake_latency_p99_us"],
+                entry["wake_latency_max_us"],
+                entry["compute_p99_us"],
+                entry["compute_max_us"],
+            )
+        )
     return loops
 
 
 @dataclass
 class VehicleStatus:
     vehicle: int
-    position: Optional[List[float]] = None       # m
-    position_source: Optional[str] = None        # the channel it came from
-    position_age: Optional[float] = None         # s
-    mode: Optional[str] = None                   # controller_telemetry_t.MODE_* in lower case
+    position: Optional[List[float]] = None  # m
+    position_source: Optional[str] = None  # the channel it came from
+    position_age: Optional[float] = None  # s
+    mode: Optional[str] = None  # controller_telemetry_t.MODE_* in lower case
     mode_source: Optional[str] = None
     sensors_fresh: Optional[bool] = None
     # s since each neighbour's last accepted state, as the vehicle reports it (index = vehicle id;
     # None for itself and for a neighbour never heard)
     neighbour_ages: Optional[List[Optional[float]]] = None
     rejected_messages: Optional[int] = None
-    telemetry_age: Optional[float] = None        # s since its newest TELEMETRY_<i>
+    telemetry_age: Optional[float] = None  # s since its newest TELEMETRY_<i>
     loops: List[LoopHealth] = field(default_factory=list)
     loop_timing_age: Optional[float] = None
     heartbeat_age: Optional[float] = None
 
     def as_dict(self) -> Dict[str, Any]:
-        return json_compatible({
-            "id": self.vehicle, "position": self.position, "position_source": self.position_source,
-            "position_age_s": self.position_age, "mode": self.mode, "mode_source": self.mode_source,
-            "sensors_fresh": self.sensors_fresh, "neighbour_ages_s": self.neighbour_ages,
-            "rejected_messages": self.rejected_messages, "telemetry_age_s": self.telemetry_age,
-            "loop_health": {loop.name: loop.as_dict() for loop in self.loops},
-            "loop_timing_age_s": self.loop_timing_age, "heartbeat_age_s": self.heartbeat_age})
+        return json_compatible(
+            {
+                "id": self.vehicle,
+                "position": self.position,
+                "position_source": self.position_source,
+                "position_age_s": self.position_age,
+                "mode": self.mode,
+                "mode_source": self.mode_source,
+                "sensors_fresh": self.sensors_fresh,
+                "neighbour_ages_s": self.neighbour_ages,
+                "rejected_messages": self.rejected_messages,
+                "telemetry_age_s": self.telemetry_age,
+                "loop_health": {loop.name: loop.as_dict() for loop in self.loops},
+                "loop_timing_age_s": self.loop_timing_age,
+                "heartbeat_age_s": self.heartbeat_age,
+            }
+        )
 
 
 @dataclass
 class PlantStatus:
-    flight_time: Optional[float] = None          # s, from the newest GROUND_TRUTH
+    flight_time: Optional[float] = None  # s, from the newest GROUND_TRUTH
     flight_state: Optional[str] = None
     vehicle_count: Optional[int] = None
     smallest_separation: Optional[float] = None  # m, between vehicle centres, now
@@ -81,16 +110,23 @@ class PlantStatus:
     heartbeat_age: Optional[float] = None
 
     def as_dict(self) -> Dict[str, Any]:
-        return json_compatible({
-            "flight_time_s": self.flight_time, "flight_state": self.flight_state,
-            "vehicle_count": self.vehicle_count, "smallest_separation_m": self.smallest_separation,
-            "ground_truth_age_s": self.ground_truth_age,
-            "loop_health": {loop.name: loop.as_dict() for loop in self.loops}, "heartbeat_age_s": self.heartbeat_age})
+        return json_compatible(
+            {
+                "flight_time_s": self.flight_time,
+                "flight_state": self.flight_state,
+                "vehicle_count": self.vehicle_count,
+                "smallest_separation_m": self.smallest_separation,
+                "ground_truth_age_s": self.ground_truth_age,
+                "loop_health": {loop.name: loop.as_dict() for loop in self.loops},
+                "heartbeat_age_s": self.heartbeat_age,
+            }
+        )
 
 
 @dataclass
 class _Newest:
     """The newest payload of one source, decoded on first use."""
+
     channel: str
     time: float
     data: bytes
@@ -111,7 +147,7 @@ def _constant_names(message_type: Optional[MessageType], prefix: str) -> Dict[in
     if message_type is None:
         return {}
     cls = message_type.message_class
-    return {int(getattr(cls, name)): name[len(prefix):].lower() for name in dir(cls) if name.startswith(prefix)}
+    return {int(getattr(cls, name)): name[len(prefix) :].lower() for name in dir(cls) if name.startswith(prefix)}
 
 
 class SwarmModel:
@@ -124,13 +160,14 @@ class SwarmModel:
         self.ground_truth: Optional[_Newest] = None
         self.neighbour_states: Dict[int, Tuple[float, str, Any]] = {}  # sender -> (time, channel, object)
         self.telemetry: Dict[int, _Newest] = {}
-        self.loop_timing: Dict[int, _Newest] = {}       # sender id (-1: the plant)
+        self.loop_timing: Dict[int, _Newest] = {}  # sender id (-1: the plant)
         self.heartbeats: Dict[Tuple[str, int], float] = {}
         self._telemetry_by_channel: Dict[str, _Newest] = {}
         self._loop_timing_by_channel: Dict[str, _Newest] = {}
 
-    def observe(self, channel: str, receive_time: float, data: bytes, message_type: Optional[MessageType],
-                decoded: Any = None) -> None:
+    def observe(
+        self, channel: str, receive_time: float, data: bytes, message_type: Optional[MessageType], decoded: Any = None
+    ) -> None:
         """One message; `decoded` is its lcm-gen object when the caller has decoded it already."""
         if message_type is None:
             return
@@ -194,8 +231,9 @@ class SwarmModel:
                 status.sensors_fresh = bool(message["sensors_fresh"])
                 ages = message["neighbour_age"]
                 count = max(0, min(int(message["vehicle_count"]), len(ages)))
-                status.neighbour_ages = [None if other == vehicle or ages[other] < 0 else float(ages[other])
-                                         for other in range(count)]
+                status.neighbour_ages = [
+                    None if other == vehicle or ages[other] < 0 else float(ages[other]) for other in range(count)
+                ]
                 status.rejected_messages = sum(int(message[name]) for name in message if name.startswith("rejected_"))
             elif vehicle in self.neighbour_states:
                 _, channel, state = self.neighbour_states[vehicle]
@@ -213,9 +251,14 @@ class SwarmModel:
         times = [time_ for (_, heard), time_ in self.heartbeats.items() if heard == sender]
         return now - max(times) if times else None
 
-    def _position(self, status: VehicleStatus, vehicle: int, now: float,
-                  truth: Optional[Tuple[_Newest, Dict[str, Any]]],
-                  telemetry: Optional[Tuple[_Newest, Dict[str, Any]]]) -> None:
+    def _position(
+        self,
+        status: VehicleStatus,
+        vehicle: int,
+        now: float,
+        truth: Optional[Tuple[_Newest, Dict[str, Any]]],
+        telemetry: Optional[Tuple[_Newest, Dict[str, Any]]],
+    ) -> None:
         """Ground truth when it is fresh, else the vehicle's own neighbour state, else its telemetry
         (else the newest of them)."""
         candidates: List[Tuple[float, str, Any]] = []
@@ -244,11 +287,12 @@ class SwarmModel:
         if truth is not None:
             newest, message = truth
             status.flight_time = float(message["flight_time"])
-            status.flight_state = self.flight_state_names.get(int(message["flight_state"]),
-                                                              str(message["flight_state"]))
+            status.flight_state = self.flight_state_names.get(
+                int(message["flight_state"]), str(message["flight_state"])
+            )
             status.vehicle_count = int(message["vehicle_count"])
             status.ground_truth_age = now - newest.time
-            status.smallest_separation = smallest_separation(message["position"][:max(0, status.vehicle_count)])
+            status.smallest_separation = smallest_separation(message["position"][: max(0, status.vehicle_count)])
         if timing is not None:
             status.loops = loop_health(timing[1])
         return status

@@ -39,6 +39,7 @@ Line = Tuple[str, int]
 
 # ------------------------------------------------------------------------------------ formatting
 
+
 def format_age(seconds: Optional[float]) -> str:
     if seconds is None:
         return "-"
@@ -69,14 +70,27 @@ def channel_table(channels: Sequence[ChannelTraffic], now: float) -> List[str]:
     """The header and one row per channel, aligned."""
     rows: List[Sequence[str]] = [("channel", "type", "count", "rate Hz", "bandwidth", "age")]
     for traffic in channels:
-        rows.append((traffic.channel, short_type_name(traffic), str(traffic.count), format_rate(traffic.rate_hz(now)),
-                     format_bandwidth(traffic.bandwidth_bytes_per_second(now)), format_age(traffic.age_seconds(now))))
+        rows.append(
+            (
+                traffic.channel,
+                short_type_name(traffic),
+                str(traffic.count),
+                format_rate(traffic.rate_hz(now)),
+                format_bandwidth(traffic.bandwidth_bytes_per_second(now)),
+                format_age(traffic.age_seconds(now)),
+            )
+        )
     return format_rows(rows, right_aligned={2, 3, 4, 5})
 
 
 def _format_loops(loops: Sequence[LoopHealth]) -> str:
-    return "  ".join(f"{LOOP_SHORT_NAMES.get(loop.name, loop.name)} {loop.wake_latency_p99_us / 1e3:.2f}/"
-                     f"{loop.overruns}" for loop in loops) or "-"
+    return (
+        "  ".join(
+            f"{LOOP_SHORT_NAMES.get(loop.name, loop.name)} {loop.wake_latency_p99_us / 1e3:.2f}/{loop.overruns}"
+            for loop in loops
+        )
+        or "-"
+    )
 
 
 def _format_neighbour_ages(ages: Optional[List[Optional[float]]]) -> str:
@@ -107,22 +121,37 @@ def swarm_panel(traffic: Traffic, now: float) -> List[str]:
     if not vehicles:
         lines.append("(no vehicle heard yet: GROUND_TRUTH, NEIGHBOUR_STATE, TELEMETRY_<i>, LOOP_TIMING_<i>)")
         return lines
-    rows: List[Sequence[str]] = [("id", "x m", "y m", "z m", "from", "mode", "seen", "neighbour ages s",
-                                  "loops wake p99 ms/overruns")]
+    rows: List[Sequence[str]] = [
+        ("id", "x m", "y m", "z m", "from", "mode", "seen", "neighbour ages s", "loops wake p99 ms/overruns")
+    ]
     for status in vehicles:
-        rows.append((str(status.vehicle), *_format_position(status.position), status.position_source or "-",
-                     (status.mode or "-") + ("" if status.sensors_fresh in (None, True) else " (no sensors)"),
-                     format_age(_seen(status)), _format_neighbour_ages(status.neighbour_ages),
-                     _format_loops(status.loops)))
+        rows.append(
+            (
+                str(status.vehicle),
+                *_format_position(status.position),
+                status.position_source or "-",
+                (status.mode or "-") + ("" if status.sensors_fresh in (None, True) else " (no sensors)"),
+                format_age(_seen(status)),
+                _format_neighbour_ages(status.neighbour_ages),
+                _format_loops(status.loops),
+            )
+        )
     lines.extend(format_rows(rows, right_aligned={0, 1, 2, 3, 6}))
     return lines
 
 
 def _seen(status: VehicleStatus) -> Optional[float]:
     """Age of the vehicle's newest message of any kind the panel uses."""
-    ages = [age for age in (status.telemetry_age, status.loop_timing_age, status.heartbeat_age,
-                            status.position_age if status.position_source == "NEIGHBOUR_STATE" else None)
-            if age is not None]
+    ages = [
+        age
+        for age in (
+            status.telemetry_age,
+            status.loop_timing_age,
+            status.heartbeat_age,
+            status.position_age if status.position_source == "NEIGHBOUR_STATE" else None,
+        )
+        if age is not None
+    ]
     return min(ages) if ages else None
 
 
@@ -148,13 +177,14 @@ def render_text(traffic: Traffic, now: float, heading: str) -> str:
 
 # ------------------------------------------------------------------------------------------ view
 
+
 class SpyView:
     """The state of the live view (chosen channel, which pane, scroll) and its layout."""
 
     def __init__(self, traffic: Traffic, source: str) -> None:
         self.traffic = traffic
         self.source = source
-        self.selected: Optional[str] = None   # channel name, so that it stays chosen when others appear
+        self.selected: Optional[str] = None  # channel name, so that it stays chosen when others appear
         self.showing_fields = False
         self.field_scroll = 0
         self._field_page = 10
@@ -200,14 +230,19 @@ class SpyView:
         """Exactly `height` lines (text, attribute), none longer than width."""
         channels = self.traffic.sorted_channels()
         index = self.selected_index()
-        title = (f"pigeon-swarm spy  {self.source}   {len(channels)} channels   "
-                 f"{self.traffic.total_rate_hz(now):.0f} msg/s   "
-                 f"{format_bandwidth(self.traffic.total_bandwidth_bytes_per_second(now))}   "
-                 f"window {self.traffic.window_seconds:g} s")
+        title = (
+            f"pigeon-swarm spy  {self.source}   {len(channels)} channels   "
+            f"{self.traffic.total_rate_hz(now):.0f} msg/s   "
+            f"{format_bandwidth(self.traffic.total_bandwidth_bytes_per_second(now))}   "
+            f"window {self.traffic.window_seconds:g} s"
+        )
         table = channel_table(channels, now)
-        bottom = self._field_pane(width, now) if self.showing_fields else \
-            [(text, BOLD if number == 0 else PLAIN) for number, text in enumerate(swarm_panel(self.traffic, now))]
-        body_height = max(0, height - 3)   # title, table header, help line
+        bottom = (
+            self._field_pane(width, now)
+            if self.showing_fields
+            else [(text, BOLD if number == 0 else PLAIN) for number, text in enumerate(swarm_panel(self.traffic, now))]
+        )
+        body_height = max(0, height - 3)  # title, table header, help line
         if not channels:
             table_rows = 0
         else:
@@ -231,9 +266,9 @@ class SpyView:
                 header, fields = bottom[:1], bottom[1:]
                 self._field_page = max(1, space - 1)
                 self.field_scroll = min(self.field_scroll, max(0, len(fields) - (space - 1)))
-                bottom = header + fields[self.field_scroll:]
+                bottom = header + fields[self.field_scroll :]
             out.extend(bottom[:space])
-        out = out[:max(0, height - 1)]
+        out = out[: max(0, height - 1)]
         out.extend([("", PLAIN)] * (height - 1 - len(out)))
         out.append((HELP, REVERSE))
         return [(_clip(text, width), attribute) for text, attribute in out[:height]]
@@ -243,8 +278,10 @@ class SpyView:
         if not names:
             return [("no channel", BOLD)]
         traffic = self.traffic.channels[names[self.selected_index()]]
-        header = (f"{traffic.channel}  {traffic.type_name or 'unknown type'}  message {traffic.count}, "
-                  f"{format_age(traffic.age_seconds(now))} ago, {len(traffic.last_data)} B")
+        header = (
+            f"{traffic.channel}  {traffic.type_name or 'unknown type'}  message {traffic.count}, "
+            f"{format_age(traffic.age_seconds(now))} ago, {len(traffic.last_data)} B"
+        )
         message, problem = traffic.decoded()
         if message is None:
             return [(header, BOLD), (problem or "", PLAIN)]
@@ -270,13 +307,19 @@ _ENCODING = "utf-8"
 def _clip(text: str, width: int) -> str:
     if _ENCODING.lower().replace("-", "") != "utf8":
         text = text.replace("…", "~").encode(_ENCODING, "replace").decode(_ENCODING)
-    return text[:max(0, width)]
+    return text[: max(0, width)]
 
 
 # ---------------------------------------------------------------------------------------- running
 
-def run_live(listener: LcmListener, view: SpyView, duration: Optional[float] = None,
-             refresh_seconds: float = REFRESH_SECONDS, clock: Callable[[], float] = time.monotonic) -> int:
+
+def run_live(
+    listener: LcmListener,
+    view: SpyView,
+    duration: Optional[float] = None,
+    refresh_seconds: float = REFRESH_SECONDS,
+    clock: Callable[[], float] = time.monotonic,
+) -> int:
     """Runs the view in this terminal until q (or for `duration` seconds); returns 0."""
     global _ENCODING
     os.environ.setdefault("ESCDELAY", "25")  # Esc alone is not an arrow key's start: answer in 25 ms
@@ -285,8 +328,14 @@ def run_live(listener: LcmListener, view: SpyView, duration: Optional[float] = N
     return curses.wrapper(_loop, listener, view, duration, refresh_seconds, clock)
 
 
-def _loop(screen: Any, listener: LcmListener, view: SpyView, duration: Optional[float], refresh_seconds: float,
-          clock: Callable[[], float]) -> int:
+def _loop(
+    screen: Any,
+    listener: LcmListener,
+    view: SpyView,
+    duration: Optional[float],
+    refresh_seconds: float,
+    clock: Callable[[], float],
+) -> int:
     try:
         curses.curs_set(0)
     except curses.error:

@@ -1,0 +1,38 @@
+"""What a distributed run is asked for (LaunchOptions: URLs, real-time, timeouts, what to write) and
+what it gives back (LaunchResult)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, Dict, List, Optional
+
+from pigeonlcm.runtime.bus import DEFAULT_LCM_URL, DEFAULT_MONITOR_URL, DEFAULT_VEHICLE_URL_TEMPLATE
+
+
+@dataclass
+class LaunchOptions:
+    lcm_url: str = DEFAULT_LCM_URL
+    monitor_url: str = DEFAULT_MONITOR_URL
+    vehicle_url_template: str = DEFAULT_VEHICLE_URL_TEMPLATE
+    realtime: bool = False
+    seed: Optional[int] = None
+    bin_directories: Optional[List[str]] = None
+    start_timeout: Optional[float] = None  # s for every process's first heartbeat (None: 20 + N / 2)
+    end_slack: float = 30.0  # s past the scenario's duration before the launcher ends it itself
+    stop_grace: float = 5.0  # s for a child to exit on COMMAND "stop", then again on SIGTERM
+    progress_interval: float = 1.0  # s between progress lines (redrawn in place on a terminal)
+    summary: bool = True
+    plots: bool = True
+    log_vehicle_urls: bool = True  # also log SENSORS_<I> and MOTORS_<I> (2 x 250 Hz per vehicle)
+    vehicle_arguments: List[str] = field(default_factory=list)
+    plant_arguments: List[str] = field(default_factory=list)
+
+
+@dataclass
+class LaunchResult:
+    exit_code: int
+    end_reason: str
+    completed: bool
+    children: List[Dict[str, Any]]
+    summary: Optional[Dict[str, Any]]
+    directory: str
