@@ -7,7 +7,7 @@ CPP_TEST_BUILD := build/cpp-tests
 # The C++ that .clang-format applies to (no generated code lives in these folders).
 CPP_FORMATTED_FILES = $(shell find cpp bindings benchmarks -name '*.cpp' -o -name '*.hpp' | sort)
 
-.PHONY: setup demo test cpp-test python-test bench format-check-cpp format-cpp
+.PHONY: setup demo test cpp-test python-test lint-python bench format-check-cpp format-cpp
 
 setup:
 	tools/setup.sh
@@ -31,7 +31,12 @@ format-check-cpp: setup
 format-cpp: setup
 	clang-format -i $(CPP_FORMATTED_FILES)
 
-test: format-check-cpp cpp-test python-test
+# Ruff's lint rules and formatting (pyproject.toml [tool.ruff]) over the Python sources.
+lint-python: setup
+	$(VENV)/bin/ruff check python tests benchmarks/*.py
+	$(VENV)/bin/ruff format --check python tests benchmarks/*.py
+
+test: format-check-cpp lint-python cpp-test python-test
 
 # Benchmarks: reported, not asserted (see benchmarks/).
 bench: setup

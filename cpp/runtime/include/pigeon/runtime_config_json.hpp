@@ -1,5 +1,5 @@
 // The runtime processes' configuration: the JSON file the Python launcher writes from a Scenario
-// (python/pigeonlcm/runtime_config.py), with exactly the field names of SimulationConfig and the
+// (python/pigeonlcm/runtime/config.py), with exactly the field names of SimulationConfig and the
 // structs inside it. Absent fields keep their C++ defaults; unknown fields, wrong types and values
 // that validate(SimulationConfig) rejects are errors naming the field. JSON has no infinity:
 // network.range may be null for "unlimited".
