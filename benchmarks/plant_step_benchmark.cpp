@@ -2,8 +2,9 @@
 // 250 Hz cascade update for comparison. Reports thread CPU nanoseconds per call (median and best
 // round, so that other work on a shared 2-core VM counts as little as possible); asserts nothing.
 // Built by benchmarks/CMakeLists.txt (`make bench`), or by hand against the core library:
-//   g++ -O2 -std=c++17 -Icpp/control/include -Icpp/sim/include -Ibenchmarks -I/usr/include/eigen3 benchmarks/plant_step_benchmark.cpp \
-//       build/dev-NAME/cpp/sim/libpigeon_sim.a build/dev-NAME/cpp/control/libpigeon_control.a -o /tmp/plant_step_benchmark
+//   g++ -O2 -std=c++17 -Icpp/control/include -Icpp/sim/include -Ibenchmarks -I/usr/include/eigen3 \
+//       benchmarks/plant_step_benchmark.cpp build/dev-NAME/cpp/sim/libpigeon_sim.a \
+//       build/dev-NAME/cpp/control/libpigeon_control.a -o /tmp/plant_step_benchmark
 #include <algorithm>
 #include <cstdio>
 
