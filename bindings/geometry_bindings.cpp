@@ -72,7 +72,7 @@ void register_geometry(py::module_& module) {
       .def_readwrite("height", &ObstacleDescription::height)
       .def_readwrite("motion", &ObstacleDescription::motion)
       .def_property(
-          "waypoints", [](const ObstacleDescription& self) { return to_numpy(self.waypoints); },
+          "waypoints", [](const ObstacleDescription& self) { return read_only(to_numpy(self.waypoints)); },
           [](ObstacleDescription& self, const py::handle& value) {
             self.waypoints = vector3_list_from_python(value, "waypoints");
           },

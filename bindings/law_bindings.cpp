@@ -94,7 +94,7 @@ void register_law(py::module_& module) {
       .def_readonly("acceleration_limited", &LawOutput::acceleration_limited)
       .def_readonly("input_rejected", &LawOutput::input_rejected)
       .def_property_readonly("flight_direction",
-                             [](const LawOutput& self) { return to_numpy<2>(self.flight_direction); });
+                             [](const LawOutput& self) { return read_only(to_numpy<2>(self.flight_direction)); });
   def_vector_property(output, "acceleration", &LawOutput::acceleration);
   def_vector_property(output, "formation_term", &LawOutput::formation_term);
   def_vector_property(output, "collision_term", &LawOutput::collision_term);

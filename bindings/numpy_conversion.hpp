@@ -82,14 +82,31 @@ inline py::array_t<double> to_numpy(const std::vector<Vector3>& vectors) {
   return array;
 }
 
+// Property getters hand out copies. A read-only copy makes `obj.field[0] = x` raise ValueError
+// instead of changing the copy and dropping the write; assigning the whole field changes it.
+inline py::array_t<double> read_only(py::array_t<double> array) {
+  array.attr("setflags")(py::arg("write") = false);
+  return array;
+}
+
 // A read/write numpy property for a fixed-size vector member: cls.def_property(...) in one line.
 template <typename Class, typename Owner, int Size>
 void def_vector_property(Class& cls, const char* name, Eigen::Matrix<double, Size, 1> Owner::*member) {
   cls.def_property(
-      name, [member](const Owner& self) { return to_numpy<Size>(self.*member); },
+      name, [member](const Owner& self) { return read_only(to_numpy<Size>(self.*member)); },
       [member, name](Owner& self, const py::handle& value) {
         self.*member = fixed_vector_from_python<Size>(value, name);
       });
+}
+
+// A std::vector member as a tuple: an element write (`config.edges[0] = ...`, `.append`) raises
+// TypeError instead of changing a copied list; assigning a whole sequence replaces the member.
+// The elements themselves are copies too: change one by assigning the whole sequence again.
+template <typename Class, typename Owner, typename Element>
+void def_sequence_property(Class& cls, const char* name, std::vector<Element> Owner::*member) {
+  cls.def_property(
+      name, [member](const Owner& self) { return py::tuple(py::cast(self.*member)); },
+      [member](Owner& self, const std::vector<Element>& value) { self.*member = value; });
 }
 
 }  // namespace pigeon::bindings

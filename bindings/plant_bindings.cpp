@@ -143,7 +143,7 @@ void register_vehicle(py::module_& module) {
       .vector("position", &QuadrotorState::position)
       .vector("velocity", &QuadrotorState::velocity)
       .property(
-          "attitude", [](const QuadrotorState& self) { return quaternion_to_numpy(self.attitude); },
+          "attitude", [](const QuadrotorState& self) { return read_only(quaternion_to_numpy(self.attitude)); },
           [](QuadrotorState& self, const py::handle& value) {
             self.attitude = quaternion_from_python(value, "attitude");
           },
@@ -153,7 +153,9 @@ void register_vehicle(py::module_& module) {
       .finish()
       .def_property_readonly(
           "roll_pitch_yaw",
-          [](const QuadrotorState& self) { return to_numpy<3>(euler_angles_from_quaternion(self.attitude)); },
+          [](const QuadrotorState& self) {
+            return read_only(to_numpy<3>(euler_angles_from_quaternion(self.attitude)));
+          },
           "ZYX Euler angles (rad) of the attitude");
 
   module.def(
@@ -328,7 +330,7 @@ void register_sensing_and_cascade(py::module_& module) {
       .def_property_readonly("attitude_setpoint",
                              [](const VehicleCascade& self) { return AttitudeSetpoint(self.attitude_setpoint()); })
       .def_property_readonly("rate_setpoint",
-                             [](const VehicleCascade& self) { return to_numpy<3>(self.rate_setpoint()); })
+                             [](const VehicleCascade& self) { return read_only(to_numpy<3>(self.rate_setpoint())); })
       .def_property_readonly("last_mixer_output",
                              [](const VehicleCascade& self) { return MixerOutput(self.last_mixer_output()); });
 }

@@ -137,12 +137,13 @@ void register_baselines(py::module_& module) {
   mpc.def(py::init<const ModelPredictiveParameters&>(), py::arg("parameters") = ModelPredictiveParameters())
       .def_property_readonly("parameters", &ModelPredictiveController::parameters)
       .def("reset", &ModelPredictiveController::reset)
-      .def_property_readonly(
-          "planned_accelerations",
-          [](const ModelPredictiveController& self) { return matrix_to_numpy(self.planned_accelerations()); })
+      .def_property_readonly("planned_accelerations",
+                             [](const ModelPredictiveController& self) {
+                               return read_only(matrix_to_numpy(self.planned_accelerations()));
+                             })
       .def_property_readonly(
           "planned_positions",
-          [](const ModelPredictiveController& self) { return matrix_to_numpy(self.planned_positions()); })
+          [](const ModelPredictiveController& self) { return read_only(matrix_to_numpy(self.planned_positions())); })
       .def_property_readonly("last_cost", &ModelPredictiveController::last_cost);
   def_controller_update<ModelPredictiveController>(mpc);
 }
@@ -155,7 +156,7 @@ void register_simulator(py::module_& module) {
   py::class_<FormationDescription> formation(module, "FormationDescription");
   formation.def(py::init<>())
       .def_property(
-          "offsets", [](const FormationDescription& self) { return to_numpy(self.offsets); },
+          "offsets", [](const FormationDescription& self) { return read_only(to_numpy(self.offsets)); },
           [](FormationDescription& self, const py::handle& value) {
             self.offsets = vector3_list_from_python(value, "offsets");
           })
@@ -179,19 +180,16 @@ void register_simulator(py::module_& module) {
   config.def(py::init<>())
       .def_readwrite("vehicle_count", &SimulationConfig::vehicle_count)
       .def_property(
-          "initial_positions", [](const SimulationConfig& self) { return to_numpy(self.initial_positions); },
+          "initial_positions", [](const SimulationConfig& self) { return read_only(to_numpy(self.initial_positions)); },
           [](SimulationConfig& self, const py::handle& value) {
             self.initial_positions = vector3_list_from_python(value, "initial_positions");
           })
-      .def_readwrite("initial_yaws", &SimulationConfig::initial_yaws)
       .def_readwrite("duration", &SimulationConfig::duration)
       .def_readwrite("physics_rate_hz", &SimulationConfig::physics_rate_hz)
       .def_readwrite("record_rate_hz", &SimulationConfig::record_rate_hz)
       .def_readwrite("seed", &SimulationConfig::seed)
       .def_readwrite("neighbour_timeout", &SimulationConfig::neighbour_timeout)
       .def_readwrite("formation", &SimulationConfig::formation)
-      .def_readwrite("edges", &SimulationConfig::edges)
-      .def_readwrite("obstacles", &SimulationConfig::obstacles)
       .def_readwrite("controller", &SimulationConfig::controller)
       .def_readwrite("law", &SimulationConfig::law)
       .def_readwrite("potential_field", &SimulationConfig::potential_field)
@@ -201,6 +199,9 @@ void register_simulator(py::module_& module) {
       .def_readwrite("sensors", &SimulationConfig::sensors)
       .def_readwrite("wind", &SimulationConfig::wind)
       .def_readwrite("network", &SimulationConfig::network);
+  def_sequence_property(config, "initial_yaws", &SimulationConfig::initial_yaws);
+  def_sequence_property(config, "edges", &SimulationConfig::edges);
+  def_sequence_property(config, "obstacles", &SimulationConfig::obstacles);
   module.def(
       "validate_simulation_config", [](const SimulationConfig& c) { return validate(c); },
       "'' when valid, else 'field: value: expected ...'.");

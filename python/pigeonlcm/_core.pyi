@@ -6,13 +6,10 @@
 C++ core of pigeonlcm: control law, cascade, plant, obstacles, network, simulator
 """
 from __future__ import annotations
-
 import collections.abc
-import typing
-
 import numpy
 import numpy.typing
-
+import typing
 __all__: list[str] = ['ArtificialPotentialField', 'ArtificialPotentialFieldParameters', 'AttitudeController', 'AttitudeControllerParameters', 'AttitudeSetpoint', 'CascadeParameters', 'FormationAvoidanceLaw', 'FormationController', 'FormationDescription', 'FormationReference', 'KinematicState', 'LawOutput', 'LawParameters', 'LockstepSimulator', 'MAX_TRACKED_OBSTACLES', 'MixerOutput', 'ModelPredictiveController', 'ModelPredictiveParameters', 'MotorMixer', 'NeighbourInput', 'NeighbourMessage', 'NetworkCounters', 'NetworkModel', 'NetworkParameters', 'ObstacleDescription', 'ObstacleField', 'ObstacleInput', 'ObstacleMotionKind', 'ObstacleShape', 'QuadrotorParameters', 'QuadrotorPlant', 'QuadrotorState', 'RateController', 'RateControllerParameters', 'SensorModel', 'SensorNoiseParameters', 'SensorSample', 'SimulationConfig', 'VehicleCascade', 'WindModel', 'WindParameters', 'attitude_from_acceleration', 'collision_repulsion', 'euler_angles_from_quaternion', 'obstacle_in_field_of_view', 'quaternion_from_euler_angles', 'validate_law_parameters', 'validate_model_predictive_parameters', 'validate_network', 'validate_obstacle', 'validate_potential_field_parameters', 'validate_quadrotor_parameters', 'validate_simulation_config']
 class KinematicState:
     @typing.overload
@@ -1403,10 +1400,10 @@ class SimulationConfig:
     def duration(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
-    def edges(self) -> list[tuple[int, int]]:
+    def edges(self) -> tuple:
         ...
     @edges.setter
-    def edges(self, arg0: collections.abc.Sequence[tuple[typing.SupportsInt | typing.SupportsIndex, typing.SupportsInt | typing.SupportsIndex]]) -> None:
+    def edges(self, arg1: collections.abc.Sequence[tuple[typing.SupportsInt | typing.SupportsIndex, typing.SupportsInt | typing.SupportsIndex]]) -> None:
         ...
     @property
     def initial_positions(self) -> numpy.typing.NDArray[numpy.float64]:
@@ -1415,10 +1412,10 @@ class SimulationConfig:
     def initial_positions(self, arg1: typing.Any) -> None:
         ...
     @property
-    def initial_yaws(self) -> list[float]:
+    def initial_yaws(self) -> tuple:
         ...
     @initial_yaws.setter
-    def initial_yaws(self, arg0: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex]) -> None:
+    def initial_yaws(self, arg1: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex]) -> None:
         ...
     @property
     def neighbour_timeout(self) -> float:
@@ -1427,10 +1424,10 @@ class SimulationConfig:
     def neighbour_timeout(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
-    def obstacles(self) -> list[ObstacleDescription]:
+    def obstacles(self) -> tuple:
         ...
     @obstacles.setter
-    def obstacles(self, arg0: collections.abc.Sequence[ObstacleDescription]) -> None:
+    def obstacles(self, arg1: collections.abc.Sequence[ObstacleDescription]) -> None:
         ...
     @property
     def physics_rate_hz(self) -> int:

@@ -50,6 +50,15 @@ def test_bad_input_is_refused_with_a_message_naming_it():
         assert completed.returncode == 2 and message in completed.stderr, (arguments, completed.stderr)
 
 
+def _wait_for_exec(pid: int, executable: str, timeout: float) -> bool:
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if os.readlink(f"/proc/{pid}/exe").endswith(executable):
+            return True
+        time.sleep(0.05)
+    return False
+
+
 @needs_runtime
 def test_a_plant_and_vehicles_started_one_by_one_fly_the_square(tmp_path):
     log = tmp_path / "flight.lcmlog"
@@ -68,10 +77,10 @@ def test_a_plant_and_vehicles_started_one_by_one_fly_the_square(tmp_path):
             )
             for vehicle in range(4)
         ]
-        time.sleep(2.0)
         for vehicle in vehicles:
-            # exec'd: the process is the C++ executable now, no Python in its loops
-            assert os.readlink(f"/proc/{vehicle.pid}/exe").endswith("pigeon-vehicle-node")
+            # exec'd: the process is the C++ executable now, no Python in its loops. Python's start-up
+            # before the exec has taken over 2 s on a loaded 2-core machine.
+            assert _wait_for_exec(vehicle.pid, "pigeon-vehicle-node", timeout=30.0), vehicle.pid
         plant = namespace.popen(
             _command("plant", "--autostart", "--duration", duration),
             stderr=subprocess.PIPE,

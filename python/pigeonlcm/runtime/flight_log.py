@@ -15,7 +15,6 @@ from typing import Any, Dict, List, Optional, Tuple
 
 import numpy as np
 
-from pigeonlcm.analysis.metrics import compute_metrics
 from pigeonlcm.messages.event_log import read_log
 from pigeonlcm.messages.sender import sender_id
 from pigeonlcm.scenario import Scenario
@@ -375,15 +374,5 @@ def flight_result(
         collision_active=collision[:, selected],
         commanded_accelerations=accelerations[:, selected],
     )
-    if len(times):
-        result.metrics = compute_metrics(
-            result.times,
-            result.positions,
-            result.velocities,
-            result.reference_positions,
-            result.obstacle_clearances if obstacle_count else None,
-            result.detected_obstacles,
-            result.collision_active,
-            vehicle_radius=scenario.vehicle_radius(),
-        )
+    result.metrics = result.compute_metrics()
     return result

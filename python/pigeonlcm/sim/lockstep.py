@@ -71,6 +71,21 @@ class SimulationResult:
     def formation_error(self) -> np.ndarray:
         return formation_error(self.positions, self.reference_positions)
 
+    def compute_metrics(self) -> Dict[str, Any]:
+        """The run's metrics (analysis/metrics.py) from its ground truth; {} for a run of no samples."""
+        if not len(self.times):
+            return {}
+        return compute_metrics(
+            self.times,
+            self.positions,
+            self.velocities,
+            self.reference_positions,
+            self.obstacle_clearances if len(self.scenario.obstacles) else None,
+            self.detected_obstacles,
+            self.collision_active,
+            vehicle_radius=self.scenario.vehicle_radius(),
+        )
+
     def arrays(self) -> Dict[str, np.ndarray]:
         """Every recorded array, plus the derived formation error and the scenario's geometry."""
         arrays = {name: getattr(self, name) for name in RECORD_ARRAYS}
@@ -326,15 +341,5 @@ def simulate(
         wall_time_seconds=float(record.get("wall_time_seconds", 0.0)),
         completed=not stopped,
     )
-    if sample_count:
-        result.metrics = compute_metrics(
-            result.times,
-            result.positions,
-            result.velocities,
-            result.reference_positions,
-            result.obstacle_clearances if obstacle_count else None,
-            result.detected_obstacles,
-            result.collision_active,
-            vehicle_radius=checked.vehicle_radius(),
-        )
+    result.metrics = result.compute_metrics()
     return result
