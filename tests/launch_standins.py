@@ -148,6 +148,7 @@ def vehicle(arguments):
     monitor.subscribe("GROUND_TRUTH", on_truth)
     bus.subscribe("COMMAND", on_command)
     sequence = 0
+    start_utime = int(time.time() * 1e6)  # tells this run from an earlier one of the same id
     next_heartbeat = time.monotonic()
     started = time.monotonic()
     while not STOP["requested"] or stubborn:
@@ -172,6 +173,7 @@ def vehicle(arguments):
             next_heartbeat += 1.0
         neighbour = pigeon_msgs.neighbour_state_t()
         neighbour.utime, neighbour.sender_id, neighbour.sequence = int(time.time() * 1e6), identifier, sequence
+        neighbour.sender_start_utime = start_utime
         neighbour.flight_time = state["flight_time"]
         neighbour.auth_tag = bytes(32)  # lcm-gen's Python default is a str
         bus.publish("NEIGHBOUR_STATE", neighbour.encode())
@@ -183,6 +185,7 @@ def vehicle(arguments):
         monitor.publish(f"TELEMETRY_{identifier}", telemetry.encode())
         command = pigeon_msgs.motor_command_t()
         command.utime, command.vehicle_id, command.sequence = neighbour.utime, identifier, sequence
+        command.sender_start_utime = start_utime
         motors.publish(f"MOTORS_{identifier}", command.encode())
         sequence += 1
         handle([bus, monitor], 0.05)

@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "pigeon/stream_order.hpp"
+
 namespace pigeon {
 namespace {
 
@@ -64,18 +66,17 @@ NeighbourScreening NeighbourTable::offer(const NeighbourReport& report) noexcept
   }
   const std::size_t sender = static_cast<std::size_t>(report.sender_id);
   if (heard_[sender] != 0) {
-    // Reports are ordered by (sender's start time, sequence): a later start is the sender restarted.
-    const bool same_run = report.sender_start_utime == last_start_utime_[sender];
-    if (same_run && report.sequence == last_sequence_[sender]) {
+    const StreamOrder order =
+        stream_order(report.sender_start_utime, report.sequence, last_start_utime_[sender], last_sequence_[sender]);
+    if (order == StreamOrder::Duplicate) {
       duplicate_.fetch_add(1, std::memory_order_relaxed);
       return NeighbourScreening::Duplicate;
     }
-    if (report.sender_start_utime < last_start_utime_[sender] ||
-        (same_run && report.sequence < last_sequence_[sender])) {
+    if (order == StreamOrder::Older) {
       older_sequence_.fetch_add(1, std::memory_order_relaxed);
       return NeighbourScreening::OlderSequence;
     }
-    if (!same_run) sender_restarts_.fetch_add(1, std::memory_order_relaxed);
+    if (order == StreamOrder::Restarted) sender_restarts_.fetch_add(1, std::memory_order_relaxed);
   }
   heard_[sender] = 1;
   last_sequence_[sender] = report.sequence;

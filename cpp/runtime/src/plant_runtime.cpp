@@ -17,6 +17,7 @@
 #include "pigeon/runtime_config_json.hpp"
 #include "pigeon/sensor_model.hpp"
 #include "pigeon/seqlock.hpp"
+#include "pigeon/stream_order.hpp"
 #include "pigeon/wind_model.hpp"
 #include "pigeon_msgs/command_t.hpp"
 #include "pigeon_msgs/ground_truth_t.hpp"
@@ -83,6 +84,7 @@ struct PlantRuntime::Implementation {
         obstacle_divisor(static_cast<std::uint64_t>(config.physics_rate_hz / kLawLoopHz)),
         motor_handover(new Seqlock<MotorHandover>[static_cast<std::size_t>(config.vehicle_count)]),
         last_motor_sequence(static_cast<std::size_t>(config.vehicle_count), -1),
+        last_motor_start_utime(static_cast<std::size_t>(config.vehicle_count), 0),
         motor_commands_received(new std::atomic<std::uint64_t>[static_cast<std::size_t>(config.vehicle_count)]),
         motor_commands_rejected(new std::atomic<std::uint64_t>[static_cast<std::size_t>(config.vehicle_count)]),
         intake(static_cast<std::size_t>(config.vehicle_count)),
@@ -266,7 +268,10 @@ struct PlantRuntime::Implementation {
 
   // Hand-over from the receive thread.
   std::unique_ptr<Seqlock<MotorHandover>[]> motor_handover;
-  std::vector<std::int64_t> last_motor_sequence;  // receive-thread state
+  // Receive-thread state: the (start time, sequence) of the last command taken from each vehicle.
+  // (0, -1) before the first: any command of a vehicle that fills its start time begins a new stream.
+  std::vector<std::int64_t> last_motor_sequence;
+  std::vector<std::int64_t> last_motor_start_utime;
   std::unique_ptr<std::atomic<std::uint64_t>[]> motor_commands_received;
   std::unique_ptr<std::atomic<std::uint64_t>[]> motor_commands_rejected;
   std::atomic<bool> start_requested{false};
@@ -309,12 +314,15 @@ void PlantRuntime::receive_motors(int vehicle, const void* data, int size, doubl
   if (vehicle < 0 || vehicle >= s.vehicle_count) return;
   const std::size_t index = static_cast<std::size_t>(vehicle);
   pigeon_msgs::motor_command_t& m = s.motor_decode;
-  if (decode_message(&m, data, size) < 0 || m.vehicle_id != vehicle || m.sequence <= s.last_motor_sequence[index] ||
-      !all_finite(m.thrust, 4)) {
+  // A restarted vehicle's sequence begins again at 0 with a later start time: a new stream, taken at once.
+  if (decode_message(&m, data, size) < 0 || m.vehicle_id != vehicle || !all_finite(m.thrust, 4) ||
+      !is_taken(stream_order(m.sender_start_utime, m.sequence, s.last_motor_start_utime[index],
+                             s.last_motor_sequence[index]))) {
     s.motor_commands_rejected[vehicle].fetch_add(1, std::memory_order_relaxed);
     return;
   }
   s.last_motor_sequence[index] = m.sequence;
+  s.last_motor_start_utime[index] = m.sender_start_utime;
   MotorHandover handover;
   handover.sequence = m.sequence;
   handover.receive_time = receive_time;

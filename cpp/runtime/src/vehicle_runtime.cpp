@@ -155,6 +155,12 @@ struct VehicleRuntime::Implementation {
     return flight_time;
   }
 
+  // What tells this run from an earlier one of the same id, in NEIGHBOUR_STATE and MOTORS_<id>:
+  // the wall clock of the first loop step, whichever loop runs first.
+  void note_start(const RuntimeTime& now) noexcept {
+    if (start_utime == 0) start_utime = now.utime;
+  }
+
   int fill_obstacle_inputs(double now) noexcept {
     obstacles.load(&obstacle_snapshot);  // when it overlaps a write, the last copy stands
     const double ahead = std::clamp(now - obstacle_snapshot.flight_time, 0.0, kMaxObstacleExtrapolation);
@@ -270,7 +276,7 @@ struct VehicleRuntime::Implementation {
   pigeon_msgs::loop_timing_t loop_timing_message{};
   pigeon_msgs::heartbeat_t heartbeat_message{};
   EncodedMessage motor_buffer, neighbour_buffer, telemetry_buffer, loop_timing_buffer, heartbeat_buffer;
-  std::int64_t start_utime = 0;  // us, the first law tick's wall clock
+  std::int64_t start_utime = 0;  // us, the first loop step's wall clock
   std::int64_t motor_sequence = 0, neighbour_sequence = 0, telemetry_sequence = 0, loop_timing_sequence = 0,
                heartbeat_sequence = 0;
   OutgoingMessages law_out, attitude_out, rate_out, status_out;
@@ -369,7 +375,7 @@ void VehicleRuntime::receive_command(const void* data, int size) noexcept {
 const OutgoingMessages& VehicleRuntime::law_step(const RuntimeTime& now) noexcept {
   Implementation& s = *implementation_;
   s.law_out.clear();
-  if (s.start_utime == 0) s.start_utime = now.utime;  // what tells this run from an earlier one of the same id
+  s.note_start(now);
   const SensorHandover& sensors = s.latest_sensors();
   const bool have_sensors = sensors.sequence >= 0;
   const bool fresh = s.mode_logic.sensors_fresh();
@@ -464,8 +470,10 @@ const OutgoingMessages& VehicleRuntime::rate_step(const RuntimeTime& now) noexce
     case VehicleMotorDemand::BlindHover: s.motor_thrusts = Vector4::Constant(s.hover_thrust); break;
     case VehicleMotorDemand::BlindDescent: s.motor_thrusts = Vector4::Constant(s.descent_thrust); break;
   }
+  s.note_start(now);
   pigeon_msgs::motor_command_t& m = s.motor_message;
   m.utime = now.utime;
+  m.sender_start_utime = s.start_utime;
   m.sequence = s.motor_sequence++;
   m.sensor_sequence = sensors.sequence;
   for (int motor = 0; motor < 4; ++motor) m.thrust[motor] = s.motor_thrusts[motor];

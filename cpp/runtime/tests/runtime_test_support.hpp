@@ -1,5 +1,5 @@
 // For the runtime's tests: a four-vehicle scenario (the paper's square crossing two parked
-// quadrotors), and an in-process swarm that wires a PlantRuntime and VehicleRuntimes together
+// quadrotors), message builders, and an in-process swarm that wires a PlantRuntime and VehicleRuntimes together
 // through their encoded messages on a simulated clock, exactly as LCM would, without sockets.
 #pragma once
 
@@ -11,10 +11,12 @@
 #include <string>
 #include <vector>
 
+#include "pigeon/lcm_codec.hpp"
 #include "pigeon/lcm_transport.hpp"
 #include "pigeon/lockstep_simulator.hpp"
 #include "pigeon/plant_runtime.hpp"
 #include "pigeon/vehicle_runtime.hpp"
+#include "pigeon_msgs/motor_command_t.hpp"
 
 namespace pigeon_test {
 
@@ -164,6 +166,27 @@ class InProcessSwarm {
   bool keep_neighbour_payloads_ = false;
   std::vector<std::vector<unsigned char>> neighbour_payloads_;
 };
+
+// A message's LCM encoding, as its runtime would send it.
+template <typename Message>
+std::vector<unsigned char> encoded(const Message& message) {
+  std::vector<unsigned char> bytes(static_cast<std::size_t>(message.getEncodedSize()));
+  pigeon::encode_message(message, bytes.data(), static_cast<int>(bytes.size()));
+  return bytes;
+}
+
+// A vehicle's motor command of the run that started at start_utime: thrust + 0.01 N * motor index
+// on the four motors (so that their order shows).
+inline pigeon_msgs::motor_command_t motor_command(int vehicle, std::int64_t start_utime, std::int64_t sequence,
+                                                  double thrust) {
+  pigeon_msgs::motor_command_t command{};
+  command.vehicle_id = vehicle;
+  command.sender_start_utime = start_utime;
+  command.sequence = sequence;
+  command.sensor_sequence = sequence;
+  for (int motor = 0; motor < 4; ++motor) command.thrust[motor] = thrust + 0.01 * motor;
+  return command;
+}
 
 // Smallest horizontal-and-vertical distance between two vehicles' centres.
 inline double minimum_separation(pigeon::PlantRuntime& plant) {

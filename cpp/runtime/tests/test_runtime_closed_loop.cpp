@@ -194,17 +194,30 @@ void dead_vehicle_goes_to_safe_descent_and_the_others_fly_on() {
 }
 
 // Killed and started again mid-flight: its neighbours hear the new run (its sequence restarts at 0
-// with a later start time), and it flies back into the formation.
+// with a later start time), the plant takes its motor commands at once (the same ordering by start
+// time and sequence), and it flies back into the formation without ever dropping out of the sky.
 void a_restarted_vehicle_is_heard_again_and_rejoins() {
   InProcessSwarm swarm(pigeon_test::four_square_config(40.0));
+  const FormationReference reference(pigeon_test::four_square_config().formation);
   swarm.run_until(8.0);
   swarm.kill(3);
   swarm.run_until(8.15);
+  CHECK(swarm.plant().motor_state(3) == MotorCommandState::HoldingLast);
+  const std::uint64_t rejected_before = swarm.plant().motor_commands_rejected(3);
+  const double restart_time = swarm.time();
   swarm.restart(3);
-  double smallest_separation = 1e9;
+  double smallest_separation = 1e9, lowest_altitude = 1e9, largest_slot_error = 0.0, fresh_again_at = -1.0;
   swarm.run_until(20.0, [&] {
     smallest_separation = std::fmin(smallest_separation, pigeon_test::minimum_separation(swarm.plant()));
+    const Vector3& truth = swarm.plant().vehicle_state(3).position;
+    lowest_altitude = std::fmin(lowest_altitude, truth.z());
+    largest_slot_error =
+        std::fmax(largest_slot_error, (truth - reference.reference(3, swarm.plant().flight_time()).position).norm());
+    if (fresh_again_at < 0.0 && swarm.plant().motor_state(3) == MotorCommandState::Fresh) {
+      fresh_again_at = swarm.time();
+    }
   });
+  const std::uint64_t rejected_after = swarm.plant().motor_commands_rejected(3) - rejected_before;
   NeighbourReport heard;
   for (int i = 0; i < 3; ++i) {
     CHECK(swarm.vehicle(i).neighbours().counters().sender_restarts == 1);
@@ -214,11 +227,24 @@ void a_restarted_vehicle_is_heard_again_and_rejoins() {
   }
   CHECK(swarm.vehicle(3).mode() == VehicleMode::Formation);
   CHECK(swarm.plant().motor_state(3) == MotorCommandState::Fresh);
-  const FormationReference reference(pigeon_test::four_square_config().formation);
   const double distance_to_slot =
       (swarm.plant().vehicle_state(3).position - reference.reference(3, swarm.plant().flight_time()).position).norm();
-  std::printf("restarted vehicle: %.3f m from its slot at 20 s, min separation %.2f m\n", distance_to_slot,
-              smallest_separation);
+  std::printf(
+      "restarted vehicle: %llu motor commands rejected after the restart, motors fresh %.3f s after it, "
+      "lowest altitude %.3f m, largest slot error %.3f m, %.3f m from its slot at 20 s, min separation %.2f m\n",
+      static_cast<unsigned long long>(rejected_after), fresh_again_at - restart_time, lowest_altitude,
+      largest_slot_error, distance_to_slot, smallest_separation);
+  // Its first command of the new run is taken: nothing is refused. Measured (the harness is
+  // deterministic: the same figures on every run): 0 rejected, fresh 0.003 s after the restart (its
+  // first rate step), lowest altitude 1.979 m (it flew at 2.0 m), largest slot error 0.069 m (at
+  // 20 s, as the formation nears the parked quadrotors; 0.01-0.04 m before). A plant that ignores
+  // the start time refused 2 000 commands, fresh only 8.003 s later, the vehicle on the ground
+  // (0.000 m) and 3.244 m from its slot.
+  CHECK(rejected_after == 0);
+  CHECK(fresh_again_at >= 0.0 && fresh_again_at - restart_time <= 0.1);
+  CHECK(swarm.plant().stale_motor_episodes(3) == 1);  // the kill's, and no other
+  CHECK(lowest_altitude > 1.9);                       // measured 1.979 m
+  CHECK(largest_slot_error < 0.15);                   // measured 0.069 m, about half the bound
   CHECK(distance_to_slot < 0.2);
   CHECK(smallest_separation >= 0.5);
 }
