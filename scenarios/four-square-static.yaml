@@ -1,7 +1,10 @@
 # Paper Figs. 8-10 (Sec. IV-B-2): four vehicles form the square pc_i = (beta + alpha cos(2 pi (-i)/4),
 # alpha sin(2 pi (-i)/4)) with alpha = 5/sqrt(2) m (edge 5 m; the text's "edge 2.5 m" contradicts its
 # own alpha), hold it for 10 s, then fly along -Y at 0.5 m/s through two parked quadrotors 4 m apart.
-# The square's vertices straddle both obstacles, so the formation has to split around them.
+# The square's vertices pass 1.5 m outside the two obstacles and midway between them, so it needs no
+# avoidance: with the obstacle steering off (k3d = 0) it still keeps 1.30 m from their surfaces
+# (1.36 m with it), and no two vehicles come within R_c. two-vehicle-static is the one that hits an
+# obstacle without the steering.
 name: four-square-static
 description: Four vehicles in the paper's square cross two parked quadrotors 4 m apart (Figs. 8-10).
 duration_s: 60

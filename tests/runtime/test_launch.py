@@ -16,10 +16,8 @@ import os
 import pathlib
 import re
 import signal
-import subprocess
 import sys
 import textwrap
-import threading
 import time
 import warnings
 from typing import List, Optional
@@ -28,6 +26,7 @@ import numpy as np
 import pytest
 
 from conftest import REPOSITORY, TESTS
+from launcher_run import REALTIME, LauncherRun, process_id_in, summary_of
 from pigeonlcm import cli
 from pigeonlcm.cli.launch import default_scenario_path, load_launch_scenario
 from pigeonlcm.runtime.config import RUNTIME_CONFIG_FIELDS, plain, resized_scenario, runtime_config
@@ -436,72 +435,6 @@ def test_summary_of_a_nominal_flight_is_a_success(tmp_path):
 # Running the launcher inside a namespace
 
 
-class LauncherRun:
-    """`python -m pigeonlcm.cli launch ...` inside a namespace, its stderr lines collected with the
-    time each arrived."""
-
-    def __init__(self, namespace: NetworkNamespace, arguments: List[str], environment=None) -> None:
-        env = dict(os.environ, PYTHONPATH=runtime_python_path(), PYTHONUNBUFFERED="1")
-        env.update(environment or {})
-        self.started = time.monotonic()
-        self.process = namespace.popen(
-            [sys.executable, "-m", "pigeonlcm.cli", "launch", *arguments],
-            stdout=subprocess.PIPE,
-            stderr=subprocess.PIPE,
-            text=True,
-            env=env,
-        )
-        self.lines: List[tuple] = []
-        self.stdout = ""
-        self._reader = threading.Thread(target=self._read, daemon=True)
-        self._reader.start()
-
-    def _read(self) -> None:
-        for line in self.process.stderr:
-            self.lines.append((time.monotonic(), line.rstrip("\n")))
-
-    def wait_for(self, pattern: str, timeout: float) -> float:
-        """The time the first stderr line matching pattern arrived."""
-        deadline = time.monotonic() + timeout
-        while time.monotonic() < deadline:
-            for arrived, line in list(self.lines):
-                if re.search(pattern, line):
-                    return arrived
-            if self.process.poll() is not None and not self._reader.is_alive():
-                break
-            time.sleep(0.05)
-        raise AssertionError(f"no stderr line matching {pattern!r} within {timeout} s:\n{self.stderr}")
-
-    def finish(self, timeout: float) -> int:
-        self.stdout = self.process.stdout.read() if self.process.stdout else ""
-        code = self.process.wait(timeout=timeout)
-        self._reader.join(timeout=5)
-        return code
-
-    @property
-    def stderr(self) -> str:
-        return "\n".join(line for _, line in self.lines)
-
-
-def _summary(directory) -> dict:
-    return json.loads((pathlib.Path(directory) / "summary.json").read_text())
-
-
-def _process_id(namespace: NetworkNamespace, executable: str, vehicle: Optional[int] = None) -> int:
-    """The pid of the process in the namespace whose command starts with executable (one of its
-    first three words ends with it) and, for a vehicle, has --id vehicle."""
-    for pid in namespace.process_ids():
-        try:
-            words = pathlib.Path(f"/proc/{pid}/cmdline").read_bytes().decode().split("\0")
-        except OSError:
-            continue
-        if any(word.endswith(executable) for word in words[:3]) and (
-            vehicle is None or ("--id" in words and words[words.index("--id") + 1] == str(vehicle))
-        ):
-            return pid
-    raise AssertionError(f"no {executable} (vehicle {vehicle}) running in {namespace}")
-
-
 @pytest.fixture
 def standin_bin(tmp_path):
     """A directory with stand-ins for the three executables (tests/launch_standins.py)."""
@@ -533,7 +466,7 @@ def test_a_standin_run_ends_cleanly_with_its_summary(namespace, standin_bin, tmp
     assert "every process is up: start" in run.stderr and "the scenario's end" in run.stderr
     assert re.search(r"t +\d+\.\d/3 s \| separation", run.stderr)  # progress lines
     assert "vehicles 3/3 nominal |" in run.stderr and "not nominal" not in run.stderr
-    summary = _summary(out)
+    summary = summary_of(out)
     assert summary["completed"] and summary["flown_seconds"] == pytest.approx(3.0, abs=0.1)
     assert summary["nominal_vehicles"] == [0, 1, 2] and summary["failsafe_vehicles"] == []
     assert {p["name"]: p["exit_status"] for p in summary["processes"]} == {
@@ -567,7 +500,7 @@ def test_a_vehicle_in_failsafe_makes_the_launch_fail_and_is_named(namespace, sta
         r"vehicle 1 not nominal: failsafe 1x from t = 0\.[5-6] s; final mode failsafe_descend", run.stderr
     ), run.stderr
     assert "vehicles in failsafe: 1 of 3" in run.stderr and "vehicle 0 not nominal" not in run.stderr
-    summary = _summary(out)
+    summary = summary_of(out)
     assert summary["success"] is False and summary["failsafe_vehicles"] == [1]
     assert summary["nominal_vehicles"] == [0, 2] and summary["completed"]
     assert summary["vehicles"]["1"]["final_mode"] == "failsafe_descend"
@@ -593,7 +526,7 @@ def test_a_child_that_dies_is_reported_at_once_and_the_others_fly_on(namespace, 
     ended = run.wait_for(r"ended: the scenario's end", timeout=40)
     assert ended - reported > 2.0  # reported when it happened, not at the end
     assert run.finish(timeout=60) == 1
-    summary = _summary(out)
+    summary = summary_of(out)
     assert summary["failed_vehicles"] == [1] and summary["completed"]
     statuses = {p["name"]: (p["exit_status"], p["died_during_flight"]) for p in summary["processes"]}
     assert statuses["vehicle 1"] == (7, True)
@@ -609,7 +542,7 @@ def test_a_vehicle_that_hears_the_plants_stop_first_is_no_death(namespace, stand
     run, out = _three_standins_with_an_exit(namespace, standin_bin, tmp_path, "1:4.9:0")
     assert run.finish(timeout=60) == 0, run.stderr
     assert "exited with status 0 at" not in run.stderr
-    summary = _summary(out)
+    summary = summary_of(out)
     assert summary["failed_vehicles"] == [] and summary["completed"]
 
 
@@ -619,7 +552,7 @@ def test_a_vehicle_that_exits_0_mid_flight_is_reported(namespace, standin_bin, t
     run, out = _three_standins_with_an_exit(namespace, standin_bin, tmp_path, "1:1.5:0")
     run.wait_for(r"vehicle 1 \(pid \d+\) exited with status 0 at t = 1\.\d s", timeout=40)
     assert run.finish(timeout=60) == 1
-    assert _summary(out)["failed_vehicles"] == [1]
+    assert summary_of(out)["failed_vehicles"] == [1]
 
 
 @needs_namespace
@@ -633,10 +566,10 @@ def test_a_vehicle_killed_by_sigkill_is_named(namespace, standin_bin, tmp_path):
     )
     run.wait_for("every process is up: start", timeout=40)
     time.sleep(1.0)
-    os.kill(_process_id(namespace, "vehicle", 2), signal.SIGKILL)  # the stand-in's role word
+    os.kill(process_id_in(namespace, "vehicle", 2), signal.SIGKILL)  # the stand-in's role word
     run.wait_for(r"vehicle 2 \(pid \d+\) killed by SIGKILL", timeout=5)
     assert run.finish(timeout=60) == 1
-    assert _summary(out)["failed_vehicles"] == [2]
+    assert summary_of(out)["failed_vehicles"] == [2]
 
 
 @needs_namespace
@@ -650,7 +583,7 @@ def test_a_child_that_ignores_stop_is_killed_and_reported(namespace, standin_bin
     )
     assert run.finish(timeout=90) == 1
     assert re.search(r"vehicle 0 \(pid \d+\) killed by SIGKILL when stopped .*sent SIGKILL", run.stderr), run.stderr
-    statuses = {p["name"]: p["stopped_by"] for p in _summary(out)["processes"]}
+    statuses = {p["name"]: p["stopped_by"] for p in summary_of(out)["processes"]}
     assert statuses["vehicle 0"] == "SIGKILL" and statuses["logger"] == "SIGTERM"
 
 
@@ -668,7 +601,7 @@ def test_sigterm_stops_every_child_and_closes_the_log(namespace, standin_bin, tm
     run.process.send_signal(signal.SIGTERM)
     assert run.finish(timeout=60) == 128 + signal.SIGTERM
     assert "interrupted (SIGTERM)" in run.stderr
-    summary = _summary(out)
+    summary = summary_of(out)
     assert not summary["completed"] and 1.0 < summary["flown_seconds"] < 10.0
     assert all(p["exit_status"] == 0 for p in summary["processes"])
     assert namespace.process_ids() == []  # nothing left behind
@@ -687,13 +620,6 @@ def test_without_a_multicast_route_the_launch_says_so_and_writes_nothing(namespa
 
 # -------------------------------------------------------------------------------------------------
 # The real runtime
-
-
-# SCHED_FIFO and locked memory for the real runs (the tests run as root, so they are permitted): on
-# a 2-core VM shared with compilers and other runs, ordinary scheduling leaves a loop thread
-# unscheduled for tens of milliseconds now and then, which is the machine's jitter, not the
-# runtime's. The processes report in their own output whether the options took effect.
-REALTIME = ["--realtime"]
 
 
 def _launch_real(namespace, out, arguments, timeout):
@@ -752,7 +678,7 @@ def four_vehicle_flight(tmp_path_factory):
             run, code = _launch_real(
                 created, out, ["--vehicles", "4", "--duration", "30", "--no-plots", *REALTIME], timeout=180
             )
-        summary = _summary(out)
+        summary = summary_of(out)
         return (run, code, summary), summary
 
     (run, code, summary), reports = fly_on_an_undisturbed_machine(fly)
@@ -818,12 +744,12 @@ def test_a_vehicle_killed_mid_flight_is_reported_and_the_others_do_not_collide(n
         )
         run.wait_for("every process is up: start", timeout=60)
         time.sleep(12.0)  # the formation is moving along -y by now (it starts at t = 10 s)
-        pid = _process_id(namespace, EXECUTABLES["vehicle"], 2)
+        pid = process_id_in(namespace, EXECUTABLES["vehicle"], 2)
         os.kill(pid, signal.SIGKILL)
         killed = time.monotonic()
         reported = run.wait_for(rf"vehicle 2 \(pid {pid}\) killed by SIGKILL", timeout=10)
         code = run.finish(timeout=120)
-        summary = _summary(out)
+        summary = summary_of(out)
         return (out, reported - killed, code, summary), summary
 
     (out, report_delay, code, summary), _ = fly_on_an_undisturbed_machine(fly)
@@ -886,7 +812,7 @@ def test_forged_neighbour_messages_change_nothing_but_a_counter(namespace, tmp_p
             env=dict(os.environ, PYTHONPATH=runtime_python_path()),
         )
         code = run.finish(timeout=120)
-        summary = _summary(out)
+        summary = summary_of(out)
         return (run, injector, sockets, code, summary), summary
 
     (run, injector, sockets, code, summary), _ = fly_on_an_undisturbed_machine(fly)
@@ -920,6 +846,20 @@ def test_forged_neighbour_messages_change_nothing_but_a_counter(namespace, tmp_p
     assert summary["channels"]["NEIGHBOUR_STATE"]["non_finite"] == 2 * repeats
 
 
+def slot_figures(times, positions, references) -> dict:
+    """From ground truth: each vehicle's distance |p_i - c_i(t)| to its slot averaged over vehicles,
+    its mean while the formation moves (t >= 12 s, 2 s after it starts) and over the last second, and
+    the formation's common offset from its slots, mean_i (p_i - c_i(t)), averaged while it moves."""
+    deviations = np.asarray(positions) - np.asarray(references)
+    slot_error = np.linalg.norm(deviations, axis=-1).mean(axis=1)
+    moving, last = times >= 12.0, times >= times[-1] - 1.0
+    return {
+        "mean_slot_error_moving": float(slot_error[moving].mean()),
+        "final_slot_error": float(slot_error[last].mean()),
+        "common_offset_moving": deviations[moving].mean(axis=(0, 1)),
+    }
+
+
 @needs_runtime
 def test_launch_and_simulate_agree_on_the_papers_square(namespace, tmp_path):
     from pigeonlcm.sim.lockstep import simulate
@@ -928,7 +868,7 @@ def test_launch_and_simulate_agree_on_the_papers_square(namespace, tmp_path):
         out = tmp_path / f"out-{attempt}"
         run = LauncherRun(namespace, ["--vehicles", "4", *REALTIME, "--out", str(out)])
         code = run.finish(timeout=240)
-        summary = _summary(out)
+        summary = summary_of(out)
         return (out, run, code, summary), summary
 
     (out, run, code, summary), _ = fly_on_an_undisturbed_machine(fly)
@@ -938,10 +878,38 @@ def test_launch_and_simulate_agree_on_the_papers_square(namespace, tmp_path):
         f"a vehicle left the formation (sensor silence > 100 ms: failsafe): {modes}"
     )
     flown = summary["metrics"]
-    simulated = simulate(Scenario.from_file(FOUR_SQUARE)).metrics
-    for key in ("final_formation_error_m", "min_inter_vehicle_distance_m", "min_obstacle_clearance_m"):
-        assert abs(flown[key] - simulated[key]) <= 0.2, (key, flown[key], simulated[key])
+    simulation = simulate(Scenario.from_file(FOUR_SQUARE))
+    simulated = simulation.metrics
+    # Measured over 3 launches, launch - simulate: final shape error +0.003..+0.006 m, smallest
+    # clearance -0.008..+0.001 m, smallest separation 0 (it is at t = 0, the seeded start). The
+    # tolerances are 4x the largest difference (the separation's: 1 cm).
+    for key, tolerance in (
+        ("final_formation_error_m", 0.025),
+        ("min_inter_vehicle_distance_m", 0.01),
+        ("min_obstacle_clearance_m", 0.03),
+    ):
+        assert abs(flown[key] - simulated[key]) <= tolerance, (key, flown[key], simulated[key])
     assert flown["collisions"] == simulated["collisions"] == {"vehicle_vehicle": 0, "vehicle_obstacle": 0}
+    # The shape error ignores a translation common to all vehicles, so a vehicle clock or reference
+    # running early or late is invisible to it: compare each vehicle's distance to its slot c_i(t)
+    # (the plant's, on the flight clock) and the formation's common offset from its slots while it
+    # moves. Lag is 0.031 m along +y at 0.5 m/s in both; a 100 ms clock offset moves it by 0.05 m.
+    truth = np.load(out / "trajectories.npz")
+    flown_slots = slot_figures(truth["times"], truth["positions"], truth["reference_positions"])
+    simulated_slots = slot_figures(simulation.times, simulation.positions, simulation.reference_positions)
+    # Measured over 3 launches, launch - simulate: mean slot error while moving -0.0003..+0.0006 m,
+    # final slot error -0.0022..+0.0043 m, common offset 0.0023..0.0041 m apart (mostly height);
+    # the tolerances are 4-5x the largest difference.
+    assert abs(flown_slots["mean_slot_error_moving"] - simulated_slots["mean_slot_error_moving"]) <= 0.003, (
+        flown_slots,
+        simulated_slots,
+    )
+    assert abs(flown_slots["final_slot_error"] - simulated_slots["final_slot_error"]) <= 0.018, (
+        flown_slots,
+        simulated_slots,
+    )
+    offset = np.linalg.norm(flown_slots["common_offset_moving"] - simulated_slots["common_offset_moving"])
+    assert offset <= 0.016, (flown_slots, simulated_slots)
     for name in ("top_view.png", "inter_vehicle_distance.png", "formation_error.png", "obstacle_clearance.png"):
         assert (out / name).stat().st_size > 0
 

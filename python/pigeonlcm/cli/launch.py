@@ -93,6 +93,14 @@ def register(subparsers, name: str) -> None:
         metavar="S",
         help="seconds a process gets to exit on COMMAND stop, and again on SIGTERM, before it is killed (default 5)",
     )
+    parser.add_argument(
+        "--end-slack",
+        type=positive_seconds,
+        default=30.0,
+        metavar="S",
+        help="seconds past the scenario's end to wait for the plant's COMMAND \"stop\" before ending the run "
+        "as a failure (default 30)",
+    )
     parser.set_defaults(func=run)
 
 
@@ -121,8 +129,9 @@ def load_launch_scenario(path, vehicles, duration) -> Scenario:
 
 
 def run(args: argparse.Namespace) -> int:
+    from pigeonlcm.runtime.flight_summary import print_summary
     from pigeonlcm.runtime.launch_options import LaunchOptions
-    from pigeonlcm.runtime.launcher import launch, print_summary
+    from pigeonlcm.runtime.launcher import launch
     from pigeonlcm.runtime.processes import LaunchError
 
     scenario = load_launch_scenario(args.scenario, args.vehicles, args.duration)
@@ -136,6 +145,7 @@ def run(args: argparse.Namespace) -> int:
         seed=args.seed,
         plots=not args.no_plots,
         stop_grace=args.stop_grace,
+        end_slack=args.end_slack,
         log_vehicle_urls=args.log == "all",
     )
     try:

@@ -12,7 +12,7 @@ import json
 import math
 import os
 from collections import defaultdict
-from typing import Any, Dict, List, Optional
+from typing import Any, Dict, List, Optional, TextIO
 
 import numpy as np
 
@@ -29,7 +29,7 @@ from pigeonlcm.runtime.flight_log import (
     mode_names,
     read_flight_log,
 )
-from pigeonlcm.runtime.machine_stalls import read_machine_stalls
+from pigeonlcm.runtime.machine_stalls import describe_machine_stalls, read_machine_stalls
 from pigeonlcm.scenario import Scenario
 
 # -------------------------------------------------------------------------------------------------
@@ -137,6 +137,12 @@ def summarise_flight(
             if process.get("vehicle") is not None and process.get("died_during_flight")
         }
     )
+    # Vehicles the launcher found alive but silent (no heartbeat): vehicle -> flight time it noticed.
+    silent = {
+        int(process["vehicle"]): float(process["heartbeat_lost_at"])
+        for process in processes
+        if process.get("vehicle") is not None and process.get("heartbeat_lost_at") is not None
+    }
     plant_timing = flight.loop_timing.get(-1)
     summary: Dict[str, Any] = {
         "scenario": scenario.name,
@@ -182,7 +188,7 @@ def summarise_flight(
                 "final_motor_state": int(truth.motor_state[vehicle]),
             }
         summary["vehicles"][str(vehicle)] = entry
-    summary.update(flight_health(summary["vehicles"], flight, failed))
+    summary.update(flight_health(summary["vehicles"], flight, failed, silent))
     if len(flight.times):
         result = flight_result(flight, scenario, seed)
         if not summary["success_conditions"]["every_vehicle_nominal"]:
@@ -207,10 +213,16 @@ def summarise_flight(
     return summary
 
 
-def flight_health(vehicles: Dict[str, Dict[str, Any]], flight: FlightLog, failed: List[int]) -> Dict[str, Any]:
+def flight_health(
+    vehicles: Dict[str, Dict[str, Any]],
+    flight: FlightLog,
+    failed: List[int],
+    silent: Optional[Dict[int, float]] = None,
+) -> Dict[str, Any]:
     """Which vehicles flew the whole flight normally. Adds to each vehicle entry `final_height_m`
     (ground truth), `on_ground_at_end` and `nominal`: no failsafe episode, last telemetry in
-    MODE_FORMATION, airborne at the end and its process alive. Returns the summary's
+    MODE_FORMATION, airborne at the end, its process alive and never without heartbeats (silent:
+    vehicle -> the flight time the launcher found its heartbeat missing). Returns the summary's
     `nominal_vehicles`, `failsafe_vehicles`, `not_nominal` (vehicle -> reasons) and
     `success_conditions`."""
     nominal, failsafe, not_nominal = [], [], {}
@@ -235,6 +247,8 @@ def flight_health(vehicles: Dict[str, Dict[str, Any]], flight: FlightLog, failed
             reasons.append(f"on the ground at the end (z = {height:.2f} m)")
         if vehicle in failed:
             reasons.append("process died")
+        if silent and vehicle in silent:
+            reasons.append(f"no heartbeat at t = {silent[vehicle]:.1f} s")
         entry["nominal"] = not reasons
         if reasons:
             not_nominal[key] = reasons
@@ -306,3 +320,19 @@ def format_runtime_table(summary: Dict[str, Any]) -> str:
             )
     widths = [max(len(row[column]) for row in rows) for column in range(len(rows[0]))]
     return "\n".join("  ".join(cell.ljust(width) for cell, width in zip(row, widths)).rstrip() for row in rows)
+
+
+def print_summary(summary: Dict[str, Any], stream: TextIO) -> None:
+    from pigeonlcm.analysis.metrics import format_metrics_table
+
+    if summary.get("metrics"):
+        stream.write(format_metrics_table(summary["metrics"]) + "\n")
+    stream.write(format_runtime_table(summary) + "\n")
+    latency = summary.get("neighbour_state_latency_ms") or {}
+    if latency.get("p50") is not None:
+        stream.write(
+            f"NEIGHBOUR_STATE age on arrival at the logger p50 {latency['p50']:.3f} ms, p99 {latency['p99']:.3f} ms\n"
+        )
+    lost = {name: data["lost"] for name, data in summary.get("channels", {}).items() if data.get("lost")}
+    stream.write("messages lost: " + (", ".join(f"{name} {count}" for name, count in lost.items()) or "none") + "\n")
+    stream.write(describe_machine_stalls(summary.get("machine_stalls")) + "\n")

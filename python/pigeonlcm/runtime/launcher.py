@@ -5,8 +5,8 @@ LOOP_TIMING_<I>), and ends on the scenario's end (the plant's COMMAND "stop"), o
 it then stops every child (COMMAND "stop", then SIGTERM, then SIGKILL), the logger last so that the
 log is closed cleanly, and writes DIR/summary.json (flight_summary.py).
 
-A child that dies during the flight is reported at once with its exit status; the other vehicles
-keep flying (the plant sends the dead vehicle's motors to a safe descent) and the launcher exits
+A child that dies during the flight is reported at once with its exit status, one that is alive but
+sends no heartbeat for HEARTBEAT_TIMEOUT_S (stopped, hung) as well; the other vehicles keep flying (the plant sends the dead vehicle's motors to a safe descent) and the launcher exits
 non-zero. If the plant dies nothing can fly on, so the run ends there.
 
 The launcher reads LCM in Python; no vehicle loop does. Contract of the processes and the messages:
@@ -36,9 +36,9 @@ from pigeonlcm.runtime.flight_log import (
     MODE_FORMATION,
     mode_names,
 )
-from pigeonlcm.runtime.flight_summary import format_runtime_table, summarise_flight
+from pigeonlcm.runtime.flight_summary import summarise_flight
 from pigeonlcm.runtime.launch_options import LaunchOptions, LaunchResult
-from pigeonlcm.runtime.machine_stalls import STALL_THRESHOLD_MS, WITNESS_FILE_NAME, describe_machine_stalls
+from pigeonlcm.runtime.machine_stalls import STALL_THRESHOLD_MS, WITNESS_FILE_NAME
 from pigeonlcm.runtime.processes import (
     EXIT_FAILURE,
     EXIT_INTERRUPTED,
@@ -51,6 +51,9 @@ from pigeonlcm.runtime.processes import (
     find_executables,
 )
 from pigeonlcm.scenario import Scenario
+
+# Heartbeats come at 1 Hz: three missed in a row is a process that is stopped or hung, not jitter.
+HEARTBEAT_TIMEOUT_S = 3.0
 
 # -------------------------------------------------------------------------------------------------
 # The run
@@ -253,6 +256,21 @@ class Launcher:
                 plant_alive = False
         return plant_alive
 
+    def _check_heartbeats(self) -> None:
+        """Reports, once per process, a child still running whose heartbeat is HEARTBEAT_TIMEOUT_S old."""
+        state = self._bus.state
+        now = time.monotonic()
+        for child in self.children:
+            if child.role in OBSERVER_ROLES or child.heartbeat_lost_at is not None or child.poll() is not None:
+                continue
+            last = state.heartbeats.get(child.pid)
+            if last is None or now - last <= HEARTBEAT_TIMEOUT_S or state.stop_seen:
+                continue
+            child.heartbeat_lost_at = state.flight_time if state.flight_time is not None else 0.0
+            when = f" at t = {state.flight_time:.1f} s" if state.flight_time is not None else ""
+            self.failures.append(f"{child.name} (pid {child.pid}) sent no heartbeat for {now - last:.1f} s{when}")
+            self.say(self.failures[-1])
+
     def _stop_arrives(self, seconds: float) -> bool:
         """Whether a COMMAND "stop" from another process is heard within seconds."""
         deadline = time.monotonic() + seconds
@@ -408,6 +426,7 @@ class Launcher:
                 self._bus.publish_command(COMMAND_START)  # the first one may have beaten a subscription
                 last_start_sent = now
             plant_alive = self._check_children()
+            self._check_heartbeats()
             if state.stop_seen:
                 return 'the scenario\'s end (COMMAND "stop" from the plant)', True
             if not plant_alive:
@@ -468,19 +487,3 @@ def launch(
 ) -> LaunchResult:
     """Flies scenario with the distributed runtime; see Launcher."""
     return Launcher(scenario, directory, options, stream).run()
-
-
-def print_summary(summary: Dict[str, Any], stream: TextIO) -> None:
-    from pigeonlcm.analysis.metrics import format_metrics_table
-
-    if summary.get("metrics"):
-        stream.write(format_metrics_table(summary["metrics"]) + "\n")
-    stream.write(format_runtime_table(summary) + "\n")
-    latency = summary.get("neighbour_state_latency_ms") or {}
-    if latency.get("p50") is not None:
-        stream.write(
-            f"NEIGHBOUR_STATE age on arrival at the logger p50 {latency['p50']:.3f} ms, p99 {latency['p99']:.3f} ms\n"
-        )
-    lost = {name: data["lost"] for name, data in summary.get("channels", {}).items() if data.get("lost")}
-    stream.write("messages lost: " + (", ".join(f"{name} {count}" for name, count in lost.items()) or "none") + "\n")
-    stream.write(describe_machine_stalls(summary.get("machine_stalls")) + "\n")

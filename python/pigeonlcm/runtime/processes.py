@@ -115,6 +115,7 @@ class Child:
     died_during_flight: bool = False
     stopped_by: str = ""  # "", "command", "SIGTERM", "SIGKILL"
     cpu_seconds: Optional[float] = None  # user + system time, once it has ended
+    heartbeat_lost_at: Optional[float] = None  # flight time its heartbeat was found missing while it ran
 
     @property
     def pid(self) -> Optional[int]:
@@ -178,5 +179,6 @@ class Child:
             "died_during_flight": self.died_during_flight,
             "stopped_by": self.stopped_by,
             "cpu_seconds": self.cpu_seconds,
+            "heartbeat_lost_at": self.heartbeat_lost_at,
             "output": os.path.basename(self.output_path),
         }

@@ -1,0 +1,89 @@
+"""`python -m pigeonlcm.cli launch ...` run inside a network namespace by the runtime tests: its stderr
+collected line by line, its summary.json read back, the pid of one of its processes found."""
+
+from __future__ import annotations
+
+import json
+import os
+import pathlib
+import re
+import subprocess
+import sys
+import threading
+import time
+from typing import List, Optional
+
+from pigeonlcm.runtime.netns import NetworkNamespace
+from runtime_availability import runtime_python_path
+
+# SCHED_FIFO and locked memory for the real runs (the tests run as root, so they are permitted): on
+# a 2-core VM shared with compilers and other runs, ordinary scheduling leaves a loop thread
+# unscheduled for tens of milliseconds now and then, which is the machine's jitter, not the
+# runtime's. The processes report in their own output whether the options took effect.
+REALTIME = ["--realtime"]
+
+
+class LauncherRun:
+    """`python -m pigeonlcm.cli launch ...` inside a namespace, its stderr lines collected with the
+    time each arrived."""
+
+    def __init__(self, namespace: NetworkNamespace, arguments: List[str], environment=None) -> None:
+        env = dict(os.environ, PYTHONPATH=runtime_python_path(), PYTHONUNBUFFERED="1")
+        env.update(environment or {})
+        self.started = time.monotonic()
+        self.process = namespace.popen(
+            [sys.executable, "-m", "pigeonlcm.cli", "launch", *arguments],
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+            env=env,
+        )
+        self.lines: List[tuple] = []
+        self.stdout = ""
+        self._reader = threading.Thread(target=self._read, daemon=True)
+        self._reader.start()
+
+    def _read(self) -> None:
+        for line in self.process.stderr:
+            self.lines.append((time.monotonic(), line.rstrip("\n")))
+
+    def wait_for(self, pattern: str, timeout: float) -> float:
+        """The time the first stderr line matching pattern arrived."""
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            for arrived, line in list(self.lines):
+                if re.search(pattern, line):
+                    return arrived
+            if self.process.poll() is not None and not self._reader.is_alive():
+                break
+            time.sleep(0.05)
+        raise AssertionError(f"no stderr line matching {pattern!r} within {timeout} s:\n{self.stderr}")
+
+    def finish(self, timeout: float) -> int:
+        self.stdout = self.process.stdout.read() if self.process.stdout else ""
+        code = self.process.wait(timeout=timeout)
+        self._reader.join(timeout=5)
+        return code
+
+    @property
+    def stderr(self) -> str:
+        return "\n".join(line for _, line in self.lines)
+
+
+def summary_of(directory) -> dict:
+    return json.loads((pathlib.Path(directory) / "summary.json").read_text())
+
+
+def process_id_in(namespace: NetworkNamespace, executable: str, vehicle: Optional[int] = None) -> int:
+    """The pid of the process in the namespace whose command starts with executable (one of its
+    first three words ends with it) and, for a vehicle, has --id vehicle."""
+    for pid in namespace.process_ids():
+        try:
+            words = pathlib.Path(f"/proc/{pid}/cmdline").read_bytes().decode().split("\0")
+        except OSError:
+            continue
+        if any(word.endswith(executable) for word in words[:3]) and (
+            vehicle is None or ("--id" in words and words[words.index("--id") + 1] == str(vehicle))
+        ):
+            return pid
+    raise AssertionError(f"no {executable} (vehicle {vehicle}) running in {namespace}")
