@@ -22,14 +22,19 @@ cmake -S "$root/cpp/tests/control_package_consumer" -B "$build/control_package_c
 cmake --build "$build/control_package_consumer" >/dev/null
 compile_command=$(ninja -C "$build/control_package_consumer" -t commands control_consumer | grep -- ' -c ')
 echo "control package consumer compile: $compile_command"
-if grep -qiE 'fcl|lcm|pigeon_msgs' <<<"$compile_command"; then
-  echo "control package consumer: FCL or LCM on the compile command" >&2
-  exit 1
-fi
+# Each include directory of the command is looked into (its path may well say "pigeonlcm").
+for directory in $(grep -oE -- '-(I|isystem) ?[^ ]+' <<<"$compile_command" | sed -E 's/^-(I|isystem) ?//'); do
+  for header in fcl/fcl.h lcm/lcm.h pigeon_msgs; do
+    if [ -e "$directory/$header" ]; then
+      echo "control package consumer: $directory on the include path holds $header" >&2
+      exit 1
+    fi
+  done
+done
 control_link_interface=$(grep INTERFACE_LINK_LIBRARIES \
   "$build/prefix/lib/cmake/pigeonlcm/pigeonlcmControlTargets.cmake")
 echo "control package consumer: pigeonlcm::control${control_link_interface}"
-if grep -qiE 'fcl|lcm' <<<"$control_link_interface"; then
+if grep -qE '(^|[^a-z])fcl|LCM|pigeonlcm::(sim|runtime|messages)' <<<"$control_link_interface"; then
   echo "control package consumer: pigeonlcm::control links FCL or LCM" >&2
   exit 1
 fi
