@@ -37,11 +37,14 @@ def test_a_formation_splits_around_an_obstacle_and_merges_after_it():
     assert left_x < -0.8 and right_x > 0.8
     assert (right_x - left_x) > 2.4 + 0.4
     assert result.metrics["collisions"] == {"vehicle_vehicle": 0, "vehicle_obstacle": 0}
-    assert result.metrics["min_obstacle_clearance_m"] > 0.5
-    # Merge: the shape recovers within a few seconds of the post, and stays.
+    # Noise off and the starts given, so the run is the same for every seed (measured seeds 1-4:
+    # clearance 0.829 m, recovery 0.32 s, final shape error 1.1e-7 m, identical): the bounds below
+    # are the measured values with room for a change of compiler, not for a change of behaviour.
+    assert result.metrics["min_obstacle_clearance_m"] > 0.75
+    # Merge: the shape recovers within a second of the post, and stays.
     assert result.metrics["formation_recovered"] is True
-    assert result.metrics["formation_recovery_time_s"] < 5.0
-    assert result.metrics["final_formation_error_m"] < 0.05
+    assert result.metrics["formation_recovery_time_s"] < 1.0
+    assert result.metrics["final_formation_error_m"] < 1e-4
 
 
 def test_hover_holds_position_within_5_cm_under_the_full_cascade():
@@ -62,5 +65,6 @@ def test_hover_holds_position_within_5_cm_under_the_full_cascade():
     deviation = np.linalg.norm(result.positions[:, 0, :] - slot, axis=1)
     settled = result.times >= 5.0
     assert deviation[0] > 0.3
+    # The gusts are seeded: largest settled deviation measured 0.026-0.042 m over seeds 1-4.
     assert deviation[settled].max() < 0.05
     assert np.all(np.isfinite(result.positions))
