@@ -1,8 +1,11 @@
-"""Shared fixtures: the repository's paths and a small valid scenario to mutate."""
+"""Shared fixtures: the repository's paths and a small valid scenario to mutate. And the rule
+that, with PIGEON_REQUIRE_ALL_TESTS=1 (.ci/run sets it), a skipped test is a failure unless its
+reason is one of the optional skips named below (docs/testing.md)."""
 
 from __future__ import annotations
 
 import copy
+import os
 import pathlib
 
 import pytest
@@ -10,6 +13,50 @@ import pytest
 TESTS = pathlib.Path(__file__).resolve().parent
 REPOSITORY = TESTS.parent
 SCENARIOS = REPOSITORY / "scenarios"
+
+REQUIRE_ALL_TESTS_VARIABLE = "PIGEON_REQUIRE_ALL_TESTS"
+# The only skips allowed under PIGEON_REQUIRE_ALL_TESTS=1: a fragment of the skip reason and why a
+# machine that runs the suite may lack it. Keep this list short and in step with docs/testing.md.
+ALLOWED_OPTIONAL_SKIPS = {
+    "real-time throttling is off on this kernel": "a kernel setting (sched_rt_runtime_us = -1), not a set-up step",
+}
+
+
+def _require_all_tests() -> bool:
+    return os.environ.get(REQUIRE_ALL_TESTS_VARIABLE, "") not in ("", "0")
+
+
+def _skip_reason(report) -> str:
+    longrepr = report.longrepr
+    if isinstance(longrepr, tuple) and len(longrepr) == 3:
+        return str(longrepr[2])
+    return str(longrepr)
+
+
+def _fail_a_disallowed_skip(report) -> None:
+    if not (_require_all_tests() and report.skipped) or hasattr(report, "wasxfail"):
+        return
+    reason = _skip_reason(report)
+    if any(allowed in reason for allowed in ALLOWED_OPTIONAL_SKIPS):
+        return
+    report.outcome = "failed"
+    report.longrepr = (
+        f"{REQUIRE_ALL_TESTS_VARIABLE}=1 and this would have skipped: {reason}\n"
+        "Install what it needs (tools/setup.sh), run as root for the namespace tests, or name the skip "
+        "as optional in tests/conftest.py and docs/testing.md."
+    )
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_makereport(item, call):
+    outcome = yield
+    _fail_a_disallowed_skip(outcome.get_result())
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_make_collect_report(collector):
+    outcome = yield
+    _fail_a_disallowed_skip(outcome.get_result())
 
 
 _SMALL_SCENARIO = {
