@@ -1,14 +1,18 @@
 """Runs the C++ benchmarks of a build directory and the plain-numpy law for comparison, and prints
-the figures as ratios measured in this one run (reported, never asserted).
+the figures as ratios measured in this one run (reported, never asserted). The figures are written
+to benchmarks/last_figures.json; the run ends with a table of each figure beside the one that file
+held before, marking those that moved by more than 2x.
 
-    python benchmarks/run_benchmarks.py build/bench
+    python benchmarks/run_benchmarks.py build/bench [--figures PATH]
 """
 
 from __future__ import annotations
 
+import argparse
 import json
 import pathlib
 import platform
+import re
 import subprocess
 import sys
 import time
@@ -19,6 +23,10 @@ REPOSITORY = pathlib.Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(REPOSITORY / "tests"))
 
 from law_reference import reference_law_step  # noqa: E402  (the tests' slow reference of the law)
+
+FIGURES_FILE = REPOSITORY / "benchmarks" / "last_figures.json"
+MOVED_FACTOR = 2.0
+PLANT_STEP_LINE = re.compile(r"^(plant RK4 step|cascade rate \(\+1/5 attitude\)):\s+median ([0-9.]+) ns", re.M)
 
 
 def run_cpp(build: pathlib.Path, name: str, *arguments: str) -> list[dict]:
@@ -58,8 +66,33 @@ def numpy_law_nanoseconds() -> float:
     return best
 
 
+def compare_with_previous(figures: dict, previous: dict) -> list[str]:
+    """The summary table: each figure, its previous value and whether it moved by more than 2x."""
+    rows = [f"{'figure':58s} {'now':>12s} {'before':>12s}  moved"]
+    for name, figure in figures.items():
+        value, unit = figure["value"], figure["unit"]
+        before = previous.get(name, {}).get("value")
+        if before is None:
+            verdict, before_text = "new", "-"
+        else:
+            ratio = value / before if before > 0 else float("inf")
+            verdict = f"MOVED {ratio:.2f}x" if not 1 / MOVED_FACTOR <= ratio <= MOVED_FACTOR else f"{ratio:.2f}x"
+            before_text = f"{before:.4g}"
+        rows.append(f"{name + ' (' + unit + ')':58s} {value:12.4g} {before_text:>12s}  {verdict}")
+    return rows
+
+
 def main() -> int:
-    build = pathlib.Path(sys.argv[1] if len(sys.argv) > 1 else "build/bench")
+    arguments = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    arguments.add_argument("build", nargs="?", default="build/bench", type=pathlib.Path)
+    arguments.add_argument("--figures", default=FIGURES_FILE, type=pathlib.Path, help="the JSON of the last figures")
+    options = arguments.parse_args()
+    build = options.build
+    figures: dict[str, dict] = {}
+
+    def record(name: str, value: float, unit: str) -> None:
+        figures[name] = {"value": round(float(value), 4), "unit": unit}
+
     print(
         f"machine: {platform.machine()}, {platform.processor() or 'cpu'}, "
         f"{subprocess.run(['nproc'], capture_output=True, text=True).stdout.strip()} cores"
@@ -69,17 +102,37 @@ def main() -> int:
     print(
         f"law step, 10 neighbours + 10 obstacles: C++ {law['best_ns'] / 1000:.2f} us (median "
         f"{law['median_ns'] / 1000:.2f}), plain numpy {numpy_ns / 1000:.1f} us: "
-        f"{numpy_ns / law['best_ns']:.0f}x faster (budget 5 us)"
+        f"{numpy_ns / law['best_ns']:.0f}x faster (cpp/control/tests/test_law_step_time.cpp asserts a median under 5 us)"
     )
+    record("law step median, 10 neighbours + 10 obstacles", law["median_ns"], "ns")
+    record("law step, plain numpy reference", numpy_ns, "ns")
     for row in run_cpp(build, "lockstep_benchmark"):
         print(
             f"lockstep, {row['vehicles']:4d} vehicles, 10 obstacles, full cascade, 1 kHz: "
             f"{row['real_time_factor']:8.1f}x real time on one core "
             f"({row['vehicle_steps_per_s']:.3g} vehicle-steps/s)"
         )
-    for name in ("plant_step_benchmark", "geometry_benchmark"):
-        if (build / "benchmarks" / name).exists():
-            print(subprocess.run([str(build / "benchmarks" / name)], capture_output=True, text=True).stdout.strip())
+        record(f"lockstep real-time factor, {row['vehicles']} vehicles", row["real_time_factor"], "x")
+    if (build / "benchmarks" / "plant_step_benchmark").exists():
+        text = subprocess.run(
+            [str(build / "benchmarks" / "plant_step_benchmark")], capture_output=True, text=True
+        ).stdout
+        print(text.strip())
+        for name, median in PLANT_STEP_LINE.findall(text):
+            record(f"{name} median", float(median), "ns")
+    if (build / "benchmarks" / "geometry_benchmark").exists():
+        for row in run_cpp(build, "geometry_benchmark"):
+            print(json.dumps(row))
+            record(f"geometry {row['case']} median", row["median_ns"], "ns")
+    if (build / "benchmarks" / "network_benchmark").exists():
+        for row in run_cpp(build, "network_benchmark"):
+            print(json.dumps(row))
+            record(f"network {row['case']}, {row['vehicles']} vehicles", row["median_ns_per_message_link"], "ns/link")
+
+    previous = json.loads(options.figures.read_text()) if options.figures.exists() else {}
+    print(f"\nagainst the figures in {options.figures} (reported, not asserted; moved = beyond {MOVED_FACTOR:g}x):")
+    print("\n".join(compare_with_previous(figures, previous.get("figures", {}))))
+    options.figures.write_text(json.dumps({"machine": platform.machine(), "figures": figures}, indent=1) + "\n")
     return 0
 
 
