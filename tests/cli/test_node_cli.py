@@ -50,6 +50,16 @@ def test_bad_input_is_refused_with_a_message_naming_it():
         assert completed.returncode == 2 and message in completed.stderr, (arguments, completed.stderr)
 
 
+def _executable_once_execd(pid: int, name: str, deadline: float) -> str:
+    """The process's executable once it is `name` (ip netns exec, then Python, exec into it), or the
+    last one seen at the deadline."""
+    executable = os.readlink(f"/proc/{pid}/exe")
+    while not executable.endswith(name) and time.monotonic() < deadline:
+        time.sleep(0.05)
+        executable = os.readlink(f"/proc/{pid}/exe")
+    return executable
+
+
 @needs_runtime
 def test_a_plant_and_vehicles_started_one_by_one_fly_the_square(tmp_path):
     log = tmp_path / "flight.lcmlog"
@@ -68,10 +78,13 @@ def test_a_plant_and_vehicles_started_one_by_one_fly_the_square(tmp_path):
             )
             for vehicle in range(4)
         ]
-        time.sleep(2.0)
         for vehicle in vehicles:
-            # exec'd: the process is the C++ executable now, no Python in its loops
-            assert os.readlink(f"/proc/{vehicle.pid}/exe").endswith("pigeon-vehicle-node")
+            # exec'd: the process is the C++ executable now, no Python in its loops. Python's start-up
+            # before the exec took over 2 s twice with the full suite and other builds on 2 cores: wait
+            # up to 20 s for it, then at least 2 s in all so the vehicles are up before the plant.
+            executable = _executable_once_execd(vehicle.pid, "pigeon-vehicle-node", time.monotonic() + 20.0)
+            assert executable.endswith("pigeon-vehicle-node"), executable
+        time.sleep(2.0)
         plant = namespace.popen(
             _command("plant", "--autostart", "--duration", duration),
             stderr=subprocess.PIPE,
