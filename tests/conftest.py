@@ -85,3 +85,12 @@ def small_scenario_dict():
 @pytest.fixture
 def scenarios_directory() -> pathlib.Path:
     return SCENARIOS
+
+
+@pytest.fixture
+def namespace():
+    """A private network namespace with multicast on its loopback, removed afterwards (needs root)."""
+    from pigeonlcm.runtime.netns import NetworkNamespace
+
+    with NetworkNamespace() as created:
+        yield created

@@ -11,13 +11,11 @@ figures in the lockstep simulator are in the comments beside the assertions."""
 from __future__ import annotations
 
 import numpy as np
-import pytest
 import yaml
 
 from conftest import REPOSITORY
 from launcher_run import REALTIME, LauncherRun, summary_of
 from pigeonlcm.analysis.metrics import DEFAULT_VEHICLE_RADIUS, minimum_pair_distances
-from pigeonlcm.runtime.netns import NetworkNamespace
 from runtime_availability import needs_runtime
 
 TWO_VEHICLE = REPOSITORY / "scenarios" / "two-vehicle-static.yaml"
@@ -51,12 +49,6 @@ def triangle_crossed_by_a_quadrotor(**gains) -> dict:
     scenario["gains"].update(gains)
     scenario.pop("gains_tuned", None)
     return scenario
-
-
-@pytest.fixture
-def namespace():
-    with NetworkNamespace() as created:
-        yield created
 
 
 def fly(namespace, directory, scenario: dict, law_intact: bool) -> dict:

@@ -9,19 +9,10 @@ import os
 import signal
 import time
 
-import pytest
-
 from launcher_run import REALTIME, LauncherRun, process_id_in, summary_of
 from pigeonlcm.runtime.launcher import HEARTBEAT_TIMEOUT_S
-from pigeonlcm.runtime.netns import NetworkNamespace
 from pigeonlcm.runtime.processes import EXECUTABLES
 from runtime_availability import needs_runtime
-
-
-@pytest.fixture
-def namespace():
-    with NetworkNamespace() as created:
-        yield created
 
 
 def start(namespace, out, duration: float, *extra: str) -> LauncherRun:

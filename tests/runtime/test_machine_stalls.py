@@ -17,6 +17,7 @@ from pigeonlcm.runtime.machine_stalls import (
     DISTURBING_RATE_PERIOD_SHARE,
     DISTURBING_STALL_MS,
     WITNESS_FILE_NAME,
+    deadlines_the_stalls_explain,
     describe_machine_stalls,
     read_machine_stalls,
 )
@@ -46,6 +47,20 @@ def _report(stalls_per_cpu, largest):
         "stall_count": sum(len(stalls) for stalls in stalls_per_cpu),
         "largest_late_ms": largest / 1e3,
     }
+
+
+def test_the_stalls_excuse_only_the_deadlines_they_span(tmp_path):
+    stalls = [{"monotonic_s": 101.0, "late_ms": 12.0}, {"monotonic_s": 102.0, "late_ms": 30.0}]
+    (tmp_path / WITNESS_FILE_NAME).write_text(
+        json.dumps(_report([stalls, [{"monotonic_s": 110.0, "late_ms": 120.0}]], 120e3))
+    )
+    report = read_machine_stalls(str(tmp_path))
+    # ceil(L / period) + 1 per stall: 4 ms periods (3 + 1) + (8 + 1) + (30 + 1); of 50 ms periods,
+    # only the stalls of at least 25 ms count, (1 + 1) + (3 + 1)
+    assert deadlines_the_stalls_explain(report, 4.0) == 44
+    assert deadlines_the_stalls_explain(report, 50.0, shortest_ms=25.0) == 6
+    assert deadlines_the_stalls_explain(None, 4.0) == 0
+    assert deadlines_the_stalls_explain({"error": "unreadable"}, 4.0) == 0
 
 
 def test_a_report_with_a_long_stall_is_disturbed(tmp_path):
@@ -167,7 +182,7 @@ def test_the_witness_does_not_take_real_time_throttling_for_a_machine_stall(tmp_
     reports = {"fifo": tmp_path / "fifo.json", "deadline": tmp_path / "deadline.json"}
     witnesses = [
         subprocess.Popen(
-            [witness, "--output", str(reports["fifo"]), "--duration", "6", "--sched-fifo", "99", "--mlockall"],
+            [witness, "--output", str(reports["fifo"]), "--duration", "9", "--sched-fifo", "99", "--mlockall"],
             stderr=subprocess.DEVNULL,
         ),
         subprocess.Popen(
@@ -176,7 +191,7 @@ def test_the_witness_does_not_take_real_time_throttling_for_a_machine_stall(tmp_
                 "--output",
                 str(reports["deadline"]),
                 "--duration",
-                "6",
+                "9",
                 "--sched-deadline",
                 "--sched-fifo",
                 "99",
@@ -186,7 +201,7 @@ def test_the_witness_does_not_take_real_time_throttling_for_a_machine_stall(tmp_
         ),
     ]
     time.sleep(1.0)
-    spinners = [subprocess.Popen([sys.executable, "-c", SPINNER, str(cpu), "3.5"]) for cpu in range(os.cpu_count())]
+    spinners = [subprocess.Popen([sys.executable, "-c", SPINNER, str(cpu), "6.5"]) for cpu in range(os.cpu_count())]
     for process in spinners + witnesses:
         assert process.wait(timeout=30) == 0
     fifo, deadline = (json.loads(reports[name].read_text()) for name in ("fifo", "deadline"))

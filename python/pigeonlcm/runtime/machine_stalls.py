@@ -13,7 +13,8 @@ import os
 from typing import Any, Dict, Optional
 
 WITNESS_FILE_NAME = "stall-witness.json"
-STALL_THRESHOLD_MS = 10
+# One period of the fastest loop (the rate loop's 4 ms): a stall that long can miss one of its deadlines.
+STALL_THRESHOLD_MS = 4
 # The machine disturbed a run when its stalls alone could break a timing budget of the tests: one
 # stall this long can miss the law's 50 ms deadline, or the stalls together would overrun this
 # share of the 4 ms rate-loop periods (half the tests' 1 % budget).
@@ -68,6 +69,18 @@ def read_machine_stalls(directory: str) -> Optional[Dict[str, Any]]:
         return None
     except (OSError, ValueError, KeyError, TypeError) as error:
         return {"error": f"{path}: {type(error).__name__}: {error}"}
+
+
+def deadlines_the_stalls_explain(stalls: Optional[Dict[str, Any]], period_ms: float, shortest_ms: float = 0.0) -> int:
+    """How many deadlines of a loop with this period the machine's stalls can have made it miss, at
+    most: a stall L ms late spans ceil(L / period) deadlines and can push the work of one more past
+    its deadline. Stalls shorter than shortest_ms count for none. Every CPU's stalls count, since a
+    loop's thread can run on any of them; 0 without a readable report."""
+    if not stalls or "error" in stalls:
+        return 0
+    return sum(
+        math.ceil(stall["late_ms"] / period_ms) + 1 for stall in stalls["stalls"] if stall["late_ms"] >= shortest_ms
+    )
 
 
 def describe_machine_stalls(stalls: Optional[Dict[str, Any]]) -> str:
