@@ -61,6 +61,9 @@ def check_claim(result: VariantResult) -> Tuple[bool, str]:
     return (not problems, "; ".join(problems))
 
 
+LAUNCHER_LOG_NAME = "launcher.log"
+
+
 def launch_available() -> Optional[Callable[..., Any]]:
     try:
         from pigeonlcm.runtime import launcher
@@ -84,7 +87,11 @@ def _run_launched(scenario: Scenario, seed: int, directory: str) -> Dict[str, An
         )
     from pigeonlcm.runtime.launch_options import LaunchOptions
 
-    result = launch(scenario, directory, LaunchOptions(seed=seed, plots=True))
+    # The launcher's own lines (progress, the summary table) go to a file: on the terminal they
+    # would tear the experiment's progress bar.
+    os.makedirs(directory, exist_ok=True)
+    with open(os.path.join(directory, LAUNCHER_LOG_NAME), "w", encoding="utf-8") as stream:
+        result = launch(scenario, directory, LaunchOptions(seed=seed, plots=True), stream=stream)
     summary = result.summary or {}
     metrics = dict(summary.get("metrics") or {})
     trajectories = os.path.join(directory, "trajectories.npz")
