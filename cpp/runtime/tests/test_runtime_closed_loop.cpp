@@ -70,10 +70,13 @@ void formation_matches_lockstep() {
               lockstep_separation, lockstep_clearance);
   CHECK(swarm.plant().flight_state() == FlightState::Flying || swarm.plant().flight_state() == FlightState::Ended);
   CHECK_NEAR(swarm.plant().flight_time(), 30.0, 0.002);
-  CHECK(runtime_error < 0.5);
-  CHECK_NEAR(runtime_error, lockstep_error, 0.2);
-  CHECK_NEAR(smallest_separation, lockstep_separation, 0.2);
-  CHECK_NEAR(smallest_clearance, lockstep_clearance, 0.2);
+  // The harness is deterministic (a simulated clock); runtime and lockstep differ by the messages'
+  // timing. Measured: error 0.013 against 0.033 m, separation 4.647 m in both, clearance 1.344
+  // against 1.350 m; the tolerances are 1.5-3x those differences.
+  CHECK(runtime_error < 0.05);
+  CHECK_NEAR(runtime_error, lockstep_error, 0.03);
+  CHECK_NEAR(smallest_separation, lockstep_separation, 0.01);
+  CHECK_NEAR(smallest_clearance, lockstep_clearance, 0.02);
   CHECK(smallest_separation >= 0.5);
   CHECK(smallest_clearance > 0.0);
   for (int i = 0; i < 4; ++i) {
@@ -101,7 +104,7 @@ void sensor_silence_recovers_during_hold() {
     largest_drift = std::fmax(largest_drift, (swarm.plant().vehicle_state(2).position - before_cut).norm());
   });
   std::printf("failsafe: held within %.2f m of the last position\n", largest_drift);
-  CHECK(largest_drift < 0.5);
+  CHECK(largest_drift < 0.15);  // measured 0.07 m
   CHECK(swarm.vehicle(2).mode() == VehicleMode::FailsafeHold);
   CHECK(swarm.vehicle(2).failsafe_recoveries() == 0);
   swarm.run_until(4.7);
@@ -112,7 +115,7 @@ void sensor_silence_recovers_during_hold() {
   const double error =
       (swarm.plant().vehicle_state(2).position - reference.reference(2, swarm.plant().flight_time()).position).norm();
   std::printf("failsafe: back in its slot within %.3f m\n", error);
-  CHECK(error < 0.1);
+  CHECK(error < 0.1);  // measured 0.037 m
   CHECK(swarm.vehicle(2).sensor_silence_episodes() == 1);
 }
 
@@ -144,7 +147,7 @@ void sensor_silence_latches_once_descending() {
   CHECK(swarm.vehicle(2).failsafe_recoveries() == 0);
   const double descended = z_at_descent - swarm.plant().vehicle_state(2).position.z();
   std::printf("failsafe: descended %.2f m in 2 s\n", descended);
-  CHECK_NEAR(descended, 1.0, 0.35);  // 0.5 m/s
+  CHECK_NEAR(descended, 1.0, 0.2);  // 0.5 m/s for 2 s; measured 1.07 m
   double worst_error_of_others = 0.0;
   const FormationReference reference(pigeon_test::four_square_config().formation);
   swarm.run_until(15.0, [&] {
@@ -157,12 +160,12 @@ void sensor_silence_latches_once_descending() {
   });
   // The landing vehicle says it left the formation: its neighbours do not follow it down.
   std::printf("failsafe: the others stayed within %.2f m of their slots\n", worst_error_of_others);
-  CHECK(worst_error_of_others < 0.3);
+  CHECK(worst_error_of_others < 0.15);  // measured 0.05 m
   CHECK(swarm.vehicle(2).mode() == VehicleMode::Landed);
   CHECK(swarm.plant().vehicle_state(2).position.z() < 0.1);
   const double landing_offset = (swarm.plant().vehicle_state(2).position.head<2>() - before_cut.head<2>()).norm();
   std::printf("failsafe: landed %.2f m from where the sensors failed\n", landing_offset);
-  CHECK(landing_offset < 0.6);
+  CHECK(landing_offset < 0.1);  // measured 0.02 m
   CHECK(swarm.vehicle(0).mode() == VehicleMode::Formation);
   CHECK(swarm.vehicle(2).sensor_silence_episodes() == silences);
 }
@@ -245,7 +248,7 @@ void a_restarted_vehicle_is_heard_again_and_rejoins() {
   CHECK(swarm.plant().stale_motor_episodes(3) == 1);  // the kill's, and no other
   CHECK(lowest_altitude > 1.9);                       // measured 1.979 m
   CHECK(largest_slot_error < 0.15);                   // measured 0.069 m, about half the bound
-  CHECK(distance_to_slot < 0.2);
+  CHECK(distance_to_slot < 0.15);                     // measured 0.069 m
   CHECK(smallest_separation >= 0.5);
 }
 
