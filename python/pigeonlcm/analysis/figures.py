@@ -41,6 +41,12 @@ def obstacle_patch(spec: "ObstacleSpec", centre_xy: np.ndarray, **style):
     return Circle((centre_xy[0], centre_xy[1]), spec.radius, **style)
 
 
+def avoidance_ring(spec: "ObstacleSpec", centre_xy: np.ndarray, avoidance_radius: float, line_width: float, label=None):
+    """The dotted outline at R_o from the obstacle's surface (its footprint radius plus R_o)."""
+    reach = spec.footprint_radius() + avoidance_radius
+    return Circle((centre_xy[0], centre_xy[1]), reach, fill=False, ls=":", lw=line_width, edgecolor="gray", label=label)
+
+
 def vehicle_colours(count: int):
     from matplotlib import colormaps
 

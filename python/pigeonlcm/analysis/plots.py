@@ -9,9 +9,15 @@ import os
 from typing import TYPE_CHECKING, List, Optional
 
 import numpy as np
-from matplotlib.patches import Circle
 
-from pigeonlcm.analysis.figures import avoidance_spans, finish_plot, new_figure, obstacle_patch, vehicle_colours
+from pigeonlcm.analysis.figures import (
+    avoidance_ring,
+    avoidance_spans,
+    finish_plot,
+    new_figure,
+    obstacle_patch,
+    vehicle_colours,
+)
 from pigeonlcm.analysis.metrics import (
     FORMATION_ERROR_THRESHOLD,
     RECOVERY_HOLD_TIME,
@@ -53,18 +59,8 @@ def plot_top_view(result: "SimulationResult", path: str, avoidance_radius: Optio
         else:
             axes.add_patch(obstacle_patch(spec, start, facecolor="dimgray", alpha=0.6, edgecolor="black", label=label))
         if avoidance_radius is not None:
-            reach = spec.footprint_radius() + avoidance_radius
-            axes.add_patch(
-                Circle(
-                    (start[0], start[1]),
-                    reach,
-                    fill=False,
-                    ls=":",
-                    lw=0.8,
-                    edgecolor="gray",
-                    label="R_o from the surface" if index == 0 else None,
-                )
-            )
+            ring_label = "R_o from the surface" if index == 0 else None
+            axes.add_patch(avoidance_ring(spec, start, avoidance_radius, 0.8, ring_label))
         axes.plot(
             start[0],
             start[1],

@@ -17,7 +17,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle
 
-from pigeonlcm.analysis.figures import avoidance_spans, compact_png, obstacle_patch, vehicle_colours
+from pigeonlcm.analysis.figures import avoidance_ring, avoidance_spans, compact_png, obstacle_patch, vehicle_colours
 from pigeonlcm.analysis.metrics import FORMATION_ERROR_THRESHOLD, avoidance_active, minimum_pair_distances
 
 if TYPE_CHECKING:
@@ -111,18 +111,8 @@ def draw_top_view(
                 )
             )
         if avoidance_radius is not None and not moved:
-            reach = spec.footprint_radius() + avoidance_radius
-            axes.add_patch(
-                Circle(
-                    (start[0], start[1]),
-                    reach,
-                    fill=False,
-                    ls=":",
-                    lw=0.7,
-                    edgecolor="gray",
-                    label="R_o from the surface" if first else None,
-                )
-            )
+            ring_label = "R_o from the surface" if first else None
+            axes.add_patch(avoidance_ring(spec, start, avoidance_radius, 0.7, ring_label))
         axes.plot(
             start[0],
             start[1],
