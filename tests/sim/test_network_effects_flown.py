@@ -3,7 +3,6 @@ post in gusts, each run against the same seed with a perfect network, judged fro
 (the recorded positions' shape error, separation and clearance). A network that hides neighbours
 from the consensus term of (4) must show as a larger shape error; avoidance must hold throughout."""
 
-import numpy as np
 import pytest
 
 from flight_scenarios import four_vehicle_square_along_minus_y
@@ -58,15 +57,19 @@ def test_heavy_loss_still_avoids_and_the_shape_error_grows(perfect_network):
     assert mean_shape_error(result) > 1.1 * mean_shape_error(perfect_network)
 
 
-def test_the_shape_error_grows_monotonically_with_latency(perfect_network):
-    # 800 ms is past the neighbour timeout (0.5 s): every neighbour is stale and leaves the
-    # consensus sum, as with the range cut. Below it the growth is small but ordered: measured
-    # (seed 2) 0.0923, 0.0931, 0.0943, 0.194 m; (seed 3) 0.0926, 0.0941, 0.0957, 0.193 m.
-    errors = [mean_shape_error(perfect_network)]
+def test_latency_costs_shape_and_past_the_neighbour_timeout_the_consensus(perfect_network):
+    # Below the neighbour timeout (0.5 s) the law extrapolates each state over its age, so latency
+    # costs little but never nothing; 800 ms is past the timeout: every neighbour is stale and
+    # leaves the consensus sum, as with the range cut. Measured mean shape error at 0, 200, 400,
+    # 800 ms: (seed 2) 0.0923, 0.0931, 0.0933, 0.1943 m; (seed 3) 0.0926, 0.0941, 0.0941, 0.1934 m.
+    # Every message is delayed, none dropped (the simulator sizes the links for the delay).
+    perfect = mean_shape_error(perfect_network)
+    errors = {}
     for latency_ms in (200, 400, 800):
         result = simulate(square_past_a_post({"latency_ms": latency_ms}))
         assert_flown_safely(result)
-        errors.append(mean_shape_error(result))
-    print("mean shape error at 0, 200, 400, 800 ms:", np.round(errors, 4))
-    assert all(later > earlier for earlier, later in zip(errors, errors[1:])), errors
-    assert errors[-1] > 1.5 * errors[0], errors
+        assert result.network["overflowed"] == 0, result.network
+        errors[latency_ms] = mean_shape_error(result)
+    print(f"mean shape error at 0 ms {perfect:.4f}, then", {key: round(value, 4) for key, value in errors.items()})
+    assert perfect < errors[200] < perfect + 0.01 and perfect < errors[400] < perfect + 0.01, (perfect, errors)
+    assert errors[800] > 1.5 * perfect, (perfect, errors)

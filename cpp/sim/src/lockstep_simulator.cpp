@@ -71,7 +71,8 @@ LockstepSimulator::LockstepSimulator(const SimulationConfig& config)
     : config_(validated(config)),
       formation_(config.formation),
       obstacles_(config.obstacles),
-      network_(config.network, config.vehicle_count, mix_seed(config.seed, 1)),
+      network_(config.network, config.vehicle_count, mix_seed(config.seed, 1),
+               in_flight_bound(config.network, kLawLoopHz)),
       wind_(config.wind, mix_seed(config.seed, 2)),
       obstacle_inputs_(config.obstacles.size()),
       true_positions_(static_cast<std::size_t>(config.vehicle_count)) {

@@ -97,6 +97,15 @@ std::string validate(const NetworkParameters& parameters) {
   return {};
 }
 
+int in_flight_bound(const NetworkParameters& parameters, double broadcast_rate_hz) noexcept {
+  constexpr int kDefaultBound = 8, kLargestBound = 65535;
+  const double longest_delay = parameters.latency + 4.0 * parameters.jitter;
+  if (!(longest_delay > 0.0) || !(broadcast_rate_hz > 0.0)) return kDefaultBound;
+  const double needed = std::ceil(longest_delay * broadcast_rate_hz) + 2.0;
+  if (!(needed < kLargestBound)) return kLargestBound;
+  return std::max(kDefaultBound, static_cast<int>(needed));
+}
+
 NetworkModel::NetworkModel(const NetworkParameters& parameters, int vehicle_count, std::uint64_t seed,
                            int max_in_flight_per_link)
     : parameters_(parameters),

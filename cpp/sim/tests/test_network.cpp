@@ -289,6 +289,42 @@ void test_overflow() {
   CHECK(counters_add_up(network.counters(), 0));
 }
 
+// The bound the simulator asks for: enough for every message of a 20 Hz stream to be delayed by
+// latency + 4 jitter without any being dropped, and never below the default.
+void test_in_flight_bound_delays_instead_of_dropping() {
+  NetworkParameters parameters;
+  CHECK(in_flight_bound(parameters, 20.0) == 8);
+  parameters.latency = 0.8;
+  CHECK(in_flight_bound(parameters, 20.0) == 18);  // ceil(0.8 * 20) + 2
+  parameters.jitter = 0.05;
+  CHECK(in_flight_bound(parameters, 20.0) == 22);  // ceil(1.0 * 20) + 2
+  parameters.latency = 1e9;
+  CHECK(in_flight_bound(parameters, 20.0) == 65535);
+  parameters.latency = 0.8;
+  parameters.jitter = 0.05;
+  NetworkModel network(parameters, 3, 7, in_flight_bound(parameters, 20.0));
+  std::uint64_t delivered = 0;
+  for (int tick = 0; tick < 400; ++tick) {
+    const double now = tick / 20.0;
+    for (int sender = 0; sender < 3; ++sender) {
+      network.broadcast(message_from(sender, static_cast<std::uint64_t>(tick), now), nullptr, now);
+    }
+    network.deliver(now, [&](int, const NeighbourMessage&) { ++delivered; });
+  }
+  std::printf("in-flight bound 22 at 0.8 s +- 0.05 s: %llu delivered, %llu overflowed\n",
+              static_cast<unsigned long long>(delivered),
+              static_cast<unsigned long long>(network.counters().overflowed));
+  CHECK(network.counters().overflowed == 0);
+  CHECK(delivered > 3 * 2 * 370);
+  NetworkModel default_bound(parameters, 3, 7);  // what the simulator used to ask for: 8
+  for (int tick = 0; tick < 400; ++tick) {
+    const double now = tick / 20.0;
+    default_bound.broadcast(message_from(0, static_cast<std::uint64_t>(tick), now), nullptr, now);
+    default_bound.deliver(now, [](int, const NeighbourMessage&) {});
+  }
+  CHECK(default_bound.counters().overflowed > 0);
+}
+
 // With jitter, one deliver() call must hand each receiver its messages in delivery-time order. A
 // link's delay does not depend on when or after what else it was sent, so a probe model fed the
 // same broadcasts one at a time, far apart, measures each delay on a fine grid.
@@ -401,6 +437,7 @@ int main() {
   test_burst_loss();
   test_range();
   test_overflow();
+  test_in_flight_bound_delays_instead_of_dropping();
   test_jittered_order();
   test_determinism_and_counters();
   return pigeon_test::test_exit_code();

@@ -39,6 +39,11 @@ struct NetworkCounters {
   std::uint64_t overflowed = 0;  // more in flight than preallocated
 };
 
+// How many messages one link must hold at once so that messages broadcast at broadcast_rate_hz
+// are delayed, not dropped, by the parameters' latency and jitter (up to latency + 4 jitter): the
+// default 8 when that is enough, at most 65535.
+int in_flight_bound(const NetworkParameters& parameters, double broadcast_rate_hz) noexcept;
+
 class NetworkModel {
  public:
   // max_in_flight_per_link bounds how many messages one link holds at once.
