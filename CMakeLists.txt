@@ -22,6 +22,8 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fcl REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)
+# libsodium: the runtime's message authentication (docs/security.md)
+pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
 
 include(cmake/lcmtypes.cmake)
 pigeon_generate_lcmtypes(PIGEON_LCM_CPP_DIR PIGEON_LCM_PYTHON_DIR)
@@ -29,7 +31,7 @@ pigeon_generate_lcmtypes(PIGEON_LCM_CPP_DIR PIGEON_LCM_PYTHON_DIR)
 include(cmake/lcmtypes_java.cmake)
 
 # The C++ core in three layers, each including only the ones below it:
-#   control (Eigen) <- sim (adds FCL) <- runtime (adds LCM, nlohmann-json).
+#   control (Eigen) <- sim (adds FCL) <- runtime (adds LCM, libsodium, nlohmann-json).
 include(cmake/layer_targets.cmake)
 if(PIGEON_BUILD_TESTS)
   enable_testing()

@@ -4,10 +4,12 @@
 #include "register_bindings.hpp"
 
 PYBIND11_MODULE(_core, module) {
-  module.doc() = "C++ core of pigeonlcm: control law, cascade, plant, obstacles, network, simulator";
+  module.doc() =
+      "C++ core of pigeonlcm: control law, cascade, plant, obstacles, network, simulator, message authentication";
   pigeon::bindings::register_law(module);
   pigeon::bindings::register_plant(module);
   pigeon::bindings::register_geometry(module);
   pigeon::bindings::register_network(module);
   pigeon::bindings::register_simulator(module);
+  pigeon::bindings::register_authentication(module);
 }

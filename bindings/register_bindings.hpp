@@ -5,10 +5,11 @@
 
 namespace pigeon::bindings {
 
-void register_law(pybind11::module_& module);        // law_bindings.cpp
-void register_plant(pybind11::module_& module);      // plant_bindings.cpp: plant, mixer, cascade, sensors, wind
-void register_geometry(pybind11::module_& module);   // geometry_bindings.cpp: obstacles
-void register_network(pybind11::module_& module);    // network_bindings.cpp
-void register_simulator(pybind11::module_& module);  // simulator_bindings.cpp
+void register_law(pybind11::module_& module);             // law_bindings.cpp
+void register_plant(pybind11::module_& module);           // plant_bindings.cpp: plant, mixer, cascade, sensors, wind
+void register_geometry(pybind11::module_& module);        // geometry_bindings.cpp: obstacles
+void register_network(pybind11::module_& module);         // network_bindings.cpp
+void register_simulator(pybind11::module_& module);       // simulator_bindings.cpp
+void register_authentication(pybind11::module_& module);  // authentication_bindings.cpp: keys, tags
 
 }  // namespace pigeon::bindings

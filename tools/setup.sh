@@ -7,7 +7,7 @@ cd "$(dirname "$0")/.."
 
 debian_packages=(
   build-essential pkg-config cmake ninja-build ccache python3-dev python3-venv
-  libeigen3-dev libfcl-dev liblcm-dev liblcm-bin libglib2.0-dev nlohmann-json3-dev iproute2
+  libeigen3-dev libfcl-dev liblcm-dev liblcm-bin libglib2.0-dev nlohmann-json3-dev libsodium-dev iproute2
   clang-format
   # for tests that would otherwise skip: the live spy view in a terminal, and pigeon_msgs.jar for
   # lcm-spy (built at configure time when javac and lcm.jar are found; ~270 MB, the JDK)

@@ -19,7 +19,8 @@ namespace {
 const char* kUsage =
     "usage: pigeon-plant-node --config FILE.json [--lcm-url URL] [--monitor-url URL] [--vehicle-url-template T]\n"
     "                         [--autostart]\n"
-    "                         [--realtime] [--sched-fifo PRIO] [--mlockall] [--cpu N] [--cpu-dma-latency US]\n";
+    "                         [--realtime] [--sched-fifo PRIO] [--mlockall] [--cpu N] [--cpu-dma-latency US]\n"
+    "                         [--key-dir DIR | --no-auth]\n";
 
 struct MotorSubscription {
   pigeon::PlantRuntime* runtime;
@@ -33,7 +34,8 @@ void on_motors(const lcm_recv_buf_t* buffer, const char*, void* user) {
 }
 
 void on_command(const lcm_recv_buf_t* buffer, const char*, void* user) {
-  static_cast<pigeon::PlantRuntime*>(user)->receive_command(buffer->data, static_cast<int>(buffer->data_size));
+  static_cast<pigeon::PlantRuntime*>(user)->receive_command(buffer->data, static_cast<int>(buffer->data_size),
+                                                            pigeon::realtime_now_utime());
 }
 
 pigeon::RuntimeTime time_now() {
@@ -48,11 +50,12 @@ int main(int argc, char** argv) {
   RealtimeOptions realtime_options;
   std::string shared_url, monitor_url, url_template;
   bool autostart = false;
+  AuthenticationKeys keys;
   try {
     const CommandLine command_line(
         argc, argv,
-        {"config", "lcm-url", "monitor-url", "vehicle-url-template", "sched-fifo", "cpu", "cpu-dma-latency"},
-        {"autostart", "realtime", "mlockall", "help"});
+        {"config", "lcm-url", "monitor-url", "vehicle-url-template", "sched-fifo", "cpu", "cpu-dma-latency", "key-dir"},
+        {"autostart", "realtime", "mlockall", "no-auth", "help"});
     if (command_line.has("help")) {
       std::fputs(kUsage, stdout);
       return 0;
@@ -63,6 +66,7 @@ int main(int argc, char** argv) {
     monitor_url = command_line.value("monitor-url", kDefaultMonitorUrl);
     url_template = command_line.value("vehicle-url-template", kDefaultVehicleUrlTemplate);
     autostart = command_line.has("autostart");
+    keys = authentication_keys_from(command_line, "pigeon-plant-node");
   } catch (const std::exception& error) {
     std::fprintf(stderr, "pigeon-plant-node: %s\n%s", error.what(), kUsage);
     return 2;
@@ -73,7 +77,7 @@ int main(int argc, char** argv) {
   // Before any thread exists, so that the receive threads inherit their scheduling.
   RealtimeStatus realtime = prepare_process_for_realtime(realtime_options);
   try {
-    PlantRuntime runtime(config, autostart);
+    PlantRuntime runtime(config, autostart, PlantSafetyParameters(), keys);
     const int count = config.vehicle_count;
     std::vector<std::unique_ptr<LcmEndpoint>> owned;
     owned.emplace_back(new LcmEndpoint(shared_url));

@@ -17,7 +17,8 @@ namespace {
 const char* kUsage =
     "usage: pigeon-vehicle-node --id I --config FILE.json [--lcm-url URL] [--monitor-url URL] [--vehicle-url-template "
     "T]\n"
-    "                           [--realtime] [--sched-fifo PRIO] [--mlockall] [--cpu N] [--cpu-dma-latency US]\n";
+    "                           [--realtime] [--sched-fifo PRIO] [--mlockall] [--cpu N] [--cpu-dma-latency US]\n"
+    "                         [--key-dir DIR | --no-auth]\n";
 
 struct Subscription {
   pigeon::VehicleRuntime* runtime;
@@ -32,9 +33,13 @@ void on_message(const lcm_recv_buf_t* buffer, const char*, void* user) {
   const int size = static_cast<int>(buffer->data_size);
   switch (subscription->kind) {
     case kSensors: subscription->runtime->receive_sensors(buffer->data, size, receive_time); break;
-    case kNeighbours: subscription->runtime->receive_neighbour_state(buffer->data, size); break;
-    case kObstacles: subscription->runtime->receive_obstacles(buffer->data, size, receive_time); break;
-    case kCommands: subscription->runtime->receive_command(buffer->data, size); break;
+    case kNeighbours:
+      subscription->runtime->receive_neighbour_state(buffer->data, size, pigeon::realtime_now_utime());
+      break;
+    case kObstacles:
+      subscription->runtime->receive_obstacles(buffer->data, size, receive_time, pigeon::realtime_now_utime());
+      break;
+    case kCommands: subscription->runtime->receive_command(buffer->data, size, pigeon::realtime_now_utime()); break;
   }
 }
 
@@ -61,11 +66,12 @@ int main(int argc, char** argv) {
   SimulationConfig config;
   RealtimeOptions realtime_options;
   std::string shared_url, monitor_url, vehicle_url_value;
+  AuthenticationKeys keys;
   try {
-    const CommandLine command_line(
-        argc, argv,
-        {"id", "config", "lcm-url", "monitor-url", "vehicle-url-template", "sched-fifo", "cpu", "cpu-dma-latency"},
-        {"realtime", "mlockall", "help"});
+    const CommandLine command_line(argc, argv,
+                                   {"id", "config", "lcm-url", "monitor-url", "vehicle-url-template", "sched-fifo",
+                                    "cpu", "cpu-dma-latency", "key-dir"},
+                                   {"realtime", "mlockall", "no-auth", "help"});
     if (command_line.has("help")) {
       std::fputs(kUsage, stdout);
       return 0;
@@ -76,6 +82,7 @@ int main(int argc, char** argv) {
     realtime_options = realtime_options_from(command_line);
     shared_url = command_line.value("lcm-url", kDefaultSharedUrl);
     monitor_url = command_line.value("monitor-url", kDefaultMonitorUrl);
+    keys = authentication_keys_from(command_line, "pigeon-vehicle-node");
     vehicle_url_value = vehicle_url(command_line.value("vehicle-url-template", kDefaultVehicleUrlTemplate), id);
   } catch (const std::exception& error) {
     std::fprintf(stderr, "pigeon-vehicle-node: %s\n%s", error.what(), kUsage);
@@ -87,7 +94,7 @@ int main(int argc, char** argv) {
   // Before any thread exists, so that the receive threads inherit their scheduling.
   RealtimeStatus realtime = prepare_process_for_realtime(realtime_options);
   try {
-    VehicleRuntime runtime(config, id);
+    VehicleRuntime runtime(config, id, VehicleSafetyParameters(), keys);
     LcmEndpoint shared(shared_url);
     LcmEndpoint own(vehicle_url_value);
     LcmEndpoint monitor(monitor_url);                      // published to only: never joined, so never woken by it
@@ -146,13 +153,16 @@ int main(int argc, char** argv) {
         stderr,
         "pigeon-vehicle-node %d: mode %s; neighbour messages accepted %llu, rejected %llu (non-finite %llu, "
         "unknown sender %llu, duplicate %llu, older %llu, malformed %llu); neighbour restarts %llu; "
-        "sensor silences %llu\n",
+        "sensor silences %llu; authentication %s: rejected unauthenticated %llu, bad tag %llu, replay %llu\n",
         id, vehicle_mode_name(runtime.mode()), static_cast<unsigned long long>(counters.accepted),
         static_cast<unsigned long long>(counters.rejected()), static_cast<unsigned long long>(counters.non_finite),
         static_cast<unsigned long long>(counters.unknown_sender), static_cast<unsigned long long>(counters.duplicate),
         static_cast<unsigned long long>(counters.older_sequence), static_cast<unsigned long long>(counters.malformed),
         static_cast<unsigned long long>(counters.sender_restarts),
-        static_cast<unsigned long long>(runtime.sensor_silence_episodes()));
+        static_cast<unsigned long long>(runtime.sensor_silence_episodes()), keys.enabled ? "on" : "OFF",
+        static_cast<unsigned long long>(runtime.authentication_counters().unauthenticated),
+        static_cast<unsigned long long>(runtime.authentication_counters().bad_tag),
+        static_cast<unsigned long long>(runtime.authentication_counters().replay));
     if (receive_thread.failed()) {
       std::fprintf(stderr, "pigeon-vehicle-node %d: the LCM receive thread failed\n", id);
       return 1;

@@ -19,6 +19,6 @@ add_dependencies(pigeon_lcm_messages pigeon_lcmtypes)
 
 pigeon_add_layer_library(pigeon_runtime runtime)
 # lcm_transport.hpp includes <lcm/lcm.h>, so LCM is public; nlohmann-json is header-only and used
-# only in our sources.
-target_link_libraries(pigeon_runtime PUBLIC pigeon_sim PkgConfig::LCM PRIVATE pigeon_lcm_messages)
+# only in our sources, as is libsodium (message_authentication.cpp).
+target_link_libraries(pigeon_runtime PUBLIC pigeon_sim PkgConfig::LCM PRIVATE pigeon_lcm_messages PkgConfig::SODIUM)
 add_dependencies(pigeon_runtime pigeon_lcmtypes)

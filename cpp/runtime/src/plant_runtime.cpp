@@ -69,10 +69,13 @@ std::int8_t shape_code(ObstacleShape shape) {
 }  // namespace
 
 struct PlantRuntime::Implementation {
-  Implementation(const SimulationConfig& config_in, bool autostart_in, const PlantSafetyParameters& safety_in)
+  Implementation(const SimulationConfig& config_in, bool autostart_in, const PlantSafetyParameters& safety_in,
+                 const AuthenticationKeys& keys_in)
       : config(checked(config_in)),
         autostart(autostart_in),
         safety(safety_in),
+        keys(keys_in),
+        authentication(keys_in),
         vehicle_count(config.vehicle_count),
         formation(config.formation),
         obstacles(config.obstacles),
@@ -131,6 +134,9 @@ struct PlantRuntime::Implementation {
     stop_message.sender_id = -2;
     stop_message.command = pigeon_msgs::command_t::STOP;
     stop_message.target_id = -1;
+    stop_message.version = 2;
+    // The launcher takes the plant's STOP on its swarm tag; the vehicles wait for the station's.
+    stop_message.auth_kind = keys.enabled ? pigeon_msgs::command_t::AUTH_SWARM_MAC : pigeon_msgs::command_t::AUTH_NONE;
     stop_buffer.reserve_for(stop_message);
     const char* loop_names[] = {"physics"};
     prepare_loop_timing(&loop_timing_message, -1, loop_names, 1);
@@ -236,13 +242,17 @@ struct PlantRuntime::Implementation {
       copy_vector(obstacles.velocity(k), o.velocity[k]);
       o.horizontal_radius[k] = obstacles.horizontal_radius(k);
     }
-    if (obstacle_buffer.encode(o)) obstacle_buffer.add_to(&physics_out, kSharedEndpoint, kObstaclesChannel);
+    o.auth_tag_length = keys.enabled ? kSwarmTagBytes : 0;
+    if (obstacle_buffer.encode_tagged(o, keys, kObstaclesChannel, kSwarmTagBytes))
+      obstacle_buffer.add_to(&physics_out, kSharedEndpoint, kObstaclesChannel);
   }
 
   void add_stop(const RuntimeTime& now) noexcept {
     stop_message.utime = now.utime;
+    if (stop_message.sender_start_utime == 0) stop_message.sender_start_utime = now.utime;
     stop_message.sequence = stop_sequence++;
-    if (stop_buffer.encode(stop_message)) stop_buffer.add_to(&physics_out, kSharedEndpoint, kCommandChannel);
+    if (stop_buffer.encode_tagged(stop_message, keys, kCommandChannel, kCommandTagCapacity))
+      stop_buffer.add_to(&physics_out, kSharedEndpoint, kCommandChannel);
   }
 
   Vector4 applied_thrust(int vehicle) const noexcept {
@@ -254,6 +264,8 @@ struct PlantRuntime::Implementation {
   const SimulationConfig config;
   const bool autostart;
   const PlantSafetyParameters safety;
+  const AuthenticationKeys keys;
+  ReceiveAuthentication authentication;
   const int vehicle_count;
   FormationReference formation;
   ObstacleField obstacles;
@@ -304,8 +316,9 @@ struct PlantRuntime::Implementation {
   OutgoingMessages physics_out, status_out;
 };
 
-PlantRuntime::PlantRuntime(const SimulationConfig& config, bool autostart, const PlantSafetyParameters& safety)
-    : implementation_(new Implementation(config, autostart, safety)) {}
+PlantRuntime::PlantRuntime(const SimulationConfig& config, bool autostart, const PlantSafetyParameters& safety,
+                           const AuthenticationKeys& keys)
+    : implementation_(new Implementation(config, autostart, safety, keys)) {}
 
 PlantRuntime::~PlantRuntime() = default;
 
@@ -331,14 +344,18 @@ void PlantRuntime::receive_motors(int vehicle, const void* data, int size, doubl
   s.motor_commands_received[vehicle].fetch_add(1, std::memory_order_relaxed);
 }
 
-void PlantRuntime::receive_command(const void* data, int size) noexcept {
+void PlantRuntime::receive_command(const void* data, int size, std::int64_t receive_utime) noexcept {
   Implementation& s = *implementation_;
   pigeon_msgs::command_t& m = s.command_decode;
-  if (decode_message(&m, data, size) < 0) return;
+  const int decoded = decode_message(&m, data, size);
+  if (decoded < 0 || m.sender_id == -2) return;  // -2: its own STOP heard back
+  if (!s.authentication.accept_station_command(kCommandChannel, static_cast<const unsigned char*>(data), size, decoded,
+                                               m.auth_kind, m.utime, m.sender_start_utime, m.sequence, receive_utime)) {
+    return;
+  }
   if (m.command == pigeon_msgs::command_t::START) s.start_requested.store(true, std::memory_order_relaxed);
   // The plant's own STOP at the end comes back on the same group: only a STOP from elsewhere ends it early.
-  if (m.command == pigeon_msgs::command_t::STOP && m.sender_id != -2)
-    s.stop_received.store(true, std::memory_order_relaxed);
+  if (m.command == pigeon_msgs::command_t::STOP) s.stop_received.store(true, std::memory_order_relaxed);
 }
 
 const OutgoingMessages& PlantRuntime::physics_step(const RuntimeTime& now) noexcept {

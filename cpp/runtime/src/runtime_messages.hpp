@@ -10,6 +10,7 @@
 #include "pigeon/lcm_transport.hpp"
 #include "pigeon/loop_timing_histogram.hpp"
 #include "pigeon/math_types.hpp"
+#include "pigeon/message_authentication.hpp"
 #include "pigeon/realtime_options.hpp"
 #include "pigeon_msgs/heartbeat_t.hpp"
 #include "pigeon_msgs/loop_timing_t.hpp"
@@ -36,6 +37,15 @@ class EncodedMessage {
   // Adds the encoded message to the list (nothing when the last encode failed).
   void add_to(OutgoingMessages* messages, int endpoint, const char* channel) const noexcept {
     if (size_ > 0) messages->add(endpoint, channel, bytes_.data(), size_);
+  }
+  // Encodes, then writes the swarm tag over the last tag_capacity bytes (keys enabled) or leaves
+  // them as encoded (disabled).
+  template <typename Message>
+  bool encode_tagged(const Message& message, const AuthenticationKeys& keys, const char* channel,
+                     int tag_capacity) noexcept {
+    if (!encode(message)) return false;
+    if (keys.enabled && !write_swarm_tag(keys, channel, bytes_.data(), size_, tag_capacity)) size_ = 0;
+    return size_ > 0;
   }
   const unsigned char* data() const noexcept { return bytes_.data(); }
   int size() const noexcept { return size_; }

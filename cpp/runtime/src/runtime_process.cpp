@@ -2,6 +2,7 @@
 #include "pigeon/runtime_process.hpp"
 
 #include <csignal>
+#include <cstdio>
 #include <stdexcept>
 
 namespace pigeon {
@@ -103,6 +104,19 @@ RealtimeOptions realtime_options_from(const CommandLine& command_line) {
   options.cpu = command_line.integer("cpu", -1, 0, 1023);
   options.cpu_dma_latency_us = command_line.integer("cpu-dma-latency", realtime ? 0 : -1, 0, 1000000);
   return options;
+}
+
+AuthenticationKeys authentication_keys_from(const CommandLine& command_line, const char* process_name) {
+  if (command_line.has("key-dir") && command_line.has("no-auth"))
+    throw std::invalid_argument("--key-dir and --no-auth: give one, not both");
+  if (command_line.has("key-dir")) return load_authentication_keys(command_line.value("key-dir"), false);
+  if (!command_line.has("no-auth")) {
+    std::fprintf(stderr,
+                 "%s: WARNING: no --key-dir: flying UNAUTHENTICATED; any host on the group can move, land or stop "
+                 "this vehicle\n",
+                 process_name);
+  }
+  return AuthenticationKeys();
 }
 
 void install_stop_signal_handlers(std::atomic<bool>* stop) {

@@ -86,10 +86,13 @@ const SimulationConfig& checked(const SimulationConfig& config, int vehicle_id) 
 }  // namespace
 
 struct VehicleRuntime::Implementation {
-  Implementation(const SimulationConfig& config_in, int id_in, const VehicleSafetyParameters& safety_in)
+  Implementation(const SimulationConfig& config_in, int id_in, const VehicleSafetyParameters& safety_in,
+                 const AuthenticationKeys& keys_in)
       : config(checked(config_in, id_in)),
         id(id_in),
         safety(safety_in),
+        keys(keys_in),
+        authentication(keys_in),
         formation(config.formation),
         cascade(config.vehicle, config.cascade),
         law(config.law),
@@ -226,11 +229,30 @@ struct VehicleRuntime::Implementation {
     t.sensor_samples_rejected = static_cast<std::int64_t>(sensor_samples_rejected.load(std::memory_order_relaxed));
     t.sensor_silence_episodes = static_cast<std::int64_t>(mode_logic.sensor_silence_episodes());
     t.obstacle_lists_received = static_cast<std::int64_t>(obstacle_lists_received.load(std::memory_order_relaxed));
+    const AuthenticationCounters authentication_counts = authentication.counters();
+    t.rejected_unauthenticated = static_cast<std::int64_t>(authentication_counts.unauthenticated);
+    t.rejected_bad_tag = static_cast<std::int64_t>(authentication_counts.bad_tag);
+    t.rejected_replay = static_cast<std::int64_t>(authentication_counts.replay);
+    t.authentication_enabled = keys.enabled;
+  }
+
+  // With authentication on, an authentic list older than the last taken is a replay (the plant
+  // never restarts within a flight). Receive thread.
+  bool obstacle_sequence_later(std::int64_t sequence) noexcept {
+    if (!keys.enabled) return true;
+    if (sequence <= last_obstacle_sequence) {
+      authentication.count_replay();
+      return false;
+    }
+    last_obstacle_sequence = sequence;
+    return true;
   }
 
   const SimulationConfig config;
   const int id;
   const VehicleSafetyParameters safety;
+  const AuthenticationKeys keys;
+  ReceiveAuthentication authentication;
   FormationReference formation;
   VehicleCascade cascade;
   FormationAvoidanceLaw law;
@@ -250,6 +272,7 @@ struct VehicleRuntime::Implementation {
   std::atomic<std::uint64_t> obstacle_lists_received{0};
   // Receive-thread scratch.
   std::int64_t last_sensor_sequence = -1;
+  std::int64_t last_obstacle_sequence = -1;  // authenticated lists only: a replayed list is not later
   pigeon_msgs::sensor_sample_t sensor_decode;
   pigeon_msgs::neighbour_state_t neighbour_decode;
   pigeon_msgs::obstacle_list_t obstacle_decode;
@@ -282,8 +305,9 @@ struct VehicleRuntime::Implementation {
   OutgoingMessages law_out, attitude_out, rate_out, status_out;
 };
 
-VehicleRuntime::VehicleRuntime(const SimulationConfig& config, int vehicle_id, const VehicleSafetyParameters& safety)
-    : implementation_(new Implementation(config, vehicle_id, safety)) {}
+VehicleRuntime::VehicleRuntime(const SimulationConfig& config, int vehicle_id, const VehicleSafetyParameters& safety,
+                               const AuthenticationKeys& keys)
+    : implementation_(new Implementation(config, vehicle_id, safety, keys)) {}
 
 VehicleRuntime::~VehicleRuntime() = default;
 
@@ -313,11 +337,18 @@ void VehicleRuntime::receive_sensors(const void* data, int size, double receive_
   s.sensor_samples_received.fetch_add(1, std::memory_order_relaxed);
 }
 
-void VehicleRuntime::receive_neighbour_state(const void* data, int size) noexcept {
+void VehicleRuntime::receive_neighbour_state(const void* data, int size, std::int64_t receive_utime) noexcept {
   Implementation& s = *implementation_;
   pigeon_msgs::neighbour_state_t& m = s.neighbour_decode;
-  if (decode_message(&m, data, size) < 0 || m.auth_tag_length < 0 || m.auth_tag_length > 32) {
+  const int decoded = decode_message(&m, data, size);
+  if (decoded < 0 || m.auth_tag_length < 0 || m.auth_tag_length > 32) {
     s.table.count_malformed();
+    return;
+  }
+  // Our own broadcast heard back goes to the table unchecked, which ignores it.
+  if (m.sender_id != s.id && !s.authentication.accept_swarm_message(
+                                 kNeighbourStateChannel, static_cast<const unsigned char*>(data), size, decoded,
+                                 m.auth_tag_length, m.utime, m.sender_start_utime, receive_utime)) {
     return;
   }
   NeighbourReport report;
@@ -335,11 +366,17 @@ void VehicleRuntime::receive_neighbour_state(const void* data, int size) noexcep
   s.table.offer(report);
 }
 
-void VehicleRuntime::receive_obstacles(const void* data, int size, double /*receive_time*/) noexcept {
+void VehicleRuntime::receive_obstacles(const void* data, int size, double /*receive_time*/,
+                                       std::int64_t receive_utime) noexcept {
   Implementation& s = *implementation_;
   pigeon_msgs::obstacle_list_t& m = s.obstacle_decode;
-  if (decode_message(&m, data, size) < 0 || m.obstacle_count < 0 || m.obstacle_count > kRuntimeMaxObstacles ||
-      !std::isfinite(m.flight_time)) {
+  const int decoded = decode_message(&m, data, size);
+  if (decoded < 0 || m.obstacle_count < 0 || m.obstacle_count > kRuntimeMaxObstacles || !std::isfinite(m.flight_time)) {
+    return;
+  }
+  if (!s.authentication.accept_swarm_message(kObstaclesChannel, static_cast<const unsigned char*>(data), size, decoded,
+                                             m.auth_tag_length, m.utime, 0, receive_utime) ||
+      !s.obstacle_sequence_later(m.sequence)) {
     return;
   }
   ObstacleHandover& h = s.obstacle_staging;
@@ -362,10 +399,18 @@ void VehicleRuntime::receive_obstacles(const void* data, int size, double /*rece
   s.obstacle_lists_received.fetch_add(1, std::memory_order_relaxed);
 }
 
-void VehicleRuntime::receive_command(const void* data, int size) noexcept {
+void VehicleRuntime::receive_command(const void* data, int size, std::int64_t receive_utime) noexcept {
   Implementation& s = *implementation_;
   pigeon_msgs::command_t& m = s.command_decode;
-  if (decode_message(&m, data, size) < 0) return;
+  const int decoded = decode_message(&m, data, size);
+  // -2: the plant's STOP at the scenario's end. Authenticated, it is the launcher's to act on (it
+  // then sends its own, signed), so a vehicle neither checks nor counts it; unauthenticated, it stops
+  // the vehicle as any STOP does.
+  if (decoded < 0 || (m.sender_id == -2 && s.authentication.enabled())) return;
+  if (!s.authentication.accept_station_command(kCommandChannel, static_cast<const unsigned char*>(data), size, decoded,
+                                               m.auth_kind, m.utime, m.sender_start_utime, m.sequence, receive_utime)) {
+    return;
+  }
   if (m.command == pigeon_msgs::command_t::STOP) s.stop.store(true, std::memory_order_relaxed);
   if (m.command == pigeon_msgs::command_t::LAND && (m.target_id < 0 || m.target_id == s.id)) {
     s.land_requested.store(true, std::memory_order_relaxed);
@@ -420,8 +465,9 @@ const OutgoingMessages& VehicleRuntime::law_step(const RuntimeTime& now) noexcep
       n.roll_pitch_yaw[axis] = sensors.roll_pitch_yaw[axis];
     }
     n.mode = static_cast<std::int8_t>(s.mode_logic.mode());
-    n.auth_tag_length = 0;
-    if (s.neighbour_buffer.encode(n)) s.neighbour_buffer.add_to(&s.law_out, kSharedEndpoint, kNeighbourStateChannel);
+    n.auth_tag_length = s.keys.enabled ? kSwarmTagBytes : 0;
+    if (s.neighbour_buffer.encode_tagged(n, s.keys, kNeighbourStateChannel, kSwarmTagBytes))
+      s.neighbour_buffer.add_to(&s.law_out, kSharedEndpoint, kNeighbourStateChannel);
   }
   s.fill_telemetry(now, sensors, fresh, reference, obstacle_count, sample);
   if (s.telemetry_buffer.encode(s.telemetry_message)) {
@@ -519,6 +565,9 @@ const Vector4& VehicleRuntime::last_motor_thrusts() const noexcept { return impl
 const NeighbourTable& VehicleRuntime::neighbours() const noexcept { return implementation_->table; }
 std::uint64_t VehicleRuntime::sensor_samples_rejected() const noexcept {
   return implementation_->sensor_samples_rejected.load(std::memory_order_relaxed);
+}
+AuthenticationCounters VehicleRuntime::authentication_counters() const noexcept {
+  return implementation_->authentication.counters();
 }
 std::uint64_t VehicleRuntime::sensor_silence_episodes() const noexcept {
   return implementation_->mode_logic.sensor_silence_episodes();

@@ -13,6 +13,7 @@
 
 #include "pigeon/lcm_transport.hpp"
 #include "pigeon/loop_timing_histogram.hpp"
+#include "pigeon/message_authentication.hpp"
 #include "pigeon/quadrotor_plant.hpp"
 #include "pigeon/realtime_options.hpp"
 #include "pigeon/simulation_config.hpp"
@@ -44,14 +45,16 @@ class PlantRuntime {
   // Validates (validate_runtime_config) and preallocates; throws std::invalid_argument.
   // autostart: the flight clock starts at the first physics step instead of on COMMAND start.
   PlantRuntime(const SimulationConfig& config, bool autostart = false,
-               const PlantSafetyParameters& safety = PlantSafetyParameters());
+               const PlantSafetyParameters& safety = PlantSafetyParameters(),
+               const AuthenticationKeys& keys = AuthenticationKeys());
   ~PlantRuntime();
   PlantRuntime(const PlantRuntime&) = delete;
   PlantRuntime& operator=(const PlantRuntime&) = delete;
 
   // Receive thread. receive_time is CLOCK_MONOTONIC in s.
   void receive_motors(int vehicle, const void* data, int size, double receive_time) noexcept;  // MOTORS_<i>
-  void receive_command(const void* data, int size) noexcept;                                   // COMMAND
+  // COMMAND: with keys enabled, only the ground station's signed, fresh START and STOP count.
+  void receive_command(const void* data, int size, std::int64_t receive_utime = 0) noexcept;
 
   // Loop thread, at physics_rate_hz: publications due at this tick (state before the step), then
   // one physics step while flying.

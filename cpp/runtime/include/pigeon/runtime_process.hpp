@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "pigeon/lcm_transport.hpp"
+#include "pigeon/message_authentication.hpp"
 #include "pigeon/realtime_options.hpp"
 
 namespace pigeon {
@@ -33,6 +34,10 @@ class CommandLine {
 // --realtime, --sched-fifo PRIO, --mlockall, --cpu N, --cpu-dma-latency US into options: --realtime
 // alone means SCHED_FIFO kDefaultRealtimePriority, mlockall and a CPU latency request of 0 us.
 RealtimeOptions realtime_options_from(const CommandLine& command_line);
+
+// --key-dir DIR (swarm.key and station.pub, docs/security.md) or --no-auth. Neither: unauthenticated,
+// and a warning on stderr says so. Throws std::invalid_argument naming the option or the key file.
+AuthenticationKeys authentication_keys_from(const CommandLine& command_line, const char* process_name);
 
 // Sets *stop on SIGTERM and SIGINT (async-signal-safe: a lock-free atomic store).
 void install_stop_signal_handlers(std::atomic<bool>* stop);

@@ -12,6 +12,7 @@
 #include "pigeon/formation_avoidance_law.hpp"
 #include "pigeon/lcm_transport.hpp"
 #include "pigeon/loop_timing_histogram.hpp"
+#include "pigeon/message_authentication.hpp"
 #include "pigeon/neighbour_table.hpp"
 #include "pigeon/realtime_options.hpp"
 #include "pigeon/simulation_config.hpp"
@@ -37,17 +38,21 @@ class VehicleRuntime {
   static constexpr int kEndpointCount = 3;
 
   // Validates (validate_runtime_config, the id) and preallocates; throws std::invalid_argument.
+  // With keys enabled it tags its NEIGHBOUR_STATE and takes only authentic, fresh NEIGHBOUR_STATE,
+  // OBSTACLES and station-signed COMMAND (docs/security.md); disabled keys: none of that.
   VehicleRuntime(const SimulationConfig& config, int vehicle_id,
-                 const VehicleSafetyParameters& safety = VehicleSafetyParameters());
+                 const VehicleSafetyParameters& safety = VehicleSafetyParameters(),
+                 const AuthenticationKeys& keys = AuthenticationKeys());
   ~VehicleRuntime();
   VehicleRuntime(const VehicleRuntime&) = delete;
   VehicleRuntime& operator=(const VehicleRuntime&) = delete;
 
-  // Receive thread: raw LCM payloads. receive_time is CLOCK_MONOTONIC in s.
-  void receive_sensors(const void* data, int size, double receive_time) noexcept;    // SENSORS_<id>
-  void receive_neighbour_state(const void* data, int size) noexcept;                 // NEIGHBOUR_STATE
-  void receive_obstacles(const void* data, int size, double receive_time) noexcept;  // OBSTACLES
-  void receive_command(const void* data, int size) noexcept;                         // COMMAND
+  // Receive thread: raw LCM payloads. receive_time is CLOCK_MONOTONIC in s, receive_utime the wall
+  // clock in us since the Unix epoch (what authenticated messages must be fresh against).
+  void receive_sensors(const void* data, int size, double receive_time) noexcept;  // SENSORS_<id>
+  void receive_neighbour_state(const void* data, int size, std::int64_t receive_utime = 0) noexcept;
+  void receive_obstacles(const void* data, int size, double receive_time, std::int64_t receive_utime = 0) noexcept;
+  void receive_command(const void* data, int size, std::int64_t receive_utime = 0) noexcept;
 
   // Loop thread. Each returns the messages to send now (valid until the same step runs again).
   const OutgoingMessages& law_step(const RuntimeTime& now) noexcept;       // 20 Hz
@@ -65,6 +70,7 @@ class VehicleRuntime {
   const Vector4& last_motor_thrusts() const noexcept;
   const NeighbourTable& neighbours() const noexcept;
   std::uint64_t sensor_samples_rejected() const noexcept;
+  AuthenticationCounters authentication_counters() const noexcept;
   std::uint64_t sensor_silence_episodes() const noexcept;
   std::uint64_t failsafe_recoveries() const noexcept;  // holds ended by the sensors' return
 
