@@ -24,6 +24,9 @@ receive on the loopback, under the load of the run) next to NEIGHBOUR_STATE's ow
 
     sudo .venv/bin/python benchmarks/runtime_scaling.py                      # 4 8 16 24 32 40 48
     sudo .venv/bin/python benchmarks/runtime_scaling.py --counts 32 --duration 30 --realtime
+    sudo .venv/bin/python benchmarks/runtime_scaling.py --counts 32 --duration 30 --realtime --no-auth
+
+Flights are authenticated (launch's default, docs/security.md) unless --no-auth.
 """
 
 from __future__ import annotations
@@ -85,7 +88,7 @@ def probe_latencies(log_path: str) -> np.ndarray:
     return np.asarray(latencies)
 
 
-def fly(count: int, duration: float, realtime: bool, log: str, directory: str) -> dict:
+def fly(count: int, duration: float, realtime: bool, log: str, directory: str, authenticate: bool = True) -> dict:
     environment = dict(os.environ, PYTHONPATH=python_path())
     arguments = [
         sys.executable,
@@ -104,6 +107,8 @@ def fly(count: int, duration: float, realtime: bool, log: str, directory: str) -
     ]
     if realtime:
         arguments.append("--realtime")
+    if not authenticate:
+        arguments.append("--no-auth")
     flight_wall_time = None
     with NetworkNamespace() as namespace:
         launcher = namespace.popen(
@@ -227,6 +232,9 @@ def main() -> int:
         help="with --realtime: fly a count up to K times while the stall witness says the machine "
         "itself disturbed (machine_stalls.disturbed; every flight is printed; default 3)",
     )
+    parser.add_argument(
+        "--no-auth", action="store_true", help="fly unauthenticated (launch --no-auth), to compare the cost"
+    )
     parser.add_argument("--json", metavar="FILE", help="also write the results as JSON")
     arguments = parser.parse_args()
     reason = namespace_unavailable_reason()
@@ -235,7 +243,8 @@ def main() -> int:
         return 2
     print(
         f"{os.cpu_count()} cores, load average {os.getloadavg()[0]:.1f}; {arguments.duration:g} s per run; "
-        f"{'--realtime' if arguments.realtime else 'ordinary scheduling'}; logging {arguments.log}; overrun budget "
+        f"{'--realtime' if arguments.realtime else 'ordinary scheduling'}; "
+        f"{'unauthenticated' if arguments.no_auth else 'authenticated'}; logging {arguments.log}; overrun budget "
         f"{OVERRUN_BUDGET:.1%} of the vehicles' loop periods"
     )
     print(
@@ -248,7 +257,9 @@ def main() -> int:
     for count in sorted(arguments.counts):
         for _ in range(max(arguments.flights_when_disturbed, 1)):
             with tempfile.TemporaryDirectory(prefix=f"scaling-{count}-") as directory:
-                result = fly(count, arguments.duration, arguments.realtime, arguments.log, directory)
+                result = fly(
+                    count, arguments.duration, arguments.realtime, arguments.log, directory, not arguments.no_auth
+                )
             results.append(result)
             report(count, result)
             if not result.get("machine_disturbed"):

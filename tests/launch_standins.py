@@ -108,11 +108,13 @@ def plant(arguments):
         if sequence % 3 == 0:
             obstacles = pigeon_msgs.obstacle_list_t()
             obstacles.utime, obstacles.sequence, obstacles.flight_time = truth.utime, sequence // 3, truth.flight_time
+            obstacles.auth_tag = bytes(32)  # unauthenticated (the stand-ins fly --no-auth)
             bus.publish("OBSTACLES", obstacles.encode())
         sequence += 1
         if state["started"] is not None and flight_time >= config["duration"]:
             command = pigeon_msgs.command_t()
             command.utime, command.sender_id, command.command, command.target_id = truth.utime, -2, 3, -1
+            command.version, command.auth_tag = 2, bytes(64)
             bus.publish("COMMAND", command.encode())
             return 0
         handle([bus], 0.02)
@@ -221,6 +223,8 @@ def main() -> int:
     parser.add_argument("--monitor-url")
     parser.add_argument("--vehicle-url-template")
     parser.add_argument("--realtime", action="store_true")
+    parser.add_argument("--key-dir")
+    parser.add_argument("--no-auth", action="store_true")
     parser.add_argument("--output")
     parser.add_argument("--url", action="append", default=[])
     arguments = parser.parse_args()

@@ -109,6 +109,7 @@ def write_flight_log(path, seconds: float = 2.0):
     for index in range(int(seconds * 20) + 1):
         message = obstacle_list_t()
         message.utime, message.sequence, message.obstacle_count = START_US + index * 50_000, index, 1
+        message.auth_tag = bytes(32)
         message.centre[0] = [2.0, -5.0, 1.0]
         message.horizontal_radius[0] = 0.5
         add("OBSTACLES", message, message.utime + 1)

@@ -3,14 +3,14 @@
 #     --ignore-invalid-expressions '<.*>'
 # Regenerate after changing the bindings; do not edit by hand.
 """
-C++ core of pigeonlcm: control law, cascade, plant, obstacles, network, simulator
+C++ core of pigeonlcm: control law, cascade, plant, obstacles, network, simulator, message authentication
 """
 from __future__ import annotations
 import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ArtificialPotentialField', 'ArtificialPotentialFieldParameters', 'AttitudeController', 'AttitudeControllerParameters', 'AttitudeSetpoint', 'CascadeParameters', 'FormationAvoidanceLaw', 'FormationController', 'FormationDescription', 'FormationReference', 'KinematicState', 'LawOutput', 'LawParameters', 'LockstepSimulator', 'MAX_TRACKED_OBSTACLES', 'MixerOutput', 'ModelPredictiveController', 'ModelPredictiveParameters', 'MotorMixer', 'NeighbourInput', 'NeighbourMessage', 'NetworkCounters', 'NetworkModel', 'NetworkParameters', 'ObstacleDescription', 'ObstacleField', 'ObstacleInput', 'ObstacleMotionKind', 'ObstacleShape', 'QuadrotorParameters', 'QuadrotorPlant', 'QuadrotorState', 'RateController', 'RateControllerParameters', 'SensorModel', 'SensorNoiseParameters', 'SensorSample', 'SimulationConfig', 'VehicleCascade', 'WindModel', 'WindParameters', 'attitude_from_acceleration', 'collision_repulsion', 'euler_angles_from_quaternion', 'obstacle_in_field_of_view', 'quaternion_from_euler_angles', 'validate_law_parameters', 'validate_model_predictive_parameters', 'validate_network', 'validate_obstacle', 'validate_potential_field_parameters', 'validate_quadrotor_parameters', 'validate_simulation_config']
+__all__: list[str] = ['ArtificialPotentialField', 'ArtificialPotentialFieldParameters', 'AttitudeController', 'AttitudeControllerParameters', 'AttitudeSetpoint', 'AuthenticationKeys', 'CascadeParameters', 'FormationAvoidanceLaw', 'FormationController', 'FormationDescription', 'FormationReference', 'KinematicState', 'LawOutput', 'LawParameters', 'LockstepSimulator', 'MAX_TRACKED_OBSTACLES', 'MixerOutput', 'ModelPredictiveController', 'ModelPredictiveParameters', 'MotorMixer', 'NeighbourInput', 'NeighbourMessage', 'NetworkCounters', 'NetworkModel', 'NetworkParameters', 'ObstacleDescription', 'ObstacleField', 'ObstacleInput', 'ObstacleMotionKind', 'ObstacleShape', 'QuadrotorParameters', 'QuadrotorPlant', 'QuadrotorState', 'RateController', 'RateControllerParameters', 'SensorModel', 'SensorNoiseParameters', 'SensorSample', 'SimulationConfig', 'VehicleCascade', 'WindModel', 'WindParameters', 'attitude_from_acceleration', 'collision_repulsion', 'euler_angles_from_quaternion', 'is_authenticated_channel', 'load_authentication_keys', 'obstacle_in_field_of_view', 'quaternion_from_euler_angles', 'tag_message', 'validate_law_parameters', 'validate_model_predictive_parameters', 'validate_network', 'validate_obstacle', 'validate_potential_field_parameters', 'validate_quadrotor_parameters', 'validate_simulation_config', 'verify_message', 'write_new_authentication_keys', 'write_vehicle_key_set']
 class KinematicState:
     @typing.overload
     def __init__(self) -> None:
@@ -1474,6 +1474,15 @@ class LockstepSimulator:
     @property
     def time(self) -> float:
         ...
+class AuthenticationKeys:
+    """
+    Keys loaded from a key directory; the bytes stay inside (no repr shows them).
+    """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def has_station_secret_key(self) -> bool:
+        ...
 def attitude_from_acceleration(acceleration: typing.Any, yaw: typing.SupportsFloat | typing.SupportsIndex, mass: typing.SupportsFloat | typing.SupportsIndex, max_tilt: typing.SupportsFloat | typing.SupportsIndex) -> AttitudeSetpoint:
     """
     Eq. (11): attitude and thrust for the acceleration command U, yaw held, tilt limited.
@@ -1486,6 +1495,12 @@ def euler_angles_from_quaternion(attitude: typing.Any) -> numpy.typing.NDArray[n
     """
     Roll, pitch, yaw (ZYX, as R in eq. (2)) of a quaternion [w, x, y, z].
     """
+def is_authenticated_channel(channel: str) -> bool:
+    ...
+def load_authentication_keys(directory: str, with_station_secret: bool) -> AuthenticationKeys:
+    """
+    swarm.key and station.pub (and station.key) of directory; ValueError naming the file when missing, of the wrong size or readable by group or others.
+    """
 def obstacle_in_field_of_view(own_xy: typing.Any, flight_direction: typing.Any, obstacle_xy: typing.Any, obstacle_radius: typing.SupportsFloat | typing.SupportsIndex = 0.0, parameters: LawParameters = ...) -> bool:
     """
     Detection condition (6).
@@ -1493,6 +1508,10 @@ def obstacle_in_field_of_view(own_xy: typing.Any, flight_direction: typing.Any, 
 def quaternion_from_euler_angles(roll_pitch_yaw: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
     """
     Quaternion [w, x, y, z] of ZYX Euler angles.
+    """
+def tag_message(keys: AuthenticationKeys, channel: str, data: bytes) -> bytes:
+    """
+    The encoded message with its tag written: swarm tag, or the station's signature on COMMAND.
     """
 def validate_law_parameters(arg0: LawParameters) -> str:
     """
@@ -1521,5 +1540,17 @@ def validate_quadrotor_parameters(parameters: QuadrotorParameters) -> str:
 def validate_simulation_config(arg0: SimulationConfig) -> str:
     """
     '' when valid, else 'field: value: expected ...'.
+    """
+def verify_message(keys: AuthenticationKeys, channel: str, data: bytes) -> str:
+    """
+    'authentic', 'unauthenticated' or 'bad tag' (no freshness check).
+    """
+def write_new_authentication_keys(directory: str) -> None:
+    """
+    A fresh swarm key and station key pair into directory (0600); ValueError if keys are there.
+    """
+def write_vehicle_key_set(keys: AuthenticationKeys, directory: str) -> None:
+    """
+    swarm.key and station.pub only, into directory (0700, files 0600).
     """
 MAX_TRACKED_OBSTACLES: int = 256

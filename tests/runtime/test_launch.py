@@ -302,7 +302,7 @@ def _synthetic_log(path, vehicle_count=3, mode=lambda vehicle, time_s: 1, height
     write("NEIGHBOUR_STATE", forged)
     write("NEIGHBOUR_STATE", b"\x00garbage that is no message")
     command = pigeon_msgs.command_t()
-    command.sender_id, command.command = -2, 3
+    command.sender_id, command.command, command.auth_tag = -2, 3, bytes(64)
     write("COMMAND", command)
     log.close()
 
@@ -453,7 +453,8 @@ def namespace():
         yield created
 
 
-STANDIN_SCENARIO = ["--vehicles", "3", "--duration", "3", "--no-plots"]
+# The stand-ins speak no authentication (tests/launch_standins.py): the plant's STOP is unsigned.
+STANDIN_SCENARIO = ["--vehicles", "3", "--duration", "3", "--no-plots", "--no-auth"]
 
 
 @needs_namespace
@@ -797,7 +798,10 @@ def test_forged_neighbour_messages_change_nothing_but_a_counter(namespace, tmp_p
     def fly(attempt):
         out = tmp_path / f"out-{attempt}"
         run = LauncherRun(
-            namespace, ["--vehicles", "4", "--duration", "15", "--no-plots", *REALTIME, "--out", str(out)]
+            # --no-auth: the screening behind authentication (which with it on would reject these
+            # unsigned forgeries first, test_launch_attacks.py), as it protects an interop flight
+            namespace,
+            ["--vehicles", "4", "--duration", "15", "--no-plots", "--no-auth", *REALTIME, "--out", str(out)],
         )
         run.wait_for("every process is up: start", timeout=60)
         time.sleep(3.0)

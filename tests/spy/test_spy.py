@@ -603,6 +603,7 @@ for sequence in range(2):  # START is idempotent: the flight goes on unchanged
     command = pigeon_msgs.command_t()
     command.sender_id, command.sequence, command.command, command.target_id = -1, 1000 + sequence, 1, -1
     command.utime = int(time.time() * 1e6)
+    command.auth_tag = bytes(64)  # unsigned: the vehicles ignore it, as they do any command not the station's
     instance.publish("COMMAND", command.encode())
 """
 

@@ -196,12 +196,13 @@ bool ReceiveAuthentication::count(AuthenticationVerdict verdict) noexcept {
   return false;
 }
 
-// Fresh on the receiver's clock, and a start time (0: none) that is not ahead of the message or of
-// the receiver: a "restart" dated in the future would otherwise lock the real sender out.
+// Fresh on the receiver's clock, and a start time (0: none) not ahead of the receiver's clock nor
+// of the message by more than the window allows: a vehicle's first message may carry a sensor sample
+// from just before its first loop step (its start), but a "restart" dated in the future is no start.
 bool ReceiveAuthentication::fresh(std::int64_t utime, std::int64_t start_utime,
                                   std::int64_t receive_utime) const noexcept {
   if (utime < receive_utime - window_.max_age_us || utime > receive_utime + window_.max_ahead_us) return false;
-  return start_utime <= utime && start_utime <= receive_utime + window_.max_ahead_us;
+  return start_utime <= utime + window_.max_ahead_us && start_utime <= receive_utime + window_.max_ahead_us;
 }
 
 bool ReceiveAuthentication::accept_swarm_message(const char* channel, const unsigned char* data, int size,

@@ -19,6 +19,7 @@ from pigeonlcm.cli.arguments import UsageError
 COMMANDS = (
     ("simulate", "simulate"),
     ("launch", "launch"),
+    ("keygen", "keygen"),
     ("vehicle", "node"),
     ("plant", "node"),
     ("experiment", "experiment"),

@@ -85,3 +85,36 @@ def positive_seconds(text: str) -> float:
     if not value > 0.0 or value != value or value == float("inf"):
         raise argparse.ArgumentTypeError(f"{text!r}: expected a positive, finite duration in seconds")
     return value
+
+
+def add_authentication_options(parser, key_dir_help: str) -> None:
+    """--key-dir DIR and --no-auth (docs/security.md), mutually exclusive."""
+    group = parser.add_mutually_exclusive_group()
+    group.add_argument("--key-dir", metavar="DIR", default=None, help=key_dir_help)
+    group.add_argument(
+        "--no-auth",
+        action="store_true",
+        help="fly UNAUTHENTICATED (for foreign LCM publishers): any host on the group can then move, land or "
+        "stop the swarm",
+    )
+
+
+def checked_key_directory(directory: Optional[str], option: str = "--key-dir") -> Optional[str]:
+    """The directory, after the check that it exists (the key files are checked by the core)."""
+    if directory is not None and not os.path.isdir(directory):
+        raise UsageError(f"{option}: {directory!r}: expected a key directory (pigeon-swarm keygen DIR)")
+    return directory
+
+
+def load_keys_or_usage_error(directory: Optional[str], option: str = "--key-dir"):
+    """The core's AuthenticationKeys of a key directory (swarm.key, station.pub), or None without
+    one; a missing or loose key file is a usage error naming it."""
+    if directory is None:
+        return None
+    from pigeonlcm import _core
+
+    checked_key_directory(directory, option)
+    try:
+        return _core.load_authentication_keys(directory, False)
+    except ValueError as error:
+        raise UsageError(f"{option}: {error}") from None

@@ -11,7 +11,15 @@ import argparse
 import os
 import sys
 
-from pigeonlcm.cli.arguments import UsageError, check_output_directory, positive_seconds, seed_argument, vehicle_count
+from pigeonlcm.cli.arguments import (
+    UsageError,
+    add_authentication_options,
+    check_output_directory,
+    checked_key_directory,
+    positive_seconds,
+    seed_argument,
+    vehicle_count,
+)
 from pigeonlcm.scenario import Scenario, ScenarioError
 from pigeonlcm.scenario.packaged import packaged_scenario_path
 
@@ -101,6 +109,11 @@ def register(subparsers, name: str) -> None:
         help="seconds past the scenario's end to wait for the plant's COMMAND \"stop\" before ending the run "
         "as a failure (default 30)",
     )
+    add_authentication_options(
+        parser,
+        "the keys of `pigeon-swarm keygen DIR` (default: a fresh swarm key and ground-station key pair for this "
+        "flight, discarded after it)",
+    )
     parser.set_defaults(func=run)
 
 
@@ -147,10 +160,12 @@ def run(args: argparse.Namespace) -> int:
         stop_grace=args.stop_grace,
         end_slack=args.end_slack,
         log_vehicle_urls=args.log == "all",
+        authenticate=not args.no_auth,
+        key_directory=checked_key_directory(args.key_dir),
     )
     try:
         result = launch(scenario, directory, options)
-    except LaunchError as error:
+    except (LaunchError, ValueError) as error:  # ValueError: a key file (named) is missing or readable by others
         print(f"pigeon-swarm launch: error: {error}", file=sys.stderr)
         return 1
     except ScenarioError as error:

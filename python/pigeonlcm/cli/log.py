@@ -11,7 +11,13 @@ import os
 import sys
 from typing import List, Optional
 
-from pigeonlcm.cli.arguments import UsageError, check_output_directory, positive_integer, staged_output_directory
+from pigeonlcm.cli.arguments import (
+    UsageError,
+    check_output_directory,
+    load_keys_or_usage_error,
+    positive_integer,
+    staged_output_directory,
+)
 from pigeonlcm.messages.types import TypeRegistry, default_registry
 
 
@@ -109,6 +115,13 @@ def register(subparsers, name: str) -> None:
         "--strict",
         action="store_true",
         help="also exit 1 on warnings (unknown types, timestamps backwards, sequence gaps)",
+    )
+    check.add_argument(
+        "--key-dir",
+        metavar="DIR",
+        default=None,
+        help="verify the tag of every NEIGHBOUR_STATE, OBSTACLES and COMMAND with the flight's keys (swarm.key, "
+        "station.pub); exit 1 when one does not verify",
     )
 
 
@@ -284,8 +297,9 @@ def run_check(args) -> int:
     from pigeonlcm.logs.check import check_log, format_check
 
     path = _log_file(args.file)
-    report = check_log(path, _registry(args))
+    keys = load_keys_or_usage_error(args.key_dir)
+    report = check_log(path, _registry(args), keys)
     print(json.dumps(report.as_dict(), indent=2) if args.json else format_check(report))
-    if report.damaged or (args.strict and report.warnings):
+    if report.damaged or (args.strict and report.warnings) or report.not_authentic:
         return 1
     return 0

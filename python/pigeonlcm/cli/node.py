@@ -13,7 +13,14 @@ import os
 import sys
 from typing import List
 
-from pigeonlcm.cli.arguments import UsageError, positive_seconds, seed_argument, vehicle_count
+from pigeonlcm.cli.arguments import (
+    UsageError,
+    add_authentication_options,
+    checked_key_directory,
+    positive_seconds,
+    seed_argument,
+    vehicle_count,
+)
 
 HELP = {
     "vehicle": "run one vehicle process of the distributed runtime (pigeon-vehicle-node)",
@@ -84,6 +91,11 @@ def _add_common_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--realtime", action="store_true", help="SCHED_FIFO, locked memory and a CPU latency request where permitted"
     )
+    add_authentication_options(
+        parser,
+        "the flight's keys: swarm.key and station.pub (a vehicle or plant needs no station.key); "
+        "without it or --no-auth the process flies unauthenticated and warns",
+    )
 
 
 def _configuration_path(args: argparse.Namespace) -> str:
@@ -135,6 +147,10 @@ def run(args: argparse.Namespace) -> int:
     ]
     if args.realtime:
         command.append("--realtime")
+    if args.key_dir is not None:
+        command += ["--key-dir", checked_key_directory(args.key_dir)]
+    elif args.no_auth:
+        command.append("--no-auth")
     sys.stdout.flush()
     sys.stderr.flush()
     os.execv(executable, command)

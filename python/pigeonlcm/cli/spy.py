@@ -11,7 +11,7 @@ import sys
 import time
 from typing import List
 
-from pigeonlcm.cli.arguments import UsageError, positive_seconds, vehicle_count
+from pigeonlcm.cli.arguments import UsageError, load_keys_or_usage_error, positive_seconds, vehicle_count
 
 # the same checks as launch's --vehicles and --duration
 
@@ -78,6 +78,13 @@ def register(subparsers, name: str) -> None:
         help=f"seconds of the sliding window for rates and bandwidth (default {DEFAULT_WINDOW_SECONDS:g}; "
         "with --once: the whole --duration)",
     )
+    parser.add_argument(
+        "--key-dir",
+        metavar="DIR",
+        default=None,
+        help="the flight's keys (swarm.key, station.pub): count per channel the messages that authenticate and "
+        "those that do not (docs/security.md)",
+    )
     parser.set_defaults(func=run)
 
 
@@ -117,7 +124,7 @@ def run(args: argparse.Namespace) -> int:
         window = args.window
     else:
         window = DEFAULT_WINDOW_SECONDS if live else once_seconds + 1.0  # --once: every message heard counts
-    traffic = Traffic(default_registry(), window)
+    traffic = Traffic(default_registry(), window, load_keys_or_usage_error(args.key_dir))
     try:
         listener = LcmListener(urls, traffic)
     except ListenError as error:

@@ -43,6 +43,19 @@ class CheckReport:
     decode_error_examples: List[Dict[str, Any]] = field(default_factory=list)
     streams: Dict[Tuple[str, Any], SenderStream] = field(default_factory=dict)
     type_problems: List[str] = field(default_factory=list)
+    # --key-dir: per authenticated channel, messages by verdict ("authentic", "unauthenticated",
+    # "bad tag"), and where the first ones that failed are
+    authentication: Optional[Dict[str, Dict[str, int]]] = None
+    authentication_failures: List[Dict[str, Any]] = field(default_factory=list)
+
+    @property
+    def not_authentic(self) -> int:
+        return sum(
+            count
+            for verdicts in (self.authentication or {}).values()
+            for verdict, count in verdicts.items()
+            if verdict != "authentic"
+        )
 
     @property
     def sequence_gaps(self) -> int:
@@ -93,15 +106,21 @@ class CheckReport:
                 for (channel, sender), stream in sorted(self.streams.items(), key=lambda item: str(item[0]))
             ],
             "type_problems": self.type_problems,
+            "authentication": self.authentication,
+            "authentication_failures": self.authentication_failures,
         }
 
 
-def check_log(path: str, registry: TypeRegistry) -> CheckReport:
+def check_log(path: str, registry: TypeRegistry, keys: Any = None) -> CheckReport:
     """Reads and decodes every event: framing, event numbers, timestamp order, unknown types,
     undecodable messages (including ones with bytes left over after the message) and, for every
-    message with a sequence number, gaps per (channel, sender)."""
+    message with a sequence number, gaps per (channel, sender). keys (the core's
+    AuthenticationKeys, of --key-dir): also verifies the tag of every message on the authenticated
+    channels (docs/security.md)."""
     with LogReader(path) as reader:
         report = CheckReport(path, reader.integrity, type_problems=list(registry.problems))
+        if keys is not None:
+            report.authentication = {}
         previous: Optional[LogEvent] = None
         for event in reader:
             report.events += 1
@@ -120,7 +139,21 @@ def check_log(path: str, registry: TypeRegistry) -> CheckReport:
                         )
             previous = event
             _check_message(report, event, registry)
+            if keys is not None:
+                _check_tag(report, event, keys)
     return report
+
+
+def _check_tag(report: CheckReport, event: LogEvent, keys: Any) -> None:
+    from pigeonlcm import _core
+
+    if not _core.is_authenticated_channel(event.channel):
+        return
+    verdict = _core.verify_message(keys, event.channel, bytes(event.data))
+    verdicts = report.authentication.setdefault(event.channel, {})
+    verdicts[verdict] = verdicts.get(verdict, 0) + 1
+    if verdict != "authentic" and len(report.authentication_failures) < MAX_EXAMPLES:
+        report.authentication_failures.append({"offset": event.offset, "channel": event.channel, "verdict": verdict})
 
 
 def _check_message(report: CheckReport, event: LogEvent, registry: TypeRegistry) -> None:
@@ -179,6 +212,15 @@ def format_check(report: CheckReport) -> str:
             f"timestamps: {report.timestamp_regressions} step(s) backwards, the largest "
             f"{report.largest_regression_us / 1e6:.6f} s"
         )
+    for channel, verdicts in sorted((report.authentication or {}).items()):
+        lines.append(
+            f"authentication on {channel}: "
+            + ", ".join(f"{count} {verdict}" for verdict, count in sorted(verdicts.items()))
+        )
+    lines.extend(
+        f"  not authentic at byte {failure['offset']} on {failure['channel']}: {failure['verdict']}"
+        for failure in report.authentication_failures
+    )
     gapped = [(key, stream) for key, stream in report.streams.items() if stream.gaps or stream.repeated_or_old]
     for (channel, sender), stream in sorted(gapped, key=lambda item: str(item[0])):
         who = f" sender {sender}" if sender is not None else ""

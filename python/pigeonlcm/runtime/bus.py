@@ -20,6 +20,10 @@ DEFAULT_LCM_URL = "udpm://239.255.76.67:7667?ttl=0"
 DEFAULT_MONITOR_URL = "udpm://239.255.76.67:7668?ttl=0"
 DEFAULT_VEHICLE_URL_TEMPLATE = "udpm://239.255.76.67:{port}?ttl=0"
 VEHICLE_PORT_BASE = 7700
+# command_t version 2 (lcmtypes/command_t.lcm)
+COMMAND_VERSION = 2
+COMMAND_AUTH_NONE, COMMAND_AUTH_STATION_SIGNATURE, COMMAND_AUTH_SWARM_MAC = 0, 1, 2
+STOP_FRESHNESS_US = 2_000_000  # as the vehicles' FreshnessWindow (message_authentication.hpp)
 
 
 def vehicle_url(template: str, vehicle: int) -> str:
@@ -65,9 +69,12 @@ class SharedBus:
     """The launcher's LCM: COMMAND on the shared URL (it publishes commands and hears the plant's
     stop), GROUND_TRUTH, LOOP_TIMING_<I> and HEARTBEAT on the monitor URL, decoded into a LiveState."""
 
-    def __init__(self, url: str, vehicle_count: int, monitor_url: Optional[str] = None) -> None:
+    def __init__(self, url: str, vehicle_count: int, monitor_url: Optional[str] = None, keys: Any = None) -> None:
         import lcm
 
+        # keys: the ground station's AuthenticationKeys (flight_keys.py); None flies unauthenticated.
+        self.keys = keys
+        self.start_utime = int(time.time() * 1e6)
         self.lcm = lcm.LCM(url)
         self.monitor = self.lcm if monitor_url in (None, url) else lcm.LCM(monitor_url)
         self.vehicle_count = vehicle_count
@@ -117,8 +124,19 @@ class SharedBus:
             kind == "command_t"
             and int(message.command) == COMMAND_STOP
             and int(message.sender_id) != LAUNCHER_SENDER_ID
+            and self._authentic(channel, data, message)
         ):
             state.stop_seen = True
+
+    def _authentic(self, channel: str, data: bytes, message: Any) -> bool:
+        """The plant's STOP carries a swarm tag and must be fresh (a STOP recorded in another flight
+        with the same keys would otherwise end this one): without both it is not this plant's."""
+        if self.keys is None:
+            return True
+        from pigeonlcm import _core
+
+        fresh = abs(int(message.utime) - int(time.time() * 1e6)) <= STOP_FRESHNESS_US
+        return fresh and _core.verify_message(self.keys, channel, data) == "authentic"
 
     def handle(self, timeout_seconds: float) -> None:
         """Handles every message that arrives within timeout_seconds (at least one wait)."""
@@ -142,5 +160,14 @@ class SharedBus:
         message.sequence = self.sequence
         message.command = code
         message.target_id = target
+        message.version = COMMAND_VERSION
+        message.sender_start_utime = self.start_utime
+        message.auth_kind = COMMAND_AUTH_STATION_SIGNATURE if self.keys is not None else COMMAND_AUTH_NONE
+        message.auth_tag = bytes(64)
         self.sequence += 1
-        self.lcm.publish("COMMAND", message.encode())
+        data = message.encode()
+        if self.keys is not None:
+            from pigeonlcm import _core
+
+            data = _core.tag_message(self.keys, "COMMAND", data)
+        self.lcm.publish("COMMAND", data)

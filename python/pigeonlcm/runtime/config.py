@@ -147,3 +147,14 @@ def with_duration(scenario: Scenario, duration_s: Optional[float]) -> Scenario:
     data = scenario.to_dict()
     data["duration_s"] = duration_s
     return Scenario.from_dict(data, default_name=scenario.name)
+
+
+def write_scenario_file(scenario: Scenario, path: str, seed: Optional[int] = None) -> None:
+    """The scenario as flown (with the seed that overrides its own) as YAML, beside a run's log."""
+    import yaml
+
+    data = scenario.to_dict()
+    if seed is not None:
+        data["seed"] = seed
+    with open(path, "w", encoding="utf-8") as stream:
+        yaml.safe_dump(data, stream, sort_keys=False, default_flow_style=None)

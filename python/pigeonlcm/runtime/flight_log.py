@@ -42,6 +42,9 @@ TELEMETRY_COUNTERS = (
     "sensor_samples_rejected",
     "sensor_silence_episodes",
     "obstacle_lists_received",
+    "rejected_unauthenticated",
+    "rejected_bad_tag",
+    "rejected_replay",
 )
 REJECTION_COUNTERS = (
     "rejected_non_finite",
@@ -49,7 +52,17 @@ REJECTION_COUNTERS = (
     "rejected_duplicate",
     "rejected_older_sequence",
     "rejected_malformed",
+    "rejected_unauthenticated",
+    "rejected_bad_tag",
+    "rejected_replay",
 )
+# The channels whose messages carry a tag (docs/security.md), and who may send on them unauthenticated:
+# vehicles of the roster on NEIGHBOUR_STATE, the launcher (-1) and the plant (-2) on COMMAND.
+AUTHENTICATED_CHANNELS = ("NEIGHBOUR_STATE", "OBSTACLES", "COMMAND")
+COMMAND_SENDERS = (-1, -2)
+# A sender's sequence numbers further apart than this are not one stream: a forged or corrupted
+# number far from the others is left out of the loss figures instead of making them absurd.
+MAX_SEQUENCE_GAP = 100000
 # controller_telemetry_t.MODE_*: the failsafe's two modes, and the one a vehicle flies normally in.
 MODE_FORMATION, FAILSAFE_MODES = 1, (2, 3)
 ON_GROUND_HEIGHT = 0.1  # m: a vehicle lower than this at the end is on the ground (the vehicles' landed height)
@@ -130,33 +143,58 @@ class ChannelCounter:
     events: int = 0
     undecodable: int = 0
     non_finite: int = 0  # screened messages (SCREENED_TYPES) with a NaN or infinity: not the sender's
+    # authenticated channels: not authentic under the flight's keys, or (without keys) from a sender
+    # outside the roster; neither counts towards the loss figures
+    not_authentic: int = 0
+    foreign_sender: int = 0
     sequences: Dict[Any, List[int]] = field(default_factory=lambda: defaultdict(list))
 
     def statistics(self) -> Dict[str, Any]:
-        """sent: per sender, the last sequence number seen minus the first plus one; received: the
-        distinct sequence numbers in the log; lost: the difference. Losses before a sender's first
-        logged message cannot be seen. Without sequence numbers only what was logged is known."""
+        """sent: per sender, the last sequence number seen minus the first plus one, over the sender's
+        largest run of numbers no more than MAX_SEQUENCE_GAP apart (the others are counted as
+        `outlying_sequences`); received: the distinct sequence numbers of those runs; lost: the
+        difference. Losses before a sender's first logged message cannot be seen. Without sequence
+        numbers only what was logged is known."""
         result: Dict[str, Any] = {
             "type": self.type_name,
             "logged": self.events,
             "undecodable": self.undecodable,
             "non_finite": self.non_finite,
+            "not_authentic": self.not_authentic,
+            "foreign_sender": self.foreign_sender,
         }
         if not self.sequences:
             result.update(
                 sent=None, received=self.events - self.undecodable - self.non_finite, lost=None, duplicates=0, senders=0
             )
             return result
-        sent = received = duplicates = 0
+        sent = received = duplicates = outlying = 0
         for numbers in self.sequences.values():
-            distinct = len(set(numbers))
-            sent += max(numbers) - min(numbers) + 1
-            received += distinct
-            duplicates += len(numbers) - distinct
+            run = _largest_sequence_run(sorted(set(numbers)))
+            sent += run[-1] - run[0] + 1
+            received += len(run)
+            outlying += len(set(numbers)) - len(run)
+            duplicates += len(numbers) - len(set(numbers))
         result.update(
-            sent=sent, received=received, lost=sent - received, duplicates=duplicates, senders=len(self.sequences)
+            sent=sent,
+            received=received,
+            lost=sent - received,
+            duplicates=duplicates,
+            senders=len(self.sequences),
+            outlying_sequences=outlying,
         )
         return result
+
+
+def _largest_sequence_run(distinct: List[int]) -> List[int]:
+    """The longest stretch of sorted distinct numbers with no gap above MAX_SEQUENCE_GAP."""
+    best_start, best_end, start = 0, 1, 0
+    for index in range(1, len(distinct) + 1):
+        if index == len(distinct) or distinct[index] - distinct[index - 1] > MAX_SEQUENCE_GAP:
+            if index - start > best_end - best_start:
+                best_start, best_end = start, index
+            start = index
+    return distinct[best_start:best_end]
 
 
 @dataclass
@@ -185,9 +223,11 @@ class FlightLog:
         return int(self.positions.shape[1])
 
 
-def read_flight_log(path: str, vehicle_count: Optional[int] = None) -> FlightLog:
+def read_flight_log(path: str, vehicle_count: Optional[int] = None, keys: Any = None) -> FlightLog:
     """Reads an LCM event log of a run. vehicle_count: how many vehicles to take from the ground
-    truth (default: as many as the plant published)."""
+    truth (default: as many as the plant published), also the roster of NEIGHBOUR_STATE's senders.
+    keys (the core's AuthenticationKeys): on the authenticated channels only authentic messages
+    count (obstacles, commands, sequence numbers); without keys only senders of the roster do."""
     decoder = Decoder()
     channels: Dict[str, ChannelCounter] = defaultdict(ChannelCounter)
     truth: List[Any] = []
@@ -206,10 +246,15 @@ def read_flight_log(path: str, vehicle_count: Optional[int] = None) -> FlightLog
         if message is None:
             counter.undecodable += 1
             continue
-        kind = type(message).__name__
+        # Version 1 of a type (an older log) is read as the type; fields it lacks are not used here.
+        kind = type(message).__name__.replace("_v1_t", "_t")
         counter.type_name = counter.type_name or kind
         if kind in SCREENED_TYPES and not _finite(message):
             counter.non_finite += 1  # a forged or corrupted input: the vehicles drop it too
+            continue
+        if event.channel in AUTHENTICATED_CHANNELS and not _from_the_flight(
+            event.channel, event.data, message, keys, vehicle_count, counter
+        ):
             continue
         sequence = getattr(message, "sequence", None)
         if sequence is not None:
@@ -254,6 +299,29 @@ def read_flight_log(path: str, vehicle_count: Optional[int] = None) -> FlightLog
         heartbeats=dict(heartbeats),
         realtime=realtime,
     )
+
+
+def _from_the_flight(
+    channel: str, data: bytes, message: Any, keys: Any, vehicle_count: Optional[int], counter: ChannelCounter
+) -> bool:
+    """Whether a message of an authenticated channel is the flight's own (counted on counter if not)."""
+    if keys is not None:
+        from pigeonlcm import _core
+
+        if _core.verify_message(keys, channel, data) != "authentic":
+            counter.not_authentic += 1
+            return False
+        return True
+    sender = sender_id(message)
+    if channel == "NEIGHBOUR_STATE" and sender is not None and vehicle_count is not None:
+        roster = 0 <= sender < vehicle_count
+    elif channel == "COMMAND":
+        roster = sender in COMMAND_SENDERS
+    else:
+        roster = True
+    if not roster:
+        counter.foreign_sender += 1
+    return roster
 
 
 def realtime_settings(heartbeat: Any) -> Dict[str, Any]:

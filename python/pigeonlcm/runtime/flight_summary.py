@@ -105,8 +105,12 @@ def telemetry_statistics(messages: List[Any], vehicle: int) -> Dict[str, Any]:
         # flight time, and the mode of the last telemetry (None without any).
         "failsafe": {"episodes": len(failsafe_times), "first_time_s": failsafe_times[0] if failsafe_times else None},
         "final_mode": names.get(int(last.mode), str(last.mode)) if last is not None else None,
-        "counters": {name: int(getattr(last, name)) for name in TELEMETRY_COUNTERS} if last is not None else {},
-        "rejected_messages": sum(int(getattr(last, name)) for name in REJECTION_COUNTERS) if last is not None else None,
+        # getattr's 0: telemetry of version 1 (an older log) has no authentication counters
+        "counters": {name: int(getattr(last, name, 0)) for name in TELEMETRY_COUNTERS} if last is not None else {},
+        "rejected_messages": sum(int(getattr(last, name, 0)) for name in REJECTION_COUNTERS)
+        if last is not None
+        else None,
+        "authentication_enabled": bool(getattr(last, "authentication_enabled", False)) if last is not None else None,
     }
 
 
@@ -120,15 +124,18 @@ def summarise_flight(
     end_reason: str = "",
     plots: bool = True,
     vehicle_urls_logged: bool = True,
+    authentication: Optional[Dict[str, Any]] = None,
+    keys: Any = None,
 ) -> Dict[str, Any]:
     """Reads the log; writes summary.json, metrics.json, trajectories.npz and the plots into
     directory; returns the summary. processes: what the launcher knows of its children (name, role,
     vehicle, exit status, died_during_flight); vehicles whose process died during the flight are
-    left out of `surviving_metrics`."""
+    left out of `surviving_metrics`. authentication: FlightKeys.describe() of the flight; keys: its
+    AuthenticationKeys, with which only authentic messages count on the authenticated channels."""
     from pigeonlcm.analysis.plots import save_plots
     from pigeonlcm.sim.lockstep import law_parameter
 
-    flight = read_flight_log(log_path, scenario.vehicle_count)
+    flight = read_flight_log(log_path, scenario.vehicle_count, keys)
     processes = list(processes or [])
     failed = sorted(
         {
@@ -151,6 +158,7 @@ def summarise_flight(
         "seed": scenario.seed if seed is None else seed,
         "completed": bool(completed),
         "end_reason": end_reason,
+        "authentication": authentication,
         "flown_seconds": float(flight.times[-1]) if len(flight.times) else 0.0,
         "ground_truth_samples": int(len(flight.times)),
         "metrics": None,

@@ -24,6 +24,8 @@ class LaunchOptions:
     summary: bool = True
     plots: bool = True
     log_vehicle_urls: bool = True  # also log SENSORS_<I> and MOTORS_<I> (2 x 250 Hz per vehicle)
+    authenticate: bool = True  # False: --no-auth (docs/security.md)
+    key_directory: Optional[str] = None  # keys of `pigeon-swarm keygen`; None: a fresh set per flight
     vehicle_arguments: List[str] = field(default_factory=list)
     plant_arguments: List[str] = field(default_factory=list)
 

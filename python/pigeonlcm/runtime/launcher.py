@@ -27,7 +27,8 @@ from pigeonlcm.runtime.bus import (
     SharedBus,
     vehicle_url,
 )
-from pigeonlcm.runtime.config import CONFIG_FILE_NAME, write_runtime_config
+from pigeonlcm.runtime.config import CONFIG_FILE_NAME, write_runtime_config, write_scenario_file
+from pigeonlcm.runtime.flight_keys import UNAUTHENTICATED_WARNING, FlightKeys
 from pigeonlcm.runtime.flight_log import (
     COMMAND_START,
     COMMAND_STOP,
@@ -176,6 +177,7 @@ class Launcher:
             options.monitor_url,
             "--vehicle-url-template",
             template,
+            *self._keys.process_arguments(),
         ]
         realtime = ["--realtime"] if options.realtime else []
         urls = [shared] + ([options.monitor_url] if options.monitor_url != shared else [])
@@ -327,9 +329,18 @@ class Launcher:
     def run(self) -> LaunchResult:
         config_path = os.path.join(self.directory, CONFIG_FILE_NAME)
         log_path = os.path.join(self.directory, LOG_FILE_NAME)
+        self._keys = FlightKeys(self.options.key_directory, self.options.authenticate)
+        try:
+            return self._run(config_path, log_path)
+        finally:
+            self._keys.cleanup()
+
+    def _run(self, config_path: str, log_path: str) -> LaunchResult:
         self._plan(config_path, log_path)  # finds the executables before anything is written
         try:
-            self._bus = SharedBus(self.options.lcm_url, self.scenario.vehicle_count, self.options.monitor_url)
+            self._bus = SharedBus(
+                self.options.lcm_url, self.scenario.vehicle_count, self.options.monitor_url, self._keys.station_keys
+            )
         except RuntimeError as error:  # LCM has printed why on stderr (usually: no multicast route)
             raise LaunchError(
                 f"--lcm-url {self.options.lcm_url} / --monitor-url {self.options.monitor_url}: "
@@ -339,7 +350,7 @@ class Launcher:
             ) from None
         os.makedirs(os.path.join(self.directory, "processes"), exist_ok=True)
         write_runtime_config(self.scenario, config_path, self.options.seed)
-        self._write_scenario()
+        write_scenario_file(self.scenario, os.path.join(self.directory, "scenario.yaml"), self.options.seed)
 
         previous = {}
         in_main_thread = _in_main_thread()
@@ -350,6 +361,8 @@ class Launcher:
         try:
             for child in self.children:
                 child.start()
+            if not self._keys.enabled:
+                self.say("WARNING: " + UNAUTHENTICATED_WARNING)
             self.say(
                 f"{self.scenario.name}: {self.scenario.vehicle_count} vehicles, "
                 f"{self.scenario.duration_s:g} s; log {log_path}; process output in "
@@ -357,7 +370,8 @@ class Launcher:
             )
             end_reason, completed = self._fly()
         finally:
-            self._stop_children(command_already_sent=self._bus.state.stop_seen)
+            # The plant's STOP does not stop authenticated vehicles: the launcher's signed one does.
+            self._stop_children(command_already_sent=self._bus.state.stop_seen and not self._keys.enabled)
             if in_main_thread:
                 for number, handler in previous.items():
                     signal.signal(number, handler)
@@ -380,15 +394,6 @@ class Launcher:
             summary=summary,
             directory=self.directory,
         )
-
-    def _write_scenario(self) -> None:
-        import yaml
-
-        data = self.scenario.to_dict()
-        if self.options.seed is not None:
-            data["seed"] = self.options.seed
-        with open(os.path.join(self.directory, "scenario.yaml"), "w", encoding="utf-8") as stream:
-            yaml.safe_dump(data, stream, sort_keys=False, default_flow_style=None)
 
     def _fly(self) -> "tuple[str, bool]":
         """Returns (why the flight ended, whether it reached the scenario's end)."""
@@ -465,6 +470,8 @@ class Launcher:
                 end_reason=end_reason,
                 plots=self.options.plots,
                 vehicle_urls_logged=self.options.log_vehicle_urls,
+                authentication=self._keys.describe(),
+                keys=self._keys.station_keys,
             )
         except Exception as error:  # noqa: BLE001 - the run happened; say why its summary did not
             self.failures.append(f"summary: {type(error).__name__}: {error}")

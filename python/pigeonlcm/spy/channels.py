@@ -93,6 +93,9 @@ class ChannelTraffic:
         self.last_type: Optional[MessageType] = None
         self.type_counts: Counter = Counter()  # type name (or "unknown:<fingerprint>") -> messages
         self.streams: Dict[Optional[int], MessageStream] = {}
+        # with --key-dir, on NEIGHBOUR_STATE, OBSTACLES and COMMAND: messages by verdict
+        # ("authentic", "unauthenticated", "bad tag"); empty otherwise
+        self.authentication: Counter = Counter()
 
     def add(
         self, receive_time: float, data: bytes, message_type: Optional[MessageType], sender: Optional[int] = None
@@ -168,4 +171,5 @@ class ChannelTraffic:
             "age_s": self.age_seconds(now),
             "senders": sorted(sender for sender in self.streams if sender is not None),
             "undecodable": self.undecodable,
+            "authentication": dict(self.authentication) or None,
         }

@@ -22,8 +22,11 @@ from pigeonlcm.spy.swarm import SwarmModel
 class Traffic:
     """Everything spy has heard: the channels' statistics and the swarm's state."""
 
-    def __init__(self, registry: TypeRegistry, window_seconds: float = DEFAULT_WINDOW_SECONDS) -> None:
+    def __init__(
+        self, registry: TypeRegistry, window_seconds: float = DEFAULT_WINDOW_SECONDS, keys: Any = None
+    ) -> None:
         self.registry = registry
+        self.keys = keys  # the core's AuthenticationKeys (--key-dir): tags checked on the authenticated channels
         self.window_seconds = checked_window(window_seconds)
         self.channels: Dict[str, ChannelTraffic] = {}
         self.swarm = SwarmModel(registry)
@@ -48,6 +51,11 @@ class Traffic:
             else:
                 sender = sender_id(decoded)
         traffic.add(receive_time, data, message_type, sender)
+        if self.keys is not None:
+            from pigeonlcm import _core
+
+            if _core.is_authenticated_channel(channel):
+                traffic.authentication[_core.verify_message(self.keys, channel, bytes(data))] += 1
         self.swarm.observe(channel, receive_time, data, message_type, decoded)
 
     def sorted_channels(self) -> List[ChannelTraffic]:

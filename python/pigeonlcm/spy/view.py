@@ -68,19 +68,32 @@ def short_type_name(traffic: ChannelTraffic) -> str:
 
 def channel_table(channels: Sequence[ChannelTraffic], now: float) -> List[str]:
     """The header and one row per channel, aligned."""
-    rows: List[Sequence[str]] = [("channel", "type", "count", "rate Hz", "bandwidth", "age")]
+    # The authentication column only when tags are checked (spy --key-dir).
+    checked = any(traffic.authentication for traffic in channels)
+    rows: List[Sequence[str]] = [
+        ("channel", "type", "count", "rate Hz", "bandwidth", "age", "authentic")[: 6 + checked]
+    ]
     for traffic in channels:
-        rows.append(
-            (
-                traffic.channel,
-                short_type_name(traffic),
-                str(traffic.count),
-                format_rate(traffic.rate_hz(now)),
-                format_bandwidth(traffic.bandwidth_bytes_per_second(now)),
-                format_age(traffic.age_seconds(now)),
-            )
+        row = (
+            traffic.channel,
+            short_type_name(traffic),
+            str(traffic.count),
+            format_rate(traffic.rate_hz(now)),
+            format_bandwidth(traffic.bandwidth_bytes_per_second(now)),
+            format_age(traffic.age_seconds(now)),
+            _format_authentication(traffic),
         )
+        rows.append(row[: 6 + checked])
     return format_rows(rows, right_aligned={2, 3, 4, 5})
+
+
+def _format_authentication(traffic: ChannelTraffic) -> str:
+    """With --key-dir, on the authenticated channels: "412/415 (3 bad tag)"; "" elsewhere."""
+    verdicts = traffic.authentication
+    if not verdicts:
+        return ""
+    failed = ", ".join(f"{count} {verdict}" for verdict, count in sorted(verdicts.items()) if verdict != "authentic")
+    return f"{verdicts.get('authentic', 0)}/{sum(verdicts.values())}" + (f" ({failed})" if failed else "")
 
 
 def _format_loops(loops: Sequence[LoopHealth]) -> str:

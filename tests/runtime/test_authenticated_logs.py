@@ -1,0 +1,140 @@
+"""The keys and the log tools of authenticated flights (docs/security.md), without flying: `keygen`
+writes private key files and refuses to overwrite them, `launch` refuses loose ones before it
+writes anything, the launch summary's loss figures count only authentic messages (with keys) or
+senders of the roster (without), so forged senders and sequence numbers cannot make absurd
+losses, and `log check --key-dir` reports every message whose tag fails."""
+
+from __future__ import annotations
+
+import json
+import math
+import stat
+
+import pytest
+
+from cli_runner import run_cli
+from runtime_availability import needs_messages
+
+pytestmark = needs_messages
+
+START_US = 1_700_000_000_000_000
+
+
+def make_keys(directory, capsys):
+    code, _, err = run_cli(["keygen", directory], capsys)
+    assert code == 0, err
+    return directory
+
+
+def test_keygen_writes_private_files_and_never_overwrites(tmp_path, capsys):
+    directory = make_keys(tmp_path / "keys", capsys)
+    assert stat.S_IMODE(directory.stat().st_mode) == 0o700
+    for name, size in (("swarm.key", 32), ("station.key", 64), ("station.pub", 32)):
+        path = directory / name
+        assert stat.S_IMODE(path.stat().st_mode) == 0o600 and path.stat().st_size == size, name
+    before = (directory / "swarm.key").read_bytes()
+    code, _, err = run_cli(["keygen", directory], capsys)
+    assert code == 1 and "swarm.key: exists; refusing to overwrite keys" in err
+    assert (directory / "swarm.key").read_bytes() == before
+    assert before.hex() not in err
+
+
+def test_launch_refuses_a_key_file_others_can_read_before_writing_anything(tmp_path, capsys):
+    directory = make_keys(tmp_path / "keys", capsys)
+    (directory / "station.key").chmod(0o640)
+    out = tmp_path / "out"
+    code, _, err = run_cli(["launch", "--key-dir", directory, "--vehicles", "2", "--out", out], capsys)
+    assert code == 1
+    assert f"{directory}/station.key: mode 0640: key files must not be readable by group or others" in err
+    assert not out.exists()
+    code, _, err = run_cli(["launch", "--key-dir", tmp_path / "nowhere", "--out", out], capsys)
+    assert code == 2 and "--key-dir" in err and "nowhere" in err
+    with pytest.raises(SystemExit) as stopped:
+        run_cli(["launch", "--key-dir", directory, "--no-auth", "--out", out], capsys)
+    assert stopped.value.code == 2 and "--no-auth: not allowed with argument --key-dir" in capsys.readouterr().err
+
+
+def neighbour_state(sender, sequence, utime, keys=None, nan=False):
+    import pigeon_msgs
+    from pigeonlcm import _core
+
+    message = pigeon_msgs.neighbour_state_t()
+    message.utime, message.sender_id, message.sequence = utime, sender, sequence
+    message.sender_start_utime = START_US
+    message.position = [math.nan if nan else 1.0, 0.0, 2.0]
+    message.auth_tag_length = 32 if keys is not None else 0
+    message.auth_tag = bytes(32)
+    data = message.encode()
+    return _core.tag_message(keys, "NEIGHBOUR_STATE", data) if keys is not None else data
+
+
+def write_flight(path, keys):
+    """Vehicles 0 and 1 send 100 states each (sequence 0..99, 3 lost from vehicle 1), tagged when
+    keys are given; a forger adds vehicle 1 at sequence 9e18, an unknown sender 99 and a forged
+    COMMAND from sender 7 with sequence 10**18."""
+    import lcm
+
+    import pigeon_msgs
+
+    log = lcm.EventLog(str(path), "w", overwrite=True)
+    stamp = START_US
+    for sequence in range(100):
+        for sender in (0, 1):
+            if sender == 1 and sequence in (10, 11, 50):
+                continue
+            stamp += 1000
+            log.write_event(stamp, "NEIGHBOUR_STATE", neighbour_state(sender, sequence, stamp, keys))
+    for sequence in (9 * 10**18, 9 * 10**18 + 5):
+        log.write_event(stamp + 1, "NEIGHBOUR_STATE", neighbour_state(1, sequence, stamp))
+    for sequence in range(5):
+        log.write_event(stamp + 2, "NEIGHBOUR_STATE", neighbour_state(99, 10**17 + sequence, stamp))
+    command = pigeon_msgs.command_t()
+    command.sender_id, command.sequence, command.command, command.auth_tag = 7, 10**18, 2, bytes(64)
+    log.write_event(stamp + 3, "COMMAND", command.encode())
+    log.close()
+
+
+def test_losses_count_only_authentic_messages_with_keys(tmp_path, capsys):
+    from pigeonlcm import _core
+    from pigeonlcm.runtime.flight_log import read_flight_log
+
+    keys = _core.load_authentication_keys(str(make_keys(tmp_path / "keys", capsys)), True)
+    write_flight(tmp_path / "flight.lcmlog", keys)
+    channels = read_flight_log(str(tmp_path / "flight.lcmlog"), 2, keys).channels
+    state = channels["NEIGHBOUR_STATE"].statistics()
+    assert (state["sent"], state["received"], state["lost"], state["senders"]) == (200, 197, 3, 2)
+    assert state["not_authentic"] == 2 + 5 and state["outlying_sequences"] == 0
+    command = channels["COMMAND"].statistics()
+    assert command["not_authentic"] == 1 and command["lost"] is None
+
+
+def test_losses_without_keys_count_the_roster_and_leave_outlying_numbers_out(tmp_path):
+    from pigeonlcm.runtime.flight_log import read_flight_log
+
+    write_flight(tmp_path / "flight.lcmlog", None)
+    channels = read_flight_log(str(tmp_path / "flight.lcmlog"), 2).channels
+    state = channels["NEIGHBOUR_STATE"].statistics()
+    # sender 99 is no vehicle of two; vehicle 1's 9e18 is no number it could have sent
+    assert state["foreign_sender"] == 5 and state["outlying_sequences"] == 2
+    assert (state["sent"], state["lost"], state["senders"]) == (200, 3, 2)
+    assert channels["COMMAND"].statistics()["foreign_sender"] == 1
+
+
+def test_log_check_with_keys_reports_the_messages_whose_tags_fail(tmp_path, capsys):
+    from pigeonlcm import _core
+
+    directory = make_keys(tmp_path / "keys", capsys)
+    keys = _core.load_authentication_keys(str(directory), True)
+    write_flight(tmp_path / "flight.lcmlog", keys)
+    code, out, err = run_cli(["log", "check", tmp_path / "flight.lcmlog", "--key-dir", directory, "--json"], capsys)
+    assert code == 1, err
+    report = json.loads(out)
+    assert report["authentication"] == {
+        "NEIGHBOUR_STATE": {"authentic": 197, "unauthenticated": 7},
+        "COMMAND": {"unauthenticated": 1},
+    }
+    assert {failure["verdict"] for failure in report["authentication_failures"]} == {"unauthenticated"}
+    # Under another flight's keys every tag is bad.
+    other = make_keys(tmp_path / "other", capsys)
+    code, out, _ = run_cli(["log", "check", tmp_path / "flight.lcmlog", "--key-dir", other], capsys)
+    assert code == 1 and "authentication on NEIGHBOUR_STATE: 197 bad tag, 7 unauthenticated" in out
