@@ -129,6 +129,11 @@ def main() -> int:
             print(json.dumps(row))
             record(f"network {row['case']}, {row['vehicles']} vehicles", row["median_ns_per_message_link"], "ns/link")
 
+    if (build / "benchmarks" / "authentication_benchmark").exists():
+        for row in run_cpp(build, "authentication_benchmark"):
+            print(json.dumps(row))
+            record(f"authentication {row['case']} median", row["median_ns"], "ns")
+
     previous = json.loads(options.figures.read_text()) if options.figures.exists() else {}
     print(f"\nagainst the figures in {options.figures} (reported, not asserted; moved = beyond {MOVED_FACTOR:g}x):")
     print("\n".join(compare_with_previous(figures, previous.get("figures", {}))))

@@ -138,3 +138,53 @@ def test_log_check_with_keys_reports_the_messages_whose_tags_fail(tmp_path, caps
     other = make_keys(tmp_path / "other", capsys)
     code, out, _ = run_cli(["log", "check", tmp_path / "flight.lcmlog", "--key-dir", other], capsys)
     assert code == 1 and "authentication on NEIGHBOUR_STATE: 197 bad tag, 7 unauthenticated" in out
+
+
+def test_a_log_of_the_types_before_authentication_still_decodes(tmp_path):
+    """command_t, obstacle_list_t and controller_telemetry_t of version 1 (the fingerprints of logs
+    recorded before authentication) decode as their *_v1_t and are read as the type."""
+    import lcm
+    import pigeon_msgs
+
+    from pigeonlcm.runtime.flight_log import read_flight_log
+
+    old_fingerprints = {"command": "0a32ce4386634ee2", "obstacle_list": "7d5adbecb1e61ed5"}
+    for name, fingerprint in old_fingerprints.items():
+        assert getattr(pigeon_msgs, f"{name}_v1_t")._get_packed_fingerprint().hex() == fingerprint
+    assert pigeon_msgs.controller_telemetry_v1_t._get_packed_fingerprint().hex() == "15a52e94d4e9e530"
+    log = lcm.EventLog(str(tmp_path / "old.lcmlog"), "w", overwrite=True)
+    command = pigeon_msgs.command_v1_t()
+    command.sender_id, command.command, command.target_id = -1, 2, -1
+    log.write_event(START_US, "COMMAND", command.encode())
+    telemetry = pigeon_msgs.controller_telemetry_v1_t()
+    telemetry.vehicle_id, telemetry.vehicle_count, telemetry.rejected_malformed = 0, 1, 4
+    log.write_event(START_US + 1, "TELEMETRY_0", telemetry.encode())
+    log.close()
+    flight = read_flight_log(str(tmp_path / "old.lcmlog"), 1)
+    assert [name for _, _, name in flight.commands] == ["land"]
+    assert flight.telemetry[0][0].rejected_malformed == 4
+    assert flight.channels["COMMAND"].undecodable == 0
+
+
+def test_spy_with_keys_counts_per_channel_what_authenticates(tmp_path, capsys):
+    from pigeonlcm import _core
+    from pigeonlcm.messages.types import default_registry
+    from pigeonlcm.spy.model import Traffic
+    from pigeonlcm.spy.view import channel_table
+
+    keys = _core.load_authentication_keys(str(make_keys(tmp_path / "keys", capsys)), True)
+    other = _core.load_authentication_keys(str(make_keys(tmp_path / "other", capsys)), True)
+    traffic = Traffic(default_registry(), 10.0, keys)
+    for sequence in range(4):
+        traffic.observe("NEIGHBOUR_STATE", neighbour_state(0, sequence, START_US, keys), 1.0 + sequence)
+    traffic.observe("NEIGHBOUR_STATE", neighbour_state(1, 0, START_US), 2.0)
+    traffic.observe("NEIGHBOUR_STATE", neighbour_state(1, 1, START_US, other), 2.5)
+    entry = {channel["channel"]: channel for channel in traffic.snapshot(3.0)["channels"]}["NEIGHBOUR_STATE"]
+    assert entry["authentication"] == {"authentic": 4, "unauthenticated": 1, "bad tag": 1}
+    table = "\n".join(channel_table(traffic.sorted_channels(), 3.0))
+    assert "authentic" in table and "4/6 (1 bad tag, 1 unauthenticated)" in table
+    # Without keys the table is as it was.
+    plain = Traffic(default_registry(), 10.0)
+    plain.observe("NEIGHBOUR_STATE", neighbour_state(0, 0, START_US), 1.0)
+    assert "authentic" not in "\n".join(channel_table(plain.sorted_channels(), 1.0))
+    assert plain.snapshot(1.0)["channels"][0]["authentication"] is None

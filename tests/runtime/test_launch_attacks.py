@@ -245,6 +245,7 @@ def test_a_replay_of_another_flight_with_the_same_keys_is_rejected(flights):
     for vehicle in range(VEHICLES):
         counters = replayed["summary"]["vehicles"][str(vehicle)]["counters"]
         expected = expected_rejections(sent, vehicle)["rejected_replay"]
+        print(f"vehicle {vehicle}: replays counted {counters['rejected_replay']}, sent {expected}")
         assert 0.9 * expected <= counters["rejected_replay"] <= expected, (
             vehicle,
             counters,
@@ -272,6 +273,7 @@ def test_without_authentication_the_same_attacks_move_land_and_stop_the_swarm(fl
     assert summary["flown_seconds"] < DURATION_S - 2.0, summary["flown_seconds"]
     for vehicle in range(VEHICLES):
         counters = summary["vehicles"][str(vehicle)]["counters"]
+        print(f"vehicle {vehicle} unauthenticated: accepted {counters['neighbour_messages_accepted']}")
         assert counters["rejected_unauthenticated"] == counters["rejected_bad_tag"] == 0
 
 
@@ -288,3 +290,26 @@ def test_the_launch_summary_counts_losses_only_of_authentic_messages(flights):
     open_channels = flights["unauthenticated"]["summary"]["channels"]
     assert open_channels["NEIGHBOUR_STATE"]["foreign_sender"] >= 100
     assert open_channels["NEIGHBOUR_STATE"]["lost"] < 10**6
+
+
+@needs_runtime
+def test_no_key_material_reaches_the_flights_files(flights):
+    """Not the log, config.json, summary.json, the processes' output nor the command lines recorded."""
+    import pathlib
+
+    secrets = [(pathlib.Path(flights["keys"]) / name).read_bytes() for name in ("swarm.key", "station.key")]
+    checked = 0
+    for name in ("attacked", "replayed"):
+        for path in flights[name]["out"].rglob("*"):
+            if path.is_file():
+                content = path.read_bytes()
+                for secret in secrets:
+                    assert secret not in content and secret.hex().encode() not in content, path
+                checked += 1
+    assert checked >= 10
+    summary = flights["attacked"]["summary"]
+    assert summary["authentication"] == {
+        "enabled": True,
+        "keys": "key directory",
+        "key_directory": os.path.abspath(flights["keys"]),
+    }
