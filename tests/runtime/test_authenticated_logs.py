@@ -144,8 +144,8 @@ def test_a_log_of_the_types_before_authentication_still_decodes(tmp_path):
     """command_t, obstacle_list_t and controller_telemetry_t of version 1 (the fingerprints of logs
     recorded before authentication) decode as their *_v1_t and are read as the type."""
     import lcm
-    import pigeon_msgs
 
+    import pigeon_msgs
     from pigeonlcm.runtime.flight_log import read_flight_log
 
     old_fingerprints = {"command": "0a32ce4386634ee2", "obstacle_list": "7d5adbecb1e61ed5"}

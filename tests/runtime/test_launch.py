@@ -513,7 +513,7 @@ def _three_standins_with_an_exit(namespace, standin_bin, tmp_path, exit_plan):
     out = tmp_path / "out"
     run = LauncherRun(
         namespace,
-        ["--vehicles", "3", "--duration", "5", "--no-plots", "--out", str(out)],
+        ["--vehicles", "3", "--duration", "5", "--no-plots", "--no-auth", "--out", str(out)],
         {BIN_DIR_VARIABLE: str(standin_bin), "STANDIN_VEHICLE_EXIT": exit_plan},
     )
     return run, out
@@ -562,7 +562,7 @@ def test_a_vehicle_killed_by_sigkill_is_named(namespace, standin_bin, tmp_path):
     out = tmp_path / "out"
     run = LauncherRun(
         namespace,
-        ["--vehicles", "3", "--duration", "5", "--no-plots", "--out", str(out)],
+        ["--vehicles", "3", "--duration", "5", "--no-plots", "--no-auth", "--out", str(out)],
         {BIN_DIR_VARIABLE: str(standin_bin)},
     )
     run.wait_for("every process is up: start", timeout=40)
