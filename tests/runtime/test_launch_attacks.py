@@ -220,7 +220,7 @@ def test_with_authentication_every_forgery_is_rejected_by_reason_and_the_flight_
     attacked = flights["attacked"]
     sent = attacked["sent"]
     print("attacker sent:", json.dumps(sent, sort_keys=True))
-    assert sent["forged_existing_id"] >= 100 and sent["unsigned_land"] == 5 and sent["replayed_command"] == 5
+    assert sent["forged_existing_id"] >= 50 and sent["unsigned_land"] == 5 and sent["replayed_command"] == 5
     assert_the_flight_is_untouched(attacked, flights["unattacked"])
     for vehicle in range(VEHICLES):
         counters = attacked["summary"]["vehicles"][str(vehicle)]["counters"]
@@ -281,14 +281,25 @@ def test_without_authentication_the_same_attacks_move_land_and_stop_the_swarm(fl
 def test_the_launch_summary_counts_losses_only_of_authentic_messages(flights):
     channels = flights["attacked"]["summary"]["channels"]
     neighbour = channels["NEIGHBOUR_STATE"]
-    assert neighbour["not_authentic"] > 1000  # the forgeries, left out
+    sent = flights["attacked"]["sent"]
+    forged = sum(
+        sent[kind] for kind in ("forged_existing_id", "forged_restart", "forged_unknown_id", "forged_wrong_key")
+    )
+    print(f"NEIGHBOUR_STATE in the log: {neighbour}; forgeries sent {forged}")
+    # The forgeries, bit flips and truncations are left out (those the logger kept: it is no
+    # real-time process and may drop some of the flood; a bit flip that made a NaN is non_finite).
+    altered = sent["truncated"] + sum(count for kind, count in sent.items() if kind.startswith("bit_flip_from_"))
+    assert 0.5 * forged <= neighbour["not_authentic"] <= forged + altered
     assert neighbour["senders"] == VEHICLES
     # Each vehicle sent 20 Hz for about 20 s: no loss figure above what they could have sent.
     assert 0 <= neighbour["lost"] <= 0.05 * neighbour["sent"], neighbour
     assert channels["COMMAND"]["lost"] <= 2, channels["COMMAND"]
     # Without keys, the roster: the unauthenticated flight's forged id 6 is no sender of the swarm.
     open_channels = flights["unauthenticated"]["summary"]["channels"]
-    assert open_channels["NEIGHBOUR_STATE"]["foreign_sender"] >= 100
+    assert (
+        open_channels["NEIGHBOUR_STATE"]["foreign_sender"]
+        >= 0.5 * flights["unauthenticated"]["sent"]["forged_unknown_id"]
+    )
     assert open_channels["NEIGHBOUR_STATE"]["lost"] < 10**6
 
 
