@@ -8,12 +8,15 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import stat
+import subprocess
+import sys
 
 import pytest
 
 from cli_runner import run_cli
-from runtime_availability import needs_messages
+from runtime_availability import needs_messages, needs_runtime, runtime_python_path
 
 pytestmark = needs_messages
 
@@ -188,3 +191,24 @@ def test_spy_with_keys_counts_per_channel_what_authenticates(tmp_path, capsys):
     plain.observe("NEIGHBOUR_STATE", neighbour_state(0, 0, START_US), 1.0)
     assert "authentic" not in "\n".join(channel_table(plain.sorted_channels(), 1.0))
     assert plain.snapshot(1.0)["channels"][0]["authentication"] is None
+
+
+@needs_runtime
+def test_vehicle_and_plant_take_a_key_directory_and_refuse_loose_or_missing_keys(tmp_path, capsys):
+    directory = make_keys(tmp_path / "keys", capsys)
+    (directory / "swarm.key").chmod(0o604)
+    environment = dict(os.environ, PYTHONPATH=runtime_python_path())
+    cases = (
+        (["vehicle", "--id", "0", "--key-dir", directory], f"{directory}/swarm.key: mode 0604"),
+        (["plant", "--key-dir", directory], f"{directory}/swarm.key: mode 0604"),
+        (["vehicle", "--id", "0", "--key-dir", tmp_path / "nowhere"], "--key-dir: "),
+    )
+    for arguments, message in cases:
+        completed = subprocess.run(
+            [sys.executable, "-m", "pigeonlcm.cli", *map(str, arguments)],
+            capture_output=True,
+            text=True,
+            timeout=60,
+            env=environment,
+        )
+        assert completed.returncode == 2 and message in completed.stderr, (arguments, completed.stderr)
