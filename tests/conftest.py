@@ -9,6 +9,13 @@ import os
 import pathlib
 
 import pytest
+from hypothesis import settings
+
+# The property tests check values, not speed: hypothesis's 200 ms per-example deadline failed a
+# law property under a loaded CI machine (the whole machine slowed, not the law; the law's time
+# is asserted in cpp/control/tests/test_law_step_time.cpp).
+settings.register_profile("pigeonlcm", deadline=None)
+settings.load_profile("pigeonlcm")
 
 TESTS = pathlib.Path(__file__).resolve().parent
 REPOSITORY = TESTS.parent

@@ -293,7 +293,7 @@ def _synthetic_log(path, vehicle_count=3, mode=lambda vehicle, time_s: 1, height
     write("NEIGHBOUR_STATE", forged)
     write("NEIGHBOUR_STATE", b"\x00garbage that is no message")
     command = pigeon_msgs.command_t()
-    command.sender_id, command.command = -2, 3
+    command.sender_id, command.command, command.auth_tag = -2, 3, bytes(64)
     write("COMMAND", command)
     log.close()
 
@@ -438,7 +438,8 @@ def standin_bin(tmp_path):
     return directory
 
 
-STANDIN_SCENARIO = ["--vehicles", "3", "--duration", "3", "--no-plots"]
+# The stand-ins speak no authentication (tests/launch_standins.py): the plant's STOP is unsigned.
+STANDIN_SCENARIO = ["--vehicles", "3", "--duration", "3", "--no-plots", "--no-auth"]
 
 
 @needs_namespace
@@ -497,7 +498,7 @@ def _three_standins_with_an_exit(namespace, standin_bin, tmp_path, exit_plan):
     out = tmp_path / "out"
     run = LauncherRun(
         namespace,
-        ["--vehicles", "3", "--duration", "5", "--no-plots", "--out", str(out)],
+        ["--vehicles", "3", "--duration", "5", "--no-plots", "--no-auth", "--out", str(out)],
         {BIN_DIR_VARIABLE: str(standin_bin), "STANDIN_VEHICLE_EXIT": exit_plan},
     )
     return run, out
@@ -546,7 +547,7 @@ def test_a_vehicle_killed_by_sigkill_is_named(namespace, standin_bin, tmp_path):
     out = tmp_path / "out"
     run = LauncherRun(
         namespace,
-        ["--vehicles", "3", "--duration", "5", "--no-plots", "--out", str(out)],
+        ["--vehicles", "3", "--duration", "5", "--no-plots", "--no-auth", "--out", str(out)],
         {BIN_DIR_VARIABLE: str(standin_bin)},
     )
     run.wait_for("every process is up: start", timeout=40)

@@ -167,7 +167,10 @@ def test_forged_neighbour_messages_change_nothing_but_a_counter(namespace, tmp_p
     def fly(attempt):
         out = tmp_path / f"out-{attempt}"
         run = LauncherRun(
-            namespace, ["--vehicles", "4", "--duration", "15", "--no-plots", *REALTIME, "--out", str(out)]
+            # --no-auth: the screening behind authentication (which with it on would reject these
+            # unsigned forgeries first, test_launch_attacks.py), as it protects an interop flight
+            namespace,
+            ["--vehicles", "4", "--duration", "15", "--no-plots", "--no-auth", *REALTIME, "--out", str(out)],
         )
         run.wait_for("every process is up: start", timeout=60)
         time.sleep(3.0)

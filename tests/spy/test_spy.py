@@ -603,6 +603,7 @@ for sequence in range(2):  # START is idempotent: the flight goes on unchanged
     command = pigeon_msgs.command_t()
     command.sender_id, command.sequence, command.command, command.target_id = -1, 1000 + sequence, 1, -1
     command.utime = int(time.time() * 1e6)
+    command.auth_tag = bytes(64)  # unsigned: the vehicles ignore it, as they do any command not the station's
     instance.publish("COMMAND", command.encode())
 """
 
@@ -750,7 +751,11 @@ def test_spy_once_json_reports_every_shared_channel_at_its_true_rate(live_launch
         assert len(ages) == 4 and ages[vehicle["id"]] is None
         assert all(0 <= age < 0.2 for index, age in enumerate(ages) if index != vehicle["id"]), ages
         assert set(vehicle["loop_health"]) == {"rate", "attitude", "law"}
-        assert vehicle["loop_health"]["law"]["periods"] > 20 and vehicle["loop_health"]["law"]["skipped"] == 0
+        # What LOOP_TIMING says, consistent with itself (overruns count the skipped deadlines). Whether
+        # the runtime met its deadlines is for the real-time flights with the stall witness
+        # (test_launch_real_flights.py): this launch runs without --realtime, on a shared machine.
+        law = vehicle["loop_health"]["law"]
+        assert law["periods"] > 20 and 0 <= law["skipped"] <= law["overruns"] <= law["periods"], law
     assert snapshot["plant"]["flight_state"] == "flying" and set(snapshot["plant"]["loop_health"]) == {"physics"}
     assert snapshot["plant"]["smallest_separation_m"] > 1.0
 
