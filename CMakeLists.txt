@@ -65,4 +65,8 @@ endif()
 if(SKBUILD)
   install(DIRECTORY ${CMAKE_SOURCE_DIR}/scenarios/ DESTINATION pigeonlcm/scenario/data
           FILES_MATCHING PATTERN "*.yaml")
+  # The message definitions, for the JSON Schemas of the MCAP export (their comments become the
+  # fields' descriptions; messages/json_schema.py).
+  install(DIRECTORY ${CMAKE_SOURCE_DIR}/lcmtypes/ DESTINATION pigeonlcm/messages/lcmtypes
+          FILES_MATCHING PATTERN "*.lcm")
 endif()

@@ -17,6 +17,10 @@ for entry in "$root"/python/pigeonlcm/*; do ln -s "$entry" "$layout/pigeonlcm/";
 rm "$layout/pigeonlcm/scenario"; mkdir "$layout/pigeonlcm/scenario"
 for entry in "$root"/python/pigeonlcm/scenario/*; do ln -s "$entry" "$layout/pigeonlcm/scenario/"; done
 ln -s "$root/scenarios" "$layout/pigeonlcm/scenario/data"
+# pigeonlcm.messages gets the message definitions as the wheel does: lcmtypes/ as messages/lcmtypes.
+rm "$layout/pigeonlcm/messages"; mkdir "$layout/pigeonlcm/messages"
+for entry in "$root"/python/pigeonlcm/messages/*; do ln -s "$entry" "$layout/pigeonlcm/messages/"; done
+ln -s "$root/lcmtypes" "$layout/pigeonlcm/messages/lcmtypes"
 ln -s "$build"/bindings/_core*.so "$layout/pigeonlcm/"
 ln -s "$build/lcmtypes/python/pigeon_msgs" "$layout/pigeon_msgs"
 echo "PYTHONPATH=$layout"

@@ -12,7 +12,6 @@ import os
 import random
 import re
 import shutil
-import signal
 import struct
 import subprocess
 import sys
@@ -24,6 +23,14 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from conftest import REPOSITORY
+from lcm_logger_recording import (
+    LCM_LOGPLAYER,
+    URL,
+    child_environment,
+    every_type_log,
+    namespace_or_skip,
+    record_with_lcm_logger,
+)
 from pigeonlcm.logs import check as log_check
 from pigeonlcm.logs import events as log_events
 from pigeonlcm.logs import info as log_info
@@ -44,10 +51,6 @@ from synthetic_logs import (
     write_events,
     write_flight_log,
 )
-
-LCM_LOGGER = "/usr/bin/lcm-logger"
-LCM_LOGPLAYER = "/usr/bin/lcm-logplayer"
-
 
 # ------------------------------------------------------------------------------------------------
 # The format
@@ -431,7 +434,6 @@ def test_a_large_event_is_read_alone(tmp_path):
 # ------------------------------------------------------------------------------------------------
 # Interoperability with Debian's lcm-logger and lcm-logplayer, inside a private network namespace
 
-URL = "udpm://239.255.76.67:7667?ttl=0"
 RECEIVER = r"""
 import json, sys, time, lcm
 url, expected, seconds = sys.argv[1], int(sys.argv[2]), float(sys.argv[3])
@@ -444,52 +446,6 @@ while len(received) < expected and time.monotonic() < deadline:
     instance.handle_timeout(50)
 print(json.dumps(received), flush=True)
 """
-PUBLISHER = r"""
-import os, sys, time, lcm
-url, ready_file, log_file = sys.argv[1], sys.argv[2], sys.argv[3]
-from pigeonlcm.messages.event_log import LogReader
-instance = lcm.LCM(url)
-deadline = time.monotonic() + 20
-while os.path.getsize(ready_file) == 0 and time.monotonic() < deadline:
-    instance.publish("WARMUP", b"warmup!!")        # until the logger has written something
-    time.sleep(0.05)
-with LogReader(log_file) as reader:
-    for event in reader:
-        instance.publish(event.channel, event.data)
-        time.sleep(0.002)
-"""
-
-
-def namespace_or_skip():
-    netns = pytest.importorskip("pigeonlcm.runtime.netns")
-    reason = netns.namespace_unavailable_reason()
-    if reason is not None:
-        pytest.skip(reason)
-    for tool in (LCM_LOGGER, LCM_LOGPLAYER):
-        if not os.access(tool, os.X_OK):
-            pytest.skip(f"{tool} is not installed (apt-get install liblcm-bin)")
-    return netns.NetworkNamespace()
-
-
-def every_type_log(path):
-    payloads = []
-    for index, message_type in enumerate(registry().types):
-        for variant in range(2):
-            payloads.append(
-                (
-                    f"{message_type.short_name.upper()}_{variant}",
-                    filled_example(message_type.message_class, variant).encode(),
-                    START_US + (2 * index + variant) * 20_000,
-                )
-            )
-    write_events(path, payloads)
-    return payloads
-
-
-def child_environment():
-    environment = dict(os.environ)
-    environment["PYTHONPATH"] = os.pathsep.join(path for path in sys.path if path)
-    return environment
 
 
 @pytest.mark.netns
@@ -536,28 +492,7 @@ def test_a_log_written_by_lcm_logger_reads_with_our_tools(tmp_path):
     source = tmp_path / "source.lcmlog"
     payloads = every_type_log(source)
     recorded = tmp_path / "recorded.lcmlog"
-    with namespace_or_skip() as namespace:
-        logger = namespace.popen(
-            [LCM_LOGGER, f"--lcm-url={URL}", "--flush-interval=10", "--force", str(recorded)],
-            stdout=subprocess.DEVNULL,
-            stderr=subprocess.PIPE,
-        )
-        try:
-            deadline = time.monotonic() + 10
-            while not recorded.exists() and time.monotonic() < deadline:
-                time.sleep(0.02)
-            published = namespace.run(
-                [sys.executable, "-c", PUBLISHER, URL, str(recorded), str(source)],
-                capture_output=True,
-                text=True,
-                timeout=60,
-                env=child_environment(),
-            )
-            assert published.returncode == 0, published.stderr
-            time.sleep(0.3)
-        finally:
-            logger.send_signal(signal.SIGINT)
-            logger.wait(timeout=10)
+    record_with_lcm_logger(source, recorded)
     with LogReader(recorded) as reader:
         events = [event for event in reader if event.channel != "WARMUP"]
     assert not reader.integrity.damaged

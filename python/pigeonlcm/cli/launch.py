@@ -16,6 +16,7 @@ from pigeonlcm.scenario import Scenario, ScenarioError
 from pigeonlcm.scenario.packaged import packaged_scenario_path
 
 DEFAULT_SCENARIO = "four-square-static.yaml"
+MCAP_FILE_NAME = "flight.mcap"
 
 
 def default_scenario_path() -> str:
@@ -80,6 +81,11 @@ def register(subparsers, name: str) -> None:
     parser.add_argument("--seed", type=seed_argument, default=None, help="override the scenario's seed")
     parser.add_argument("--no-plots", action="store_true", help="write no PNG plots")
     parser.add_argument(
+        "--mcap",
+        action="store_true",
+        help="also write flight.mcap beside flight.lcmlog, for Foxglove/Lichtblick (docs/viewers.md)",
+    )
+    parser.add_argument(
         "--log",
         choices=("all", "shared"),
         default="all",
@@ -128,6 +134,18 @@ def load_launch_scenario(path, vehicles, duration) -> Scenario:
         raise UsageError(f"{source}: {error}") from None
 
 
+def write_flight_mcap(directory: str) -> None:
+    from pigeonlcm.cli.mcap_output import export_mcap_file
+    from pigeonlcm.messages.types import default_registry
+    from pigeonlcm.runtime.flight_log import LOG_FILE_NAME
+
+    log_path = os.path.join(directory, LOG_FILE_NAME)
+    if not os.path.isfile(log_path):
+        print(f"pigeon-swarm launch: no {LOG_FILE_NAME} was written: no {MCAP_FILE_NAME}", file=sys.stderr)
+        return
+    export_mcap_file(log_path, os.path.join(directory, MCAP_FILE_NAME), default_registry(), None, "pigeon-swarm launch")
+
+
 def run(args: argparse.Namespace) -> int:
     from pigeonlcm.runtime.flight_summary import print_summary
     from pigeonlcm.runtime.launch_options import LaunchOptions
@@ -137,6 +155,10 @@ def run(args: argparse.Namespace) -> int:
     scenario = load_launch_scenario(args.scenario, args.vehicles, args.duration)
     directory = args.out if args.out is not None else os.path.join("out", f"launch-{scenario.name}")
     check_output_directory(directory)
+    if args.mcap:
+        from pigeonlcm.cli.mcap_output import check_mcap_output
+
+        check_mcap_output(os.path.join(directory, MCAP_FILE_NAME))
     options = LaunchOptions(
         lcm_url=args.lcm_url,
         monitor_url=args.monitor_url,
@@ -157,6 +179,8 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError(f"{args.scenario or default_scenario_path()}: {error}") from None
     if result.summary is not None:
         print_summary(result.summary, sys.stdout)
+    if args.mcap:
+        write_flight_mcap(directory)
     print(
         f"pigeon-swarm launch: {'ok' if result.exit_code == 0 else 'FAILED'} ({result.end_reason}); wrote {directory}",
         file=sys.stderr,

@@ -87,9 +87,17 @@ def register(subparsers, name: str) -> None:
         run_export,
         channel=True,
     )
-    export.add_argument("--format", choices=("csv", "parquet"), default="csv", help="file format (default csv)")
     export.add_argument(
-        "--out", metavar="DIR", default=None, help="output directory (default FILE_STEM_csv or FILE_STEM_parquet)"
+        "--format",
+        choices=("csv", "parquet", "mcap"),
+        default="csv",
+        help="file format (default csv); mcap: one MCAP file for Foxglove/Lichtblick (docs/viewers.md)",
+    )
+    export.add_argument(
+        "--out",
+        metavar="PATH",
+        default=None,
+        help="output directory (default FILE_STEM_csv or FILE_STEM_parquet); for mcap the file (default FILE_STEM.mcap)",
     )
 
     replay = add(
@@ -225,6 +233,11 @@ def run_export(args) -> int:
     path = _log_file(args.file)
     pattern = _channel_pattern(args)
     registry = _registry(args)
+    if args.format == "mcap":
+        from pigeonlcm.cli.mcap_output import export_mcap_file
+
+        output = args.out if args.out is not None else os.path.splitext(path)[0] + ".mcap"
+        return export_mcap_file(path, output, registry, pattern, "pigeon-swarm log export")
     if args.format == "parquet":
         try:
             require_pyarrow()

@@ -18,6 +18,8 @@ class ProgressBar:
         width: int = 30,
         clock: Callable[[], float] = time.monotonic,
         interactive: Optional[bool] = None,
+        unit: str = "s sim",
+        rate_unit: str = "x real time",
     ) -> None:
         self.total_seconds = max(float(total_seconds), 1e-9)
         self.label = label
@@ -31,16 +33,23 @@ class ProgressBar:
         self._last_plain_seconds: Optional[float] = None
         self._last_line_length = 0
         self._finished = False
+        # What is counted (default: simulated seconds, their rate the real-time factor).
+        self.unit = unit
+        self.rate_unit = rate_unit
 
     def line(self, simulated_seconds: float) -> str:
         fraction = min(max(simulated_seconds / self.total_seconds, 0.0), 1.0)
         filled = int(round(fraction * self.width))
         elapsed = self.clock() - self.started
-        factor = f"{simulated_seconds / elapsed:7.1f}x real time" if elapsed > 0 else "      - real time"
+        factor = (
+            f"{simulated_seconds / elapsed:7.1f}{self.rate_unit}"
+            if elapsed > 0
+            else f"      - {self.rate_unit.lstrip('x').strip()}"
+        )
         prefix = f"{self.label} " if self.label else ""
         return (
             f"{prefix}[{'#' * filled}{'.' * (self.width - filled)}] "
-            f"{simulated_seconds:7.1f} / {self.total_seconds:.1f} s sim  {factor}"
+            f"{simulated_seconds:7.1f} / {self.total_seconds:.1f} {self.unit}  {factor}"
         )
 
     def update(self, simulated_seconds: float) -> bool:

@@ -17,6 +17,8 @@ from pigeonlcm.cli.arguments import UsageError, check_output_directory, seed_arg
 from pigeonlcm.cli.progress import ProgressBar
 from pigeonlcm.scenario import Scenario, ScenarioError
 
+MCAP_FILE_NAME = "run.mcap"
+
 
 def register(subparsers, name: str) -> None:
     parser = subparsers.add_parser(
@@ -30,6 +32,11 @@ def register(subparsers, name: str) -> None:
     parser.add_argument("--out", metavar="DIR", default=None, help="output directory (default ./out/SCENARIO_NAME)")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
     parser.add_argument("--check", action="store_true", help="exit with status 1 when the run is not a success")
+    parser.add_argument(
+        "--mcap",
+        action="store_true",
+        help="also write run.mcap (the 3-D scene, transforms and metrics for Foxglove/Lichtblick, docs/viewers.md)",
+    )
     parser.set_defaults(func=run)
 
 
@@ -75,6 +82,15 @@ def write_outputs(result, directory: str) -> None:
     )
 
 
+def write_run_mcap(directory: str, name: str) -> None:
+    """run.mcap from the outputs just written (trajectories.npz, scenario.yaml)."""
+    from pigeonlcm.viewers.mcap_export import export_frames_to_mcap
+    from pigeonlcm.viewers.swarm_frames import frames_from_run
+
+    frames, settings, _ = frames_from_run(directory)
+    export_frames_to_mcap(frames, os.path.join(directory, MCAP_FILE_NAME), settings, name)
+
+
 def run(args: argparse.Namespace) -> int:
     from pigeonlcm.sim.lockstep import simulate
 
@@ -88,8 +104,14 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError(f"{args.scenario}: {error}") from None
     if bar is not None:
         bar.finish(result.simulated_seconds)
+    if args.mcap:
+        from pigeonlcm.cli.mcap_output import check_mcap_output
+
+        check_mcap_output(os.path.join(directory, MCAP_FILE_NAME))
     with staged_output_directory(directory) as staging:
         write_outputs(result, staging)
+        if args.mcap:
+            write_run_mcap(staging, scenario.name)
     print(format_metrics_table(result.metrics))
     print(
         f"simulated {result.simulated_seconds:.1f} s in {result.wall_time_seconds:.2f} s "

@@ -55,6 +55,9 @@ def message_to_dict(message: Any) -> Dict[str, Any]:
 
 def _plain(value: Any) -> Any:
     if isinstance(value, (list, tuple)):
+        # lcm-gen arrays hold one type: an array of numbers or strings is copied as it is (fast).
+        if value and isinstance(value[0], (int, float, str)):
+            return list(value)
         return [_plain(item) for item in value]
     if isinstance(value, (bytes, bytearray)):
         return bytes(value)

@@ -1,0 +1,1 @@
+"""What the tools people already use show of a flight: the MCAP export for Foxglove and Lichtblick (mcap_export, foxglove_scene), the live Foxglove WebSocket bridge and the animation, all drawn from swarm_frames."""

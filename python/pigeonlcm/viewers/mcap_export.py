@@ -1,0 +1,292 @@
+"""An LCM log (or a lockstep run) as an MCAP file that Foxglove and Lichtblick open.
+
+Every LCM channel becomes an MCAP channel of the same topic with JSON messages (the decoded
+message as `json_compatible` writes it) and one JSON Schema per message type (json_schema.py).
+Each message keeps the logger's timestamp as its log time and the sender's `utime` as its publish
+time (the log time when the message has none). Messages that cannot be decoded -- an unknown
+fingerprint, LCM's self-test packet, bytes that do not decode as their type -- are exported too,
+as pigeonlcm.RawLcmMessage (the bytes in hex and why), never dropped. The framing damage the
+reader skipped (a cut end, corrupt regions) is reported as `log check` reports it and written
+into the file's metadata. The well-known Foxglove channels (foxglove_scene.py) follow the
+GROUND_TRUTH messages, one of each per message."""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+from dataclasses import dataclass, field
+from typing import Any, Callable, Dict, Iterable, List, Optional, Tuple
+
+from pigeonlcm.logs.events import decode_event, format_integrity
+from pigeonlcm.messages.event_log import LogIntegrity, LogReader
+from pigeonlcm.messages.json_schema import JSON_SCHEMA_DIALECT, message_json_schema
+from pigeonlcm.messages.types import MessageType, TypeRegistry, fingerprint_hex, json_compatible
+from pigeonlcm.viewers.foxglove_scene import WELL_KNOWN_SCHEMAS, well_known_messages
+from pigeonlcm.viewers.swarm_frames import SceneSettings, SwarmFrame, SwarmFrameBuilder
+
+RAW_SCHEMA_NAME = "pigeonlcm.RawLcmMessage"
+RAW_SCHEMA = {
+    "$schema": JSON_SCHEMA_DIALECT,
+    "title": RAW_SCHEMA_NAME,
+    "description": "An LCM message the export could not decode, kept as its bytes",
+    "type": "object",
+    "properties": {
+        "fingerprint": {"type": "string", "pattern": "^([0-9a-f]{2})*$", "description": "its first 8 bytes, hex"},
+        "data": {"type": "string", "pattern": "^([0-9a-f]{2})*$", "description": "the whole message, hex"},
+        "note": {"type": "string", "description": "why it is not decoded"},
+    },
+    "required": ["fingerprint", "data", "note"],
+    "additionalProperties": False,
+}
+EXPORT_METADATA_NAME = "pigeonlcm.export"
+
+
+class MissingDependency(RuntimeError):
+    """An optional package the operation needs is not installed."""
+
+
+def require_mcap():
+    try:
+        from mcap.writer import Writer
+    except ImportError:
+        raise MissingDependency(
+            "--format mcap needs the Python package 'mcap', which is not installed (pip install 'pigeonlcm[mcap]')"
+        ) from None
+    return Writer
+
+
+def _hex(value: Any) -> str:
+    if isinstance(value, (bytes, bytearray)):
+        return bytes(value).hex()
+    raise TypeError(f"{type(value).__name__} is not JSON serialisable")
+
+
+def encode_json(message: Any) -> bytes:
+    """The message's JSON as json_compatible writes it; the C encoder does the work unless the
+    message holds a non-finite number (then json_compatible spells it)."""
+    try:
+        text = json.dumps(message, allow_nan=False, separators=(",", ":"), default=_hex)
+    except ValueError:
+        text = json.dumps(json_compatible(message), allow_nan=False, separators=(",", ":"))
+    return text.encode("utf-8")
+
+
+@dataclass
+class McapExportResult:
+    path: str
+    messages: Dict[str, int] = field(default_factory=dict)  # topic -> messages
+    raw_messages: int = 0
+    notes: List[str] = field(default_factory=list)
+    integrity: Optional[LogIntegrity] = None
+
+    @property
+    def total(self) -> int:
+        return sum(self.messages.values())
+
+
+class McapJsonWriter:
+    """Channels and schemas registered on first use; JSON messages with log and publish times."""
+
+    def __init__(self, stream, library: str = "pigeonlcm") -> None:
+        from mcap.writer import CompressionType
+
+        writer_class = require_mcap()
+        self._writer = writer_class(stream, compression=CompressionType.ZSTD)
+        self._writer.start(profile="", library=library)
+        self._schemas: Dict[str, int] = {}
+        self._channels: Dict[Tuple[str, str], int] = {}
+        self.messages: Dict[str, int] = {}
+
+    def channel(
+        self, topic: str, schema_name: str, schema: Dict[str, Any], metadata: Optional[Dict[str, str]] = None
+    ) -> int:
+        key = (topic, schema_name)
+        channel_id = self._channels.get(key)
+        if channel_id is None:
+            schema_id = self._schemas.get(schema_name)
+            if schema_id is None:
+                data = json.dumps(schema, separators=(",", ":")).encode("utf-8")
+                schema_id = self._schemas[schema_name] = self._writer.register_schema(schema_name, "jsonschema", data)
+            channel_id = self._channels[key] = self._writer.register_channel(topic, "json", schema_id, metadata or {})
+        return channel_id
+
+    def write(
+        self, channel_id: int, topic: str, data: bytes, log_time_ns: int, publish_time_ns: int, sequence: int = 0
+    ) -> None:
+        self._writer.add_message(
+            channel_id,
+            log_time=_clamped_ns(log_time_ns),
+            data=data,
+            publish_time=_clamped_ns(publish_time_ns),
+            sequence=sequence & 0xFFFFFFFF,
+        )
+        self.messages[topic] = self.messages.get(topic, 0) + 1
+
+    def write_well_known(self, frame: SwarmFrame, settings: SceneSettings) -> None:
+        for topic, message in well_known_messages(frame, settings):
+            schema = WELL_KNOWN_SCHEMAS[topic]
+            channel_id = self.channel(topic, schema["title"], {"$schema": JSON_SCHEMA_DIALECT, **schema})
+            self.write(channel_id, topic, encode_json(message), frame.log_time_ns, frame.log_time_ns)
+
+    def metadata(self, name: str, values: Dict[str, str]) -> None:
+        self._writer.add_metadata(name, values)
+
+    def finish(self) -> None:
+        self._writer.finish()
+
+
+MAX_TIME_NS = 2**64 - 1  # MCAP times are unsigned 64-bit nanoseconds
+
+
+def _clamped_ns(time_ns: int) -> int:
+    return min(max(int(time_ns), 0), MAX_TIME_NS)
+
+
+def _publish_time_ns(message: Dict[str, Any], log_time_ns: int) -> int:
+    """The sender's utime (us since the epoch) in ns, else the log time (also for a utime that
+    does not fit MCAP's unsigned 64-bit nanoseconds)."""
+    utime = message.get("utime")
+    if isinstance(utime, int) and not isinstance(utime, bool) and 0 < utime * 1000 <= MAX_TIME_NS:
+        return utime * 1000
+    return log_time_ns
+
+
+def _sequence(message: Dict[str, Any], event_number: int) -> int:
+    sequence = message.get("sequence")
+    return sequence if isinstance(sequence, int) and not isinstance(sequence, bool) and sequence >= 0 else event_number
+
+
+@dataclass
+class _SchemaCache:
+    schemas: Dict[str, Dict[str, Any]] = field(default_factory=dict)
+
+    def of(self, message_type: MessageType) -> Dict[str, Any]:
+        schema = self.schemas.get(message_type.name)
+        if schema is None:
+            schema = self.schemas[message_type.name] = message_json_schema(message_type)
+        return schema
+
+
+def _atomic_output(path: str, write: Callable[[Any], None]) -> None:
+    """Writes path through a temporary file beside it: nothing half-written is left behind."""
+    directory = os.path.dirname(os.path.abspath(path))
+    os.makedirs(directory, exist_ok=True)
+    partial = os.path.join(directory, f".{os.path.basename(path)}.partial")
+    try:
+        with open(partial, "wb") as stream:
+            write(stream)
+        os.replace(partial, path)
+    finally:
+        if os.path.exists(partial):
+            os.unlink(partial)
+
+
+def export_log_to_mcap(
+    log_path: str,
+    output_path: str,
+    registry: TypeRegistry,
+    settings: SceneSettings,
+    channel_pattern: Optional["re.Pattern[str]"] = None,
+    progress: Optional[Callable[[int, int], None]] = None,
+) -> McapExportResult:
+    """Writes output_path from the log; progress(bytes read, file size) now and then."""
+    result = McapExportResult(output_path)
+    unknown: Dict[str, Dict[str, Any]] = {}
+    schemas = _SchemaCache()
+
+    def write(stream) -> None:
+        writer = McapJsonWriter(stream)
+        builder = SwarmFrameBuilder()
+        with LogReader(log_path) as reader:
+            for count, event in enumerate(reader):
+                if channel_pattern is not None and channel_pattern.fullmatch(event.channel) is None:
+                    continue
+                decoded = decode_event(event, registry)
+                log_time = event.timestamp * 1000
+                if decoded.message is None:
+                    note = _raw_note(decoded, unknown)
+                    raw = {"fingerprint": fingerprint_hex(event.data), "data": bytes(event.data).hex(), "note": note}
+                    channel_id = writer.channel(event.channel, RAW_SCHEMA_NAME, RAW_SCHEMA, {"note": note})
+                    writer.write(channel_id, event.channel, encode_json(raw), log_time, log_time, event.event_number)
+                    result.raw_messages += 1
+                    continue
+                assert decoded.message_type is not None
+                message_type = decoded.message_type
+                channel_id = writer.channel(event.channel, message_type.name, schemas.of(message_type))
+                message = decoded.message
+                writer.write(
+                    channel_id,
+                    event.channel,
+                    encode_json(message),
+                    log_time,
+                    _publish_time_ns(message, log_time),
+                    _sequence(message, event.event_number),
+                )
+                frame = builder.add(event.channel, message, log_time)
+                if frame is not None:
+                    writer.write_well_known(frame, settings)
+                if progress is not None and count % 2000 == 0:
+                    progress(event.offset, reader.integrity.file_size)
+            result.integrity = reader.integrity
+        result.notes.extend(_notes(result, unknown))
+        writer.metadata(EXPORT_METADATA_NAME, _metadata(log_path, result, unknown))
+        writer.finish()
+        result.messages = dict(writer.messages)
+
+    _atomic_output(output_path, write)
+    return result
+
+
+def _raw_note(decoded, unknown: Dict[str, Dict[str, Any]]) -> str:
+    if decoded.self_test:
+        return "LCM's self-test packet (no message type)"
+    if decoded.message_type is None:
+        fingerprint = fingerprint_hex(decoded.event.data)
+        entry = unknown.setdefault(fingerprint, {"count": 0, "channels": []})
+        entry["count"] += 1
+        if decoded.event.channel not in entry["channels"]:
+            entry["channels"].append(decoded.event.channel)
+        return f"unknown fingerprint {fingerprint}: no known type (add its lcm-gen package with --types)"
+    return f"does not decode as {decoded.message_type.name}: {decoded.error}"
+
+
+def _notes(result: McapExportResult, unknown: Dict[str, Dict[str, Any]]) -> List[str]:
+    notes = [
+        f"unknown fingerprint {fingerprint}: {entry['count']} message(s) on {', '.join(entry['channels'])} "
+        "exported as raw bytes (pigeonlcm.RawLcmMessage)"
+        for fingerprint, entry in unknown.items()
+    ]
+    if result.integrity is not None:
+        notes.extend(format_integrity(result.integrity))
+    return notes
+
+
+def _metadata(log_path: str, result: McapExportResult, unknown: Dict[str, Dict[str, Any]]) -> Dict[str, str]:
+    integrity = result.integrity
+    return {
+        "source": os.path.basename(log_path),
+        "raw_messages": str(result.raw_messages),
+        "unknown_fingerprints": json.dumps(unknown),
+        "integrity": json.dumps(integrity.as_dict() if integrity is not None else {}),
+        "damaged": "true" if integrity is not None and integrity.damaged else "false",
+        "notes": "\n".join(result.notes),
+    }
+
+
+def export_frames_to_mcap(
+    frames: Iterable[SwarmFrame], output_path: str, settings: SceneSettings, source: str
+) -> McapExportResult:
+    """The well-known channels of a lockstep run (which has no LCM traffic to export)."""
+    result = McapExportResult(output_path)
+
+    def write(stream) -> None:
+        writer = McapJsonWriter(stream)
+        for frame in frames:
+            writer.write_well_known(frame, settings)
+        writer.metadata(EXPORT_METADATA_NAME, {"source": source, "notes": "lockstep run: no LCM channels"})
+        writer.finish()
+        result.messages = dict(writer.messages)
+
+    _atomic_output(output_path, write)
+    return result
