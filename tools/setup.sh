@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # One-step set-up on Debian 12: the Debian packages the build needs, then a .venv with pigeonlcm
-# (built from this tree) and its test dependencies. Idempotent: a second run installs nothing new
+# (built from this tree) and its test dependencies (PIGEON_SETUP_FFMPEG=1: also ffmpeg, for MP4
+# animations). Idempotent: a second run installs nothing new
 # and rebuilds only what changed.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -13,6 +14,11 @@ debian_packages=(
   # lcm-spy (built at configure time when javac and lcm.jar are found; ~270 MB, the JDK)
   tmux default-jdk-headless liblcm-java
 )
+# ffmpeg only when asked for (PIGEON_SETUP_FFMPEG=1 tools/setup.sh): `pigeon-swarm animate` writes
+# GIFs without it; MP4s need it.
+if [ "${PIGEON_SETUP_FFMPEG:-0}" = 1 ]; then
+  debian_packages+=(ffmpeg)
+fi
 
 missing=()
 for package in "${debian_packages[@]}"; do

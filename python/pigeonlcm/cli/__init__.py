@@ -25,6 +25,7 @@ COMMANDS = (
     ("sweep", "sweep"),
     ("log", "log"),
     ("spy", "spy"),
+    ("animate", "animate"),
 )
 
 
