@@ -85,3 +85,33 @@ def positive_seconds(text: str) -> float:
     if not value > 0.0 or value != value or value == float("inf"):
         raise argparse.ArgumentTypeError(f"{text!r}: expected a positive, finite duration in seconds")
     return value
+
+
+def add_executor_arguments(parser: argparse.ArgumentParser) -> None:
+    """--executor and --scheduler of `sweep` and `experiment` (experiments/executors.py)."""
+    parser.add_argument(
+        "--executor",
+        choices=("local", "dask"),
+        default="local",
+        help="local: this machine's worker processes (default); dask: a Dask cluster (--scheduler), or "
+        "without --scheduler a LocalCluster of --jobs worker processes on 127.0.0.1 (docs/experiments.md)",
+    )
+    parser.add_argument(
+        "--scheduler",
+        metavar="tcp://HOST:PORT",
+        default=None,
+        help="address of a running `dask scheduler` (with --executor dask)",
+    )
+
+
+def executor_choice(args: argparse.Namespace, jobs: int):
+    """The ExecutorChoice of the parsed options; UsageError naming the option when it is bad."""
+    from pigeonlcm.experiments.executors import ExecutorChoice, ExecutorUnavailable, require_distributed
+
+    try:
+        choice = ExecutorChoice(kind=args.executor, jobs=jobs, scheduler=args.scheduler)
+        if choice.kind == "dask":
+            require_distributed()
+    except (ValueError, ExecutorUnavailable) as error:
+        raise UsageError(str(error)) from None
+    return choice

@@ -1,5 +1,5 @@
 """`pigeon-swarm experiment list | run NAME | all [--out DIR] [--seeds K] [--jobs J]
-[--runtime lockstep|launch] [--report PATH]`: the paper's experiments (experiments/registry.py, runner.py) with their
+[--executor local|dask] [--scheduler tcp://HOST:PORT] [--runtime lockstep|launch] [--report PATH]`: the paper's experiments (experiments/registry.py, runner.py) with their
 figures, metrics.json and, for `all`, the Markdown report of docs/results.md. A progress bar on
 stderr counts simulated seconds over every run and seed."""
 
@@ -10,7 +10,14 @@ import os
 import sys
 from typing import Callable, List, Optional
 
-from pigeonlcm.cli.arguments import UsageError, check_output_directory, positive_integer, staged_output_directory
+from pigeonlcm.cli.arguments import (
+    UsageError,
+    add_executor_arguments,
+    check_output_directory,
+    executor_choice,
+    positive_integer,
+    staged_output_directory,
+)
 
 RUNTIMES = ("lockstep", "launch")
 DEFAULT_SEEDS = 5
@@ -28,6 +35,7 @@ def _add_run_options(parser: argparse.ArgumentParser, default_out: str) -> None:
     parser.add_argument(
         "--jobs", type=positive_integer, default=1, metavar="J", help="worker processes for lockstep runs (default 1)"
     )
+    add_executor_arguments(parser)
     parser.add_argument(
         "--runtime",
         choices=RUNTIMES,
@@ -131,6 +139,9 @@ def _run(
     from pigeonlcm.scenario import ScenarioError
 
     seeds = list(range(1, args.seeds + 1))
+    executor = executor_choice(args, args.jobs)
+    if executor.kind == "dask" and args.runtime != "lockstep":
+        raise UsageError("--executor dask: only with --runtime lockstep (launched flights run here, in real time)")
     try:
         total = total_simulated_seconds(experiments, len(seeds))
     except (ScenarioError, OSError) as error:
@@ -153,6 +164,7 @@ def _run(
                     experiment,
                     seeds,
                     jobs=args.jobs,
+                    executor=executor,
                     runtime=args.runtime,
                     launch_directory=os.path.join(os.path.abspath(directory), "launch"),
                     on_run=on_run,

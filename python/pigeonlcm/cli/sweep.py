@@ -1,5 +1,5 @@
 """`pigeon-swarm sweep SCENARIO --grid NAME=START:STOP:COUNT [--grid ...] [--seeds K] [--jobs J]
-[--out DIR]`: flies a scenario over a parameter grid and K seeds in parallel, prints one line per
+[--executor local|dask] [--scheduler tcp://HOST:PORT] [--out DIR]`: flies a scenario over a parameter grid and K seeds in parallel, prints one line per
 grid cell and writes sweep.json and heatmaps of the success rate, the smallest separations and the
 recovery time into DIR (default ./out/sweep-SCENARIO_NAME). See docs/experiments.md."""
 
@@ -9,7 +9,14 @@ import argparse
 import os
 import sys
 
-from pigeonlcm.cli.arguments import UsageError, check_output_directory, positive_integer, staged_output_directory
+from pigeonlcm.cli.arguments import (
+    UsageError,
+    add_executor_arguments,
+    check_output_directory,
+    executor_choice,
+    positive_integer,
+    staged_output_directory,
+)
 
 
 def default_jobs() -> int:
@@ -39,6 +46,7 @@ def register(subparsers, name: str) -> None:
     parser.add_argument(
         "--jobs", type=positive_integer, default=None, metavar="J", help="worker processes (default: the usable cores)"
     )
+    add_executor_arguments(parser)
     parser.add_argument("--out", metavar="DIR", default=None, help="output directory (default ./out/sweep-NAME)")
     parser.add_argument("--quiet", action="store_true", help="no progress line")
     parser.set_defaults(func=run)
@@ -62,19 +70,20 @@ def run(args: argparse.Namespace) -> int:
     directory = args.out if args.out is not None else os.path.join("out", f"sweep-{scenario.name}")
     check_output_directory(directory)
     jobs = args.jobs or default_jobs()
+    executor = executor_choice(args, jobs)
     total_runs = args.seeds
     for axis in axes:
         total_runs *= len(axis.values)
     # Progress in simulated seconds over every run, so that the bar's rate is the real-time factor.
     total_seconds = total_runs * scenario.duration_s
-    bar = None if args.quiet else ProgressBar(total_seconds, label=f"sweep {scenario.name} ({jobs} jobs)")
+    bar = None if args.quiet else ProgressBar(total_seconds, label=f"sweep {scenario.name} ({executor.describe()})")
 
     def on_run(done: int, total: int) -> None:
         if bar is not None:
             bar.update(done * scenario.duration_s)
 
     try:
-        result = sweep(scenario, axes, range(1, args.seeds + 1), jobs=jobs, on_run=on_run)
+        result = sweep(scenario, axes, range(1, args.seeds + 1), jobs=jobs, on_run=on_run, executor=executor)
     except ScenarioError as error:
         raise UsageError(f"{args.scenario}: {error}") from None
     if bar is not None:

@@ -11,6 +11,7 @@ import pathlib
 from dataclasses import dataclass, field
 from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 
+from pigeonlcm.experiments.executors import ExecutorChoice
 from pigeonlcm.experiments.registry import CLAIM, Experiment, Variant, variant_scenario
 from pigeonlcm.experiments.run_metrics import aggregate_runs
 from pigeonlcm.experiments.tasks import run_tasks
@@ -118,6 +119,7 @@ def run_experiment(
     launch_directory: Optional[str] = None,
     on_run: Optional[Callable[[str, int, float], None]] = None,
     directory: Optional[pathlib.Path] = None,
+    executor: Optional[ExecutorChoice] = None,
 ) -> ExperimentResult:
     """Flies every variant of experiment with every seed; on_run(variant label, seed, simulated
     seconds) after each run. With runtime 'launch', the paper's-law variants fly through the
@@ -137,7 +139,7 @@ def run_experiment(
                 variant_index, seed_index = divmod(index, len(seeds))
                 on_run(experiment.variants[variant_index].label, seeds[seed_index], scenarios[variant_index].duration_s)
 
-        outcomes = run_tasks(tasks, jobs, done)
+        outcomes = run_tasks(tasks, jobs, done, executor=executor)
         for variant_index, (variant, scenario) in enumerate(zip(experiment.variants, scenarios)):
             block = outcomes[variant_index * len(seeds) : (variant_index + 1) * len(seeds)]
             runs = [metrics for metrics, _ in block]

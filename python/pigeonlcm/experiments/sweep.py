@@ -18,6 +18,7 @@ from typing import Any, Callable, Dict, Iterable, List, Optional, Sequence, Tupl
 
 import numpy as np
 
+from pigeonlcm.experiments.executors import ExecutorChoice
 from pigeonlcm.experiments.run_metrics import aggregate_runs
 from pigeonlcm.experiments.tasks import run_tasks
 from pigeonlcm.scenario import LAW_PARAMETER_NAMES, Scenario, ScenarioError
@@ -162,6 +163,7 @@ def sweep(
     seeds: Iterable[int],
     jobs: int = 1,
     on_run: Optional[Callable[[int, int], None]] = None,
+    executor: Optional[ExecutorChoice] = None,
 ) -> SweepResult:
     """Flies scenario at every point of the grid (the product of the axes, the last axis fastest)
     with every seed; on_run(done, total) after each run. Every grid point is checked as a scenario
@@ -188,7 +190,7 @@ def sweep(
         if on_run is not None:
             on_run(done, len(tasks))
 
-    results = run_tasks(tasks, jobs, count)
+    results = run_tasks(tasks, jobs, count, executor=executor)
     for index, cell in enumerate(cells):
         cell.runs = [metrics for metrics, _ in results[index * len(seeds) : (index + 1) * len(seeds)]]
         cell.summary = aggregate_runs(cell.runs)

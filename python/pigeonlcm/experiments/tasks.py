@@ -1,12 +1,13 @@
-"""Flying many (scenario, seed) tasks, in worker processes when asked, for the experiment runner
+"""Flying many (scenario, seed) tasks, in worker processes or on a Dask cluster when asked, for the experiment runner
 and the sweep alike; and deep_merge, how both lay overrides over a scenario's mapping."""
 
 from __future__ import annotations
 
 import copy
-import multiprocessing
-from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures import as_completed
 from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple
+
+from pigeonlcm.experiments.executors import ExecutorChoice, open_executor
 
 
 def deep_merge(data: Dict[str, Any], overrides: Mapping[str, Any]) -> Dict[str, Any]:
@@ -39,22 +40,22 @@ def run_tasks(
     tasks: Sequence[Tuple[Dict[str, Any], int, bool]],
     jobs: int = 1,
     on_done: Optional[Callable[[int, Dict[str, Any]], None]] = None,
+    executor: Optional[ExecutorChoice] = None,
+    function: Callable[[Tuple[Dict[str, Any], int, bool]], Tuple[Dict[str, Any], Any]] = run_one,
 ) -> List[Tuple[Dict[str, Any], Any]]:
-    """Runs every task (in order when jobs is 1, else in a pool of `jobs` processes); on_done(index,
-    metrics) after each. The results come back in the order of the tasks."""
+    """Runs every task (in order when jobs is 1, else in a pool of `jobs` processes, or where
+    executor says: executors.py); on_done(index, metrics) after each. The results come back in the
+    order of the tasks. function: what runs one task (run_one; tests wrap it)."""
+    choice = executor if executor is not None else ExecutorChoice(jobs=jobs)
     results: List[Any] = [None] * len(tasks)
-    if jobs <= 1 or len(tasks) <= 1:
+    if choice.sequential or (choice.kind == "local" and len(tasks) <= 1):
         for index, task in enumerate(tasks):
-            results[index] = run_one(task)
+            results[index] = function(task)
             if on_done is not None:
                 on_done(index, results[index][0])
         return results
-    # fork where there is one: a script calling sweep() then needs no `if __name__ == "__main__"`
-    # guard (spawn re-runs the main module in every worker), and workers start in milliseconds.
-    methods = multiprocessing.get_all_start_methods()
-    context = multiprocessing.get_context("fork" if "fork" in methods else "spawn")
-    with ProcessPoolExecutor(max_workers=min(jobs, len(tasks)), mp_context=context) as pool:
-        futures = {pool.submit(run_one, task): index for index, task in enumerate(tasks)}
+    with open_executor(choice, len(tasks)) as pool:
+        futures = {pool.submit(function, task): index for index, task in enumerate(tasks)}
         try:
             for future in as_completed(futures):
                 index = futures[future]
