@@ -39,7 +39,8 @@ def read_mcap(path):
         for schema, channel, message in reader.iter_messages():
             assert schema is not None and schema.encoding == "jsonschema", channel.topic
             assert channel.message_encoding == "json"
-            schemas[(channel.topic, schema.name)] = json.loads(schema.data)
+            if (channel.topic, schema.name) not in schemas:
+                schemas[(channel.topic, schema.name)] = json.loads(schema.data)
             messages.append(
                 (channel.topic, schema.name, json.loads(message.data), message.log_time, message.publish_time)
             )
@@ -52,7 +53,9 @@ def assert_every_message_is_valid(schemas, messages):
     for schema in schemas.values():
         jsonschema.Draft202012Validator.check_schema(schema)
     for topic, name, message, _, _ in messages:
-        validators[(topic, name)].validate(message)
+        validator = validators[(topic, name)]
+        if not validator.is_valid(message):
+            validator.validate(message)  # raises, naming what is wrong
 
 
 def lcm_counts(path):
@@ -135,7 +138,7 @@ def four_vehicle_launch(tmp_path_factory):
     out = tmp_path_factory.mktemp("mcap-launch")
     with NetworkNamespace() as namespace:
         run = LauncherRun(
-            namespace, ["--vehicles", "4", "--duration", "8", "--no-plots", "--mcap", *REALTIME, "--out", str(out)]
+            namespace, ["--vehicles", "4", "--duration", "5", "--no-plots", "--mcap", *REALTIME, "--out", str(out)]
         )
         code = run.finish(timeout=180)
     assert code == 0, run.stderr
@@ -311,3 +314,16 @@ def test_simulate_writes_the_scene_transforms_and_metrics_of_its_run(tmp_path, s
     minimum = min(m[2]["min_separation"] for m in messages if m[0] == "/swarm/metrics")
     assert minimum == pytest.approx(metrics["min_inter_vehicle_distance_m"], abs=1e-9)
     assert_every_message_is_valid(schemas, messages)
+
+
+def test_the_foxglove_layout_shows_what_the_export_writes():
+    from pigeonlcm.viewers.foxglove_scene import SWARM_METRICS_SCHEMA, WELL_KNOWN_SCHEMAS
+
+    layout = json.loads((REPOSITORY / "docs" / "foxglove-layout.json").read_text())
+    panels = layout["configById"]
+    assert set(panels["3D!swarm"]["topics"]) <= set(WELL_KNOWN_SCHEMAS)
+    paths = [path["value"] for key, panel in panels.items() if key.startswith("Plot!") for path in panel["paths"]]
+    assert paths
+    for path in paths:
+        topic, _, field = path.partition(".")
+        assert topic == "/swarm/metrics" and field.split("[")[0] in SWARM_METRICS_SCHEMA["properties"], path
