@@ -26,6 +26,7 @@ COMMANDS = (
     ("log", "log"),
     ("spy", "spy"),
     ("animate", "animate"),
+    ("bridge", "bridge"),
 )
 
 

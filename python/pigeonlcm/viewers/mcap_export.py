@@ -18,27 +18,12 @@ import re
 from dataclasses import dataclass, field
 from typing import Any, Callable, Dict, Iterable, List, Optional, Tuple
 
-from pigeonlcm.logs.events import decode_event, format_integrity
+from pigeonlcm.logs.events import format_integrity
 from pigeonlcm.messages.event_log import LogIntegrity, LogReader
-from pigeonlcm.messages.json_schema import JSON_SCHEMA_DIALECT, message_json_schema
-from pigeonlcm.messages.types import MessageType, TypeRegistry, fingerprint_hex, json_compatible
-from pigeonlcm.viewers.foxglove_scene import WELL_KNOWN_SCHEMAS, well_known_messages
-from pigeonlcm.viewers.swarm_frames import SceneSettings, SwarmFrame, SwarmFrameBuilder
+from pigeonlcm.messages.types import TypeRegistry, default_registry
+from pigeonlcm.viewers.lcm_json import MAX_TIME_NS, JsonRecord, LcmJsonConverter
+from pigeonlcm.viewers.swarm_frames import SceneSettings, SwarmFrame
 
-RAW_SCHEMA_NAME = "pigeonlcm.RawLcmMessage"
-RAW_SCHEMA = {
-    "$schema": JSON_SCHEMA_DIALECT,
-    "title": RAW_SCHEMA_NAME,
-    "description": "An LCM message the export could not decode, kept as its bytes",
-    "type": "object",
-    "properties": {
-        "fingerprint": {"type": "string", "pattern": "^([0-9a-f]{2})*$", "description": "its first 8 bytes, hex"},
-        "data": {"type": "string", "pattern": "^([0-9a-f]{2})*$", "description": "the whole message, hex"},
-        "note": {"type": "string", "description": "why it is not decoded"},
-    },
-    "required": ["fingerprint", "data", "note"],
-    "additionalProperties": False,
-}
 EXPORT_METADATA_NAME = "pigeonlcm.export"
 
 
@@ -54,22 +39,6 @@ def require_mcap():
             "--format mcap needs the Python package 'mcap', which is not installed (pip install 'pigeonlcm[mcap]')"
         ) from None
     return Writer
-
-
-def _hex(value: Any) -> str:
-    if isinstance(value, (bytes, bytearray)):
-        return bytes(value).hex()
-    raise TypeError(f"{type(value).__name__} is not JSON serialisable")
-
-
-def encode_json(message: Any) -> bytes:
-    """The message's JSON as json_compatible writes it; the C encoder does the work unless the
-    message holds a non-finite number (then json_compatible spells it)."""
-    try:
-        text = json.dumps(message, allow_nan=False, separators=(",", ":"), default=_hex)
-    except ValueError:
-        text = json.dumps(json_compatible(message), allow_nan=False, separators=(",", ":"))
-    return text.encode("utf-8")
 
 
 @dataclass
@@ -123,11 +92,9 @@ class McapJsonWriter:
         )
         self.messages[topic] = self.messages.get(topic, 0) + 1
 
-    def write_well_known(self, frame: SwarmFrame, settings: SceneSettings) -> None:
-        for topic, message in well_known_messages(frame, settings):
-            schema = WELL_KNOWN_SCHEMAS[topic]
-            channel_id = self.channel(topic, schema["title"], {"$schema": JSON_SCHEMA_DIALECT, **schema})
-            self.write(channel_id, topic, encode_json(message), frame.log_time_ns, frame.log_time_ns)
+    def write_record(self, record: JsonRecord) -> None:
+        channel_id = self.channel(record.topic, record.schema_name, record.schema, record.metadata)
+        self.write(channel_id, record.topic, record.data, record.log_time_ns, record.publish_time_ns, record.sequence)
 
     def metadata(self, name: str, values: Dict[str, str]) -> None:
         self._writer.add_metadata(name, values)
@@ -136,36 +103,8 @@ class McapJsonWriter:
         self._writer.finish()
 
 
-MAX_TIME_NS = 2**64 - 1  # MCAP times are unsigned 64-bit nanoseconds
-
-
 def _clamped_ns(time_ns: int) -> int:
     return min(max(int(time_ns), 0), MAX_TIME_NS)
-
-
-def _publish_time_ns(message: Dict[str, Any], log_time_ns: int) -> int:
-    """The sender's utime (us since the epoch) in ns, else the log time (also for a utime that
-    does not fit MCAP's unsigned 64-bit nanoseconds)."""
-    utime = message.get("utime")
-    if isinstance(utime, int) and not isinstance(utime, bool) and 0 < utime * 1000 <= MAX_TIME_NS:
-        return utime * 1000
-    return log_time_ns
-
-
-def _sequence(message: Dict[str, Any], event_number: int) -> int:
-    sequence = message.get("sequence")
-    return sequence if isinstance(sequence, int) and not isinstance(sequence, bool) and sequence >= 0 else event_number
-
-
-@dataclass
-class _SchemaCache:
-    schemas: Dict[str, Dict[str, Any]] = field(default_factory=dict)
-
-    def of(self, message_type: MessageType) -> Dict[str, Any]:
-        schema = self.schemas.get(message_type.name)
-        if schema is None:
-            schema = self.schemas[message_type.name] = message_json_schema(message_type)
-        return schema
 
 
 def _atomic_output(path: str, write: Callable[[Any], None]) -> None:
@@ -192,63 +131,27 @@ def export_log_to_mcap(
 ) -> McapExportResult:
     """Writes output_path from the log; progress(bytes read, file size) now and then."""
     result = McapExportResult(output_path)
-    unknown: Dict[str, Dict[str, Any]] = {}
-    schemas = _SchemaCache()
+    converter = LcmJsonConverter(registry, settings)
 
     def write(stream) -> None:
         writer = McapJsonWriter(stream)
-        builder = SwarmFrameBuilder()
         with LogReader(log_path) as reader:
             for count, event in enumerate(reader):
                 if channel_pattern is not None and channel_pattern.fullmatch(event.channel) is None:
                     continue
-                decoded = decode_event(event, registry)
-                log_time = event.timestamp * 1000
-                if decoded.message is None:
-                    note = _raw_note(decoded, unknown)
-                    raw = {"fingerprint": fingerprint_hex(event.data), "data": bytes(event.data).hex(), "note": note}
-                    channel_id = writer.channel(event.channel, RAW_SCHEMA_NAME, RAW_SCHEMA, {"note": note})
-                    writer.write(channel_id, event.channel, encode_json(raw), log_time, log_time, event.event_number)
-                    result.raw_messages += 1
-                    continue
-                assert decoded.message_type is not None
-                message_type = decoded.message_type
-                channel_id = writer.channel(event.channel, message_type.name, schemas.of(message_type))
-                message = decoded.message
-                writer.write(
-                    channel_id,
-                    event.channel,
-                    encode_json(message),
-                    log_time,
-                    _publish_time_ns(message, log_time),
-                    _sequence(message, event.event_number),
-                )
-                frame = builder.add(event.channel, message, log_time)
-                if frame is not None:
-                    writer.write_well_known(frame, settings)
+                for record in converter.convert(event):
+                    writer.write_record(record)
                 if progress is not None and count % 2000 == 0:
                     progress(event.offset, reader.integrity.file_size)
             result.integrity = reader.integrity
-        result.notes.extend(_notes(result, unknown))
-        writer.metadata(EXPORT_METADATA_NAME, _metadata(log_path, result, unknown))
+        result.raw_messages = converter.raw_messages
+        result.notes.extend(_notes(result, converter.unknown))
+        writer.metadata(EXPORT_METADATA_NAME, _metadata(log_path, result, converter.unknown))
         writer.finish()
         result.messages = dict(writer.messages)
 
     _atomic_output(output_path, write)
     return result
-
-
-def _raw_note(decoded, unknown: Dict[str, Dict[str, Any]]) -> str:
-    if decoded.self_test:
-        return "LCM's self-test packet (no message type)"
-    if decoded.message_type is None:
-        fingerprint = fingerprint_hex(decoded.event.data)
-        entry = unknown.setdefault(fingerprint, {"count": 0, "channels": []})
-        entry["count"] += 1
-        if decoded.event.channel not in entry["channels"]:
-            entry["channels"].append(decoded.event.channel)
-        return f"unknown fingerprint {fingerprint}: no known type (add its lcm-gen package with --types)"
-    return f"does not decode as {decoded.message_type.name}: {decoded.error}"
 
 
 def _notes(result: McapExportResult, unknown: Dict[str, Dict[str, Any]]) -> List[str]:
@@ -282,8 +185,10 @@ def export_frames_to_mcap(
 
     def write(stream) -> None:
         writer = McapJsonWriter(stream)
+        converter = LcmJsonConverter(default_registry(), settings)
         for frame in frames:
-            writer.write_well_known(frame, settings)
+            for record in converter.well_known(frame):
+                writer.write_record(record)
         writer.metadata(EXPORT_METADATA_NAME, {"source": source, "notes": "lockstep run: no LCM channels"})
         writer.finish()
         result.messages = dict(writer.messages)

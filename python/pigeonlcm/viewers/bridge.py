@@ -1,0 +1,98 @@
+"""The live LCM traffic of a launch (or the replay of a log) served over the Foxglove WebSocket
+protocol, with the channels and schemas of the MCAP export (lcm_json.py converts for both). The
+server is foxglove-sdk's (Python >= 3.10), bound to 127.0.0.1 unless told otherwise. A topic that
+carries a second schema (an undecodable message on a channel of a known type) is served as
+TOPIC#SCHEMA, since a Foxglove topic has one schema."""
+
+from __future__ import annotations
+
+import json
+import select
+import threading
+import time
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
+
+from pigeonlcm.messages.event_log import LogEvent
+from pigeonlcm.messages.types import TypeRegistry
+from pigeonlcm.viewers.lcm_json import JsonRecord, LcmJsonConverter
+from pigeonlcm.viewers.swarm_frames import SceneSettings
+
+DEFAULT_PORT = 8765
+LOCAL_HOST = "127.0.0.1"
+
+
+class BridgeUnavailable(RuntimeError):
+    pass
+
+
+def require_foxglove():
+    try:
+        import foxglove
+    except ImportError:
+        raise BridgeUnavailable(
+            "bridge needs the Python package 'foxglove-sdk' (Python >= 3.10), which is not installed "
+            "(pip install 'pigeonlcm[bridge]')"
+        ) from None
+    return foxglove
+
+
+class FoxgloveBridge:
+    """A Foxglove WebSocket server; publish(channel, data) serves one LCM message."""
+
+    def __init__(
+        self, registry: TypeRegistry, settings: SceneSettings, host: str = LOCAL_HOST, port: int = DEFAULT_PORT
+    ) -> None:
+        self._foxglove = require_foxglove()
+        self._converter = LcmJsonConverter(registry, settings)
+        self._channels: Dict[Tuple[str, str], Any] = {}
+        self._topics: Dict[str, str] = {}  # topic -> its first schema
+        self._lock = threading.Lock()
+        self.served: Dict[str, int] = {}
+        self.server = self._foxglove.start_server(name="pigeonlcm", host=host, port=port)
+        self._event_number = 0
+
+    @property
+    def port(self) -> int:
+        return int(self.server.port)
+
+    def _channel(self, record: JsonRecord):
+        key = (record.topic, record.schema_name)
+        channel = self._channels.get(key)
+        if channel is None:
+            first = self._topics.setdefault(record.topic, record.schema_name)
+            topic = record.topic if first == record.schema_name else f"{record.topic}#{record.schema_name}"
+            schema = self._foxglove.Schema(
+                name=record.schema_name, encoding="jsonschema", data=json.dumps(record.schema).encode("utf-8")
+            )
+            channel = self._channels[key] = self._foxglove.Channel(
+                topic, schema=schema, message_encoding="json", metadata=record.metadata or None
+            )
+        return channel
+
+    def publish(self, channel: str, data: bytes, receive_time_ns: Optional[int] = None) -> None:
+        now_ns = time.time_ns() if receive_time_ns is None else receive_time_ns
+        with self._lock:
+            event = LogEvent(0, self._event_number, now_ns // 1000, channel, bytes(data))
+            self._event_number += 1
+            for record in self._converter.convert(event):
+                self._channel(record).log(record.data, log_time=record.log_time_ns)
+                self.served[record.topic] = self.served.get(record.topic, 0) + 1
+
+    def stop(self) -> None:
+        self.server.stop()
+
+
+def serve_live(bridge: FoxgloveBridge, urls: Sequence[str], keep_going: Callable[[], bool]) -> None:
+    """Subscribes to every channel of every LCM URL and serves what arrives until keep_going() is False."""
+    import lcm
+
+    instances: List[Any] = []
+    for url in urls:
+        instance = lcm.LCM(url)
+        instance.subscribe(".*", lambda channel, data: bridge.publish(channel, data))
+        instances.append(instance)
+    by_descriptor = {instance.fileno(): instance for instance in instances}
+    while keep_going():
+        ready, _, _ = select.select(list(by_descriptor), [], [], 0.1)
+        for descriptor in ready:
+            by_descriptor[descriptor].handle_timeout(0)
