@@ -26,6 +26,8 @@ COMMANDS = (
     ("sweep", "sweep"),
     ("log", "log"),
     ("spy", "spy"),
+    ("animate", "animate"),
+    ("bridge", "bridge"),
 )
 
 
