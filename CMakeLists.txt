@@ -30,6 +30,7 @@ include(cmake/lcmtypes_java.cmake)
 
 # The C++ core in three layers, each including only the ones below it:
 #   control (Eigen) <- sim (adds FCL) <- runtime (adds LCM, nlohmann-json).
+include(cmake/eiquadprog.cmake)
 include(cmake/layer_targets.cmake)
 if(PIGEON_BUILD_TESTS)
   enable_testing()

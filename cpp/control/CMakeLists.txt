@@ -1,4 +1,7 @@
 # pigeonlcm::control: the law (4)-(10), its two baselines (APF, MPC), the formation reference and
-# the onboard cascade (eq. (11), attitude and rate loops, mixer). Needs Eigen only.
+# the onboard cascade (eq. (11), attitude and rate loops, mixer) and the safety filter. Needs
+# Eigen only at its interface; the filter's QP solver (eiquadprog, header-only) is private.
 pigeon_add_layer_library(pigeon_control control)
 target_link_libraries(pigeon_control PUBLIC Eigen3::Eigen)
+# The safety filter's solver: header-only, private (cmake/eiquadprog.cmake).
+target_include_directories(pigeon_control SYSTEM PRIVATE $<BUILD_INTERFACE:${PIGEON_EIQUADPROG_INCLUDE_DIR}>)

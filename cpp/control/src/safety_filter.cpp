@@ -1,0 +1,259 @@
+// The barrier filter: one row per neighbour and obstacle in range, six box rows, one slack, solved
+// by eiquadprog's fixed-size Goldfarb-Idnani solver (no allocation, iteration cap). The rows and the
+// margin are derived in docs/safety-filter.md.
+#include "pigeon/safety_filter.hpp"
+
+#include <eiquadprog/eiquadprog-rt.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "pigeon/parameter_checks.hpp"
+
+namespace pigeon {
+namespace {
+
+constexpr int kVariables = 4;  // u (3) and one slack shared by the barrier rows
+constexpr int kBarrierRows = kMaxSafetyNeighbours + kMaxSafetyObstacles;
+constexpr int kBoxRows = 6;
+constexpr int kRows = kBarrierRows + kBoxRows + 1;
+constexpr int kSlackRow = kRows - 1;
+constexpr int kMaxIterations = 4 * kRows;  // far above what 4 variables need; bounds the time
+// Below this distance past the margin the braking root is held, so the row stays finite.
+constexpr double kSmallestMarginDistance = 1e-3;  // m
+constexpr double kRelaxedSlack = 1e-7;            // m/s^2
+// A neighbour's extrapolation stops here (as the law's); the margin does too.
+constexpr double kMaxNeighbourAge = 1.0;  // s
+
+using QuadraticProgram = eiquadprog::solvers::RtEiquadprog<kVariables, 0, kRows>;
+
+// One barrier row n.u + s >= bound, and the distance past the margin it was built from (rows
+// beyond a category's capacity replace the farthest one kept).
+struct BarrierRow {
+  Vector3 normal = Vector3::Zero();
+  double bound = 0.0;
+  double distance = 0.0;
+};
+
+// Rows of one category (neighbours or obstacles), at most `capacity`, nearest kept.
+class NearestRows {
+ public:
+  NearestRows(BarrierRow* rows, int capacity) : rows_(rows), capacity_(capacity) {}
+  void add(const BarrierRow& row) {
+    if (count_ < capacity_) {
+      rows_[count_++] = row;
+      return;
+    }
+    int farthest = 0;
+    for (int k = 1; k < count_; ++k) {
+      if (rows_[k].distance > rows_[farthest].distance) farthest = k;
+    }
+    if (row.distance < rows_[farthest].distance) rows_[farthest] = row;
+  }
+  int count() const { return count_; }
+
+ private:
+  BarrierRow* rows_;
+  int capacity_;
+  int count_ = 0;
+};
+
+// The braking-distance barrier h = sqrt(2 a_b d) + d' and the bound on the normal component of
+// the relative acceleration that dh/dt >= -gamma h asks for (d'' >= n.(u - u_other) on a convex
+// distance, so the curvature term is dropped on the safe side).
+double barrier_bound(double distance, double rate, double braking, double gamma) {
+  const double root = std::sqrt(2.0 * braking * std::fmax(distance, kSmallestMarginDistance));
+  const double h = root + rate;
+  return -gamma * h - braking * rate / root;
+}
+
+}  // namespace
+
+struct SafetyFilter::Solver {
+  QuadraticProgram program;
+  RtMatrixX<kVariables, kVariables>::d hessian;
+  RtVectorX<kVariables>::d gradient;
+  RtMatrixX<0, kVariables>::d equality_matrix;
+  RtVectorX<0>::d equality_vector;
+  RtMatrixX<kRows, kVariables>::d rows;
+  RtVectorX<kRows>::d offsets;
+  RtVectorX<kVariables>::d solution;
+  BarrierRow barrier[kBarrierRows];
+};
+
+std::string validate(const SafetyParameters& parameters) {
+  const SafetyParameters& p = parameters;
+  return first_parameter_problem({
+      {"separation_m", p.separation, p.separation > 0.0, "a positive number of metres"},
+      {"clearance_m", p.clearance, p.clearance > 0.0, "a positive number of metres"},
+      {"gamma", p.gamma, p.gamma > 0.0, "a positive rate in 1/s"},
+      {"range_m", p.range, p.range > 0.0, "a positive number of metres"},
+      {"max_acceleration", p.max_acceleration, p.max_acceleration > 0.0, "a positive acceleration in m/s^2"},
+      {"braking_share", p.braking_share, p.braking_share > 0.0 && p.braking_share <= 1.0, "a share in (0, 1]"},
+      {"law_period", p.law_period, p.law_period > 0.0, "a positive number of seconds"},
+      {"tracking_lag", p.tracking_lag, p.tracking_lag >= 0.0, "a non-negative number of seconds"},
+      {"slack_penalty", p.slack_penalty, p.slack_penalty > 0.0, "a positive cost"},
+  });
+}
+
+SafetyFilter::SafetyFilter(const SafetyParameters& parameters) : parameters_(parameters) {
+  const std::string problem = validate(parameters);
+  if (!problem.empty()) throw std::invalid_argument(problem);
+  solver_ = std::make_unique<Solver>();
+  solver_->program.setMaxIter(kMaxIterations);
+}
+
+SafetyFilter::~SafetyFilter() = default;
+SafetyFilter::SafetyFilter(SafetyFilter&&) noexcept = default;
+SafetyFilter& SafetyFilter::operator=(SafetyFilter&&) noexcept = default;
+
+void SafetyFilter::reset() noexcept {
+  statistics_ = SafetyStatistics();
+  was_relaxed_ = false;
+}
+
+double SafetyFilter::look_ahead() const { return parameters_.law_period + parameters_.tracking_lag; }
+
+double SafetyFilter::neighbour_margin(double neighbour_age) const {
+  const double own = look_ahead();
+  const double other = own + std::clamp(neighbour_age, 0.0, kMaxNeighbourAge);
+  return 0.5 * parameters_.max_acceleration * (own * own + other * other);
+}
+
+double SafetyFilter::obstacle_margin() const {
+  const double own = look_ahead();
+  return 0.5 * parameters_.max_acceleration * own * own;
+}
+
+SafetyOutput SafetyFilter::filter(const SafetyInputs& inputs) noexcept {
+  SafetyOutput output;
+  const Vector3& desired = inputs.desired_acceleration;
+  ++statistics_.steps;
+  if (!desired.allFinite() || !is_finite(inputs.own) || inputs.neighbour_count < 0 || inputs.obstacle_count < 0 ||
+      (inputs.neighbour_count > 0 && inputs.neighbours == nullptr) ||
+      (inputs.obstacle_count > 0 && inputs.obstacles == nullptr)) {
+    output.input_rejected = true;
+    output.acceleration = desired.allFinite() ? desired : Vector3::Zero();
+    return output;
+  }
+  output.acceleration = desired;
+
+  const SafetyParameters& p = parameters_;
+  const double look = look_ahead();
+  const Vector3 own_position = inputs.own.position + inputs.own.velocity * look;
+  const Vector3& own_velocity = inputs.own.velocity;
+  Solver& solver = *solver_;
+
+  // Pairs: each vehicle takes half of the relative bound, the braking of both counted.
+  NearestRows neighbour_rows(solver.barrier, kMaxSafetyNeighbours);
+  const double pair_braking = 2.0 * p.braking_share * p.max_acceleration;
+  for (int k = 0; k < inputs.neighbour_count; ++k) {
+    const SafetyNeighbour& neighbour = inputs.neighbours[k];
+    if (!neighbour.position.allFinite() || !neighbour.velocity.allFinite() || !std::isfinite(neighbour.age)) continue;
+    const double age = std::clamp(neighbour.age, 0.0, kMaxNeighbourAge);
+    const Vector3 now_position = neighbour.position + neighbour.velocity * age;
+    if ((inputs.own.position - now_position).norm() > p.range) continue;
+    const Vector3 offset = own_position - (now_position + neighbour.velocity * look);
+    const double distance = offset.norm();
+    BarrierRow row;
+    row.normal = distance > 1e-9 ? Vector3(offset / distance) : Vector3::UnitX();
+    row.distance = distance - p.separation - neighbour_margin(neighbour.age);
+    const double rate = row.normal.dot(own_velocity - neighbour.velocity);
+    row.bound = 0.5 * barrier_bound(row.distance, rate, pair_braking, p.gamma);
+    neighbour_rows.add(row);
+  }
+  // Obstacles do not brake: the whole bound is the vehicle's.
+  NearestRows obstacle_rows(solver.barrier + kMaxSafetyNeighbours, kMaxSafetyObstacles);
+  const double obstacle_braking = p.braking_share * p.max_acceleration;
+  const double obstacle_margin_now = obstacle_margin();
+  for (int k = 0; k < inputs.obstacle_count; ++k) {
+    const SafetyObstacle& obstacle = inputs.obstacles[k];
+    if (!obstacle.nearest_point.allFinite() || !obstacle.normal.allFinite() || !obstacle.velocity.allFinite()) continue;
+    const double normal_length = obstacle.normal.norm();
+    if (normal_length < 1e-9) continue;
+    BarrierRow row;
+    row.normal = obstacle.normal / normal_length;
+    if (row.normal.dot(inputs.own.position - obstacle.nearest_point) > p.range) continue;
+    const Vector3 predicted_nearest = obstacle.nearest_point + obstacle.velocity * look;
+    row.distance = row.normal.dot(own_position - predicted_nearest) - p.clearance - obstacle_margin_now;
+    const double rate = row.normal.dot(own_velocity - obstacle.velocity);
+    row.bound = barrier_bound(row.distance, rate, obstacle_braking, p.gamma);
+    obstacle_rows.add(row);
+  }
+
+  const int neighbour_count = neighbour_rows.count();
+  const int obstacle_count = obstacle_rows.count();
+  output.constraint_count = neighbour_count + obstacle_count;
+  bool desired_is_safe = true;
+  auto row_is_used = [&](int k) {
+    return k < kMaxSafetyNeighbours ? k < neighbour_count : k - kMaxSafetyNeighbours < obstacle_count;
+  };
+  for (int k = 0; k < kBarrierRows; ++k) {
+    if (row_is_used(k) && solver.barrier[k].normal.dot(desired) < solver.barrier[k].bound) desired_is_safe = false;
+  }
+  if (desired_is_safe) {
+    was_relaxed_ = false;
+    return output;
+  }
+
+  // Barrier rows n.u + s - bound >= 0; unused rows 0 >= -1.
+  solver.rows.setZero();
+  solver.offsets.setConstant(1.0);
+  for (int k = 0; k < kBarrierRows; ++k) {
+    if (!row_is_used(k)) continue;
+    solver.rows.row(k) << solver.barrier[k].normal.transpose(), 1.0;
+    solver.offsets(k) = -solver.barrier[k].bound;
+  }
+  // The box |u.e| <= a_max in a frame turned with U's heading, so turning the scene about the
+  // vertical turns the solution with it.
+  Vector2 heading = desired.head<2>();
+  if (heading.norm() < 1e-9) heading = own_velocity.head<2>();
+  heading = heading.norm() < 1e-9 ? Vector2(1.0, 0.0) : Vector2(heading.normalized());
+  const Vector3 axes[3] = {Vector3(heading.x(), heading.y(), 0.0), Vector3(-heading.y(), heading.x(), 0.0),
+                           Vector3::UnitZ()};
+  for (int axis = 0; axis < 3; ++axis) {
+    solver.rows.row(kBarrierRows + 2 * axis) << axes[axis].transpose(), 0.0;
+    solver.rows.row(kBarrierRows + 2 * axis + 1) << -axes[axis].transpose(), 0.0;
+    solver.offsets(kBarrierRows + 2 * axis) = p.max_acceleration;
+    solver.offsets(kBarrierRows + 2 * axis + 1) = p.max_acceleration;
+  }
+  solver.rows.row(kSlackRow) << 0.0, 0.0, 0.0, 1.0;
+  solver.offsets(kSlackRow) = 0.0;
+
+  // eiquadprog minimises x'Hx + 2 g'x: |u - U|^2 + s^2 + penalty s.
+  solver.hessian.setIdentity();
+  solver.gradient << -desired, 0.5 * p.slack_penalty;
+  const auto status = solver.program.solve_quadprog(solver.hessian, solver.gradient, solver.equality_matrix,
+                                                    solver.equality_vector, solver.rows, solver.offsets,
+                                                    solver.solution);
+  Vector3 filtered = solver.solution.head<3>();
+  double slack = solver.solution(3);
+  if (status != eiquadprog::solvers::RT_EIQUADPROG_OPTIMAL || !solver.solution.allFinite()) {
+    // Not expected (the slack makes every problem feasible); brake as hard as the box allows.
+    const Vector3 velocity = own_velocity;
+    filtered = velocity.norm() > 1e-9 ? Vector3(-velocity.normalized() * p.max_acceleration) : Vector3::Zero();
+    slack = std::numeric_limits<double>::infinity();
+  } else {
+    const auto& active = solver.program.getActiveSet();
+    for (int k = 0; k < solver.program.getActiveSetSize(); ++k) {
+      if (active(k) != kSlackRow) ++output.active_constraints;
+    }
+  }
+  output.acceleration = filtered;
+  output.slack = std::fmax(0.0, slack);
+  output.relaxed = output.slack > kRelaxedSlack;
+  output.correction = (filtered - desired).norm();
+  output.acted = true;
+  ++statistics_.acted_steps;
+  statistics_.correction_sum += output.correction;
+  if (output.relaxed) {
+    ++statistics_.relaxed_steps;
+    if (!was_relaxed_) ++statistics_.relaxed_episodes;
+  }
+  was_relaxed_ = output.relaxed;
+  return output;
+}
+
+}  // namespace pigeon

@@ -1,0 +1,279 @@
+// The safety filter on its own: U passes unchanged when nothing is near, the output keeps the box,
+// turning the scene about the vertical turns the answer with it, a cornered vehicle relaxes and is
+// counted, nothing allocates, and a pair of double integrators flying head-on or crossing at v_max
+// with the lag and message age of the real loop never comes closer than the separation.
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <stdexcept>
+#include <string>
+
+#include "allocation_counter.hpp"
+#include "pigeon/safety_filter.hpp"
+#include "safety_filter_workload.hpp"
+#include "test_support.hpp"
+
+using namespace pigeon;
+
+namespace {
+
+Vector3 turned(const Vector3& value, double angle) {
+  return Vector3(std::cos(angle) * value.x() - std::sin(angle) * value.y(),
+                 std::sin(angle) * value.x() + std::cos(angle) * value.y(), value.z());
+}
+
+void test_output_is_exactly_u_when_nothing_is_near() {
+  SafetyFilter filter;
+  SafetyInputs inputs;
+  inputs.own.velocity = Vector3(2.0, 0.0, 0.0);
+  inputs.desired_acceleration = Vector3(0.123456789, -4.2, 0.3);
+  SafetyOutput output = filter.filter(inputs);
+  CHECK(output.acceleration == inputs.desired_acceleration);  // bitwise, not approximately
+  CHECK(!output.acted && output.constraint_count == 0 && output.correction == 0.0);
+
+  // A neighbour and an obstacle beyond the range, and one in range but flying away: still U.
+  SafetyNeighbour neighbours[2];
+  neighbours[0].position = Vector3(6.0, 0.0, 0.0);
+  neighbours[1].position = Vector3(-2.0, 0.0, 0.0);
+  neighbours[1].velocity = Vector3(-1.0, 0.0, 0.0);
+  SafetyObstacle obstacle;
+  obstacle.nearest_point = Vector3(0.0, 5.5, 0.0);
+  obstacle.normal = Vector3(0.0, -1.0, 0.0);
+  inputs.neighbours = neighbours;
+  inputs.neighbour_count = 2;
+  inputs.obstacles = &obstacle;
+  inputs.obstacle_count = 1;
+  output = filter.filter(inputs);
+  CHECK(output.acceleration == inputs.desired_acceleration);
+  CHECK(!output.acted && output.constraint_count == 1);
+  CHECK(filter.statistics().steps == 2 && filter.statistics().acted_steps == 0);
+}
+
+void test_a_close_approach_is_corrected_within_the_box() {
+  SafetyFilter filter;
+  SafetyNeighbour neighbour;
+  neighbour.position = Vector3(1.4, 0.0, 0.0);
+  neighbour.velocity = Vector3(-2.0, 0.0, 0.0);
+  SafetyInputs inputs;
+  inputs.own.velocity = Vector3(2.0, 0.0, 0.0);
+  inputs.desired_acceleration = Vector3(5.0, 0.0, 0.0);
+  inputs.neighbours = &neighbour;
+  inputs.neighbour_count = 1;
+  const SafetyOutput output = filter.filter(inputs);
+  CHECK(output.acted && output.correction > 0.0);
+  CHECK(output.acceleration.x() < 0.0);  // braking
+  CHECK(output.acceleration.cwiseAbs().maxCoeff() <= 5.0 + 1e-9);
+  CHECK(output.active_constraints >= 1);
+}
+
+void test_turning_the_scene_about_the_vertical_turns_the_answer() {
+  std::mt19937 generator(7);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  int acted = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    SafetyNeighbour neighbours[4];
+    SafetyObstacle obstacles[3];
+    SafetyInputs inputs;
+    inputs.own.position = Vector3(uniform(generator), uniform(generator), 1.0);
+    inputs.own.velocity = 2.0 * Vector3(uniform(generator), uniform(generator), 0.1 * uniform(generator));
+    inputs.desired_acceleration = 3.0 * Vector3(uniform(generator), uniform(generator), 0.2 * uniform(generator));
+    for (SafetyNeighbour& neighbour : neighbours) {
+      neighbour.position = inputs.own.position + 2.5 * Vector3(uniform(generator), uniform(generator), 0.0);
+      neighbour.velocity = 2.0 * Vector3(uniform(generator), uniform(generator), 0.0);
+      neighbour.age = 0.05 + 0.05 * uniform(generator);
+    }
+    for (SafetyObstacle& obstacle : obstacles) {
+      obstacle.normal = Vector3(uniform(generator), uniform(generator), 0.0).normalized();
+      obstacle.nearest_point = inputs.own.position - obstacle.normal * (0.6 + 1.5 * (1.0 + uniform(generator)));
+      obstacle.velocity = Vector3(uniform(generator), 0.0, 0.0);
+    }
+    inputs.neighbours = neighbours;
+    inputs.neighbour_count = 4;
+    inputs.obstacles = obstacles;
+    inputs.obstacle_count = 3;
+    SafetyFilter filter;
+    const SafetyOutput output = filter.filter(inputs);
+    acted += output.acted ? 1 : 0;
+
+    const double angle = 3.0 * uniform(generator);
+    SafetyInputs turned_inputs = inputs;
+    SafetyNeighbour turned_neighbours[4];
+    SafetyObstacle turned_obstacles[3];
+    turned_inputs.own.position = turned(inputs.own.position, angle);
+    turned_inputs.own.velocity = turned(inputs.own.velocity, angle);
+    turned_inputs.desired_acceleration = turned(inputs.desired_acceleration, angle);
+    for (int k = 0; k < 4; ++k) {
+      turned_neighbours[k] = neighbours[k];
+      turned_neighbours[k].position = turned(neighbours[k].position, angle);
+      turned_neighbours[k].velocity = turned(neighbours[k].velocity, angle);
+    }
+    for (int k = 0; k < 3; ++k) {
+      turned_obstacles[k].nearest_point = turned(obstacles[k].nearest_point, angle);
+      turned_obstacles[k].normal = turned(obstacles[k].normal, angle);
+      turned_obstacles[k].velocity = turned(obstacles[k].velocity, angle);
+    }
+    turned_inputs.neighbours = turned_neighbours;
+    turned_inputs.obstacles = turned_obstacles;
+    SafetyFilter turned_filter;
+    const SafetyOutput turned_output = turned_filter.filter(turned_inputs);
+    CHECK((turned_output.acceleration - turned(output.acceleration, angle)).norm() < 1e-7);
+    CHECK(turned_output.acted == output.acted && turned_output.relaxed == output.relaxed);
+    CHECK(turned_output.active_constraints == output.active_constraints);
+  }
+  std::printf("rotation: the filter acted in %d of 200 random scenes\n", acted);
+  CHECK(acted > 50);  // the comparison covered scenes where the QP ran, not only pass-through
+}
+
+void test_a_cornered_vehicle_relaxes_and_is_counted() {
+  SafetyFilter filter;
+  // Between two vehicles closing from both sides and a pole ahead, all inside the margin.
+  SafetyNeighbour neighbours[2];
+  neighbours[0].position = Vector3(0.0, 0.7, 0.0);
+  neighbours[0].velocity = Vector3(0.0, -1.5, 0.0);
+  neighbours[1].position = Vector3(0.0, -0.7, 0.0);
+  neighbours[1].velocity = Vector3(0.0, 1.5, 0.0);
+  SafetyObstacle pole;
+  pole.nearest_point = Vector3(0.3, 0.0, 0.0);
+  pole.normal = Vector3(-1.0, 0.0, 0.0);
+  SafetyObstacle wall;
+  wall.nearest_point = Vector3(-0.3, 0.0, 0.0);
+  wall.normal = Vector3(1.0, 0.0, 0.0);
+  SafetyObstacle obstacles[2] = {pole, wall};
+  SafetyInputs inputs;
+  inputs.own.velocity = Vector3(1.0, 0.0, 0.0);
+  inputs.desired_acceleration = Vector3(2.0, 0.0, 0.0);
+  inputs.neighbours = neighbours;
+  inputs.neighbour_count = 2;
+  inputs.obstacles = obstacles;
+  inputs.obstacle_count = 2;
+  const SafetyOutput first = filter.filter(inputs);
+  const SafetyOutput second = filter.filter(inputs);
+  CHECK(first.relaxed && second.relaxed && first.slack > 0.0);
+  CHECK(first.acceleration.allFinite());
+  CHECK(first.acceleration.cwiseAbs().maxCoeff() <= 5.0 + 1e-9);
+  CHECK(first.acceleration.x() < 0.0);  // braking off the pole it flies at
+  CHECK(filter.statistics().relaxed_steps == 2 && filter.statistics().relaxed_episodes == 1);
+  inputs.neighbour_count = 0;
+  inputs.obstacle_count = 0;
+  filter.filter(inputs);
+  inputs.neighbour_count = 2;
+  inputs.obstacle_count = 2;
+  filter.filter(inputs);
+  CHECK(filter.statistics().relaxed_episodes == 2);
+}
+
+void test_the_filter_does_not_allocate() {
+  SafetyFilter filter;
+  pigeon_test::SafetyFilterWorkload workload;
+  double checksum = 0.0;
+  int acted = 0;
+  pigeon_test::AllocationCountingScope scope;
+  for (int step = 0; step < 2000; ++step) {
+    workload.inputs.own.position.x() = 1e-4 * (step % 50);
+    const SafetyOutput output = workload.inputs.neighbour_count > 0 ? filter.filter(workload.inputs) : SafetyOutput();
+    checksum += output.acceleration.x();
+    acted += output.acted ? 1 : 0;
+  }
+  const long long allocations = scope.allocations();
+  std::printf("no allocation: %lld allocations over 2000 steps (acted %d), checksum %.3g\n", allocations, acted,
+              checksum);
+  CHECK(allocations == 0);
+  CHECK(acted == 2000);
+}
+
+void test_invalid_parameters_and_input_are_rejected() {
+  SafetyParameters parameters;
+  parameters.separation = -1.0;
+  bool threw = false;
+  try {
+    SafetyFilter filter(parameters);
+  } catch (const std::invalid_argument& error) {
+    threw = std::string(error.what()).find("separation_m: -1") == 0;
+  }
+  CHECK(threw);
+  SafetyFilter filter;
+  SafetyInputs inputs;
+  inputs.own.position.x() = std::nan("");
+  inputs.desired_acceleration = Vector3(1.0, 0.0, 0.0);
+  const SafetyOutput output = filter.filter(inputs);
+  CHECK(output.input_rejected && output.acceleration == inputs.desired_acceleration);
+}
+
+// Two double integrators, each with the filter at 20 Hz on top of a controller that flies it at
+// v_max straight at a goal past the other; the acceleration follows the command with a first-order
+// lag, and each hears the other's state one law period old.
+double closest_approach(const Vector3& start_a, const Vector3& goal_a, const Vector3& start_b, const Vector3& goal_b) {
+  SafetyParameters parameters;
+  SafetyFilter filters[2] = {SafetyFilter(parameters), SafetyFilter(parameters)};
+  Vector3 position[2] = {start_a, start_b};
+  const Vector3 goal[2] = {goal_a, goal_b};
+  Vector3 velocity[2] = {(goal_a - start_a).normalized() * 2.0, (goal_b - start_b).normalized() * 2.0};
+  Vector3 acceleration[2] = {Vector3::Zero(), Vector3::Zero()};
+  Vector3 command[2] = {Vector3::Zero(), Vector3::Zero()};
+  Vector3 heard_position[2] = {position[0], position[1]};
+  Vector3 heard_velocity[2] = {velocity[0], velocity[1]};
+  const double dt = 0.001;
+  const double lag = 0.1;
+  double closest = 1e9;
+  for (int step = 0; step < 8000; ++step) {
+    if (step % 50 == 0) {
+      for (int i = 0; i < 2; ++i) {
+        const int other = 1 - i;
+        // Speed-capped proportional pursuit of the goal: it asks for v_max toward it throughout.
+        Vector3 desired_velocity = (goal[i] - position[i]) * 1.5;
+        if (desired_velocity.norm() > 2.0) desired_velocity *= 2.0 / desired_velocity.norm();
+        Vector3 desired = 3.0 * (desired_velocity - velocity[i]);
+        if (desired.norm() > 5.0) desired *= 5.0 / desired.norm();
+        SafetyNeighbour neighbour;
+        neighbour.position = heard_position[other];
+        neighbour.velocity = heard_velocity[other];
+        neighbour.age = 0.05;
+        SafetyInputs inputs;
+        inputs.own.position = position[i];
+        inputs.own.velocity = velocity[i];
+        inputs.desired_acceleration = desired;
+        inputs.neighbours = &neighbour;
+        inputs.neighbour_count = 1;
+        command[i] = filters[i].filter(inputs).acceleration;
+      }
+      for (int i = 0; i < 2; ++i) {
+        heard_position[i] = position[i];
+        heard_velocity[i] = velocity[i];
+      }
+    }
+    for (int i = 0; i < 2; ++i) {
+      acceleration[i] += (command[i] - acceleration[i]) * (dt / lag);
+      velocity[i] += acceleration[i] * dt;
+      position[i] += velocity[i] * dt;
+    }
+    closest = std::fmin(closest, (position[0] - position[1]).norm());
+  }
+  return closest;
+}
+
+void test_head_on_and_crossing_pairs_keep_the_separation() {
+  const double head_on = closest_approach(Vector3(-5, 0, 0), Vector3(5, 0, 0), Vector3(5, 0, 0), Vector3(-5, 0, 0));
+  // A hair off the line, so the pair has a side to pass on; exactly on it they stop face to face.
+  const double offset = closest_approach(Vector3(-5, 0.01, 0), Vector3(5, 0.01, 0), Vector3(5, 0, 0),
+                                         Vector3(-5, 0, 0));
+  const double crossing = closest_approach(Vector3(-5, 0, 0), Vector3(5, 0, 0), Vector3(0, -5, 0), Vector3(0, 5, 0));
+  std::printf("double-integrator pairs at v_max: closest head-on %.3f m, offset %.3f m, crossing %.3f m\n", head_on,
+              offset, crossing);
+  const double separation = SafetyParameters().separation;
+  CHECK(head_on >= separation);
+  CHECK(offset >= separation);
+  CHECK(crossing >= separation);
+}
+
+}  // namespace
+
+int main() {
+  test_output_is_exactly_u_when_nothing_is_near();
+  test_a_close_approach_is_corrected_within_the_box();
+  test_turning_the_scene_about_the_vertical_turns_the_answer();
+  test_a_cornered_vehicle_relaxes_and_is_counted();
+  test_the_filter_does_not_allocate();
+  test_invalid_parameters_and_input_are_rejected();
+  test_head_on_and_crossing_pairs_keep_the_separation();
+  return pigeon_test::test_exit_code();
+}
