@@ -42,6 +42,17 @@ py::dict record_to_dict(const SimulationRecord& record) {
   network["out_of_range"] = record.network.out_of_range;
   network["overflowed"] = record.network.overflowed;
   result["network"] = network;
+  result["safety_acted"] = shaped(record.safety_acted, {samples, vehicles});
+  result["safety_active_constraints"] = shaped(record.safety_active_constraints, {samples, vehicles});
+  result["safety_corrections"] = shaped(record.safety_corrections, {samples, vehicles});
+  result["safety_relaxed"] = shaped(record.safety_relaxed, {samples, vehicles});
+  py::dict safety;
+  safety["steps"] = record.safety_totals.steps;
+  safety["acted_steps"] = record.safety_totals.acted_steps;
+  safety["relaxed_steps"] = record.safety_totals.relaxed_steps;
+  safety["relaxed_episodes"] = record.safety_totals.relaxed_episodes;
+  safety["correction_sum"] = record.safety_totals.correction_sum;
+  result["safety_totals"] = safety;
   result["rejected_law_inputs"] = record.rejected_law_inputs;
   result["wall_time_seconds"] = record.wall_time_seconds;
   return result;
@@ -148,10 +159,35 @@ void register_baselines(py::module_& module) {
   def_controller_update<ModelPredictiveController>(mpc);
 }
 
+void register_safety_filter(py::module_& module) {
+  py::enum_<SafetyFilterKind>(module, "SafetyFilterKind")
+      .value("Off", SafetyFilterKind::None)
+      .value("Barrier", SafetyFilterKind::Barrier);
+  py::class_<SafetyParameters> parameters(module, "SafetyParameters",
+                                          "Parameters of the barrier safety filter (docs/safety-filter.md).");
+  parameters.def(py::init<>());
+#define PIGEON_SAFETY_FIELD(field) parameters.def_readwrite(#field, &SafetyParameters::field)
+  PIGEON_SAFETY_FIELD(separation);
+  PIGEON_SAFETY_FIELD(clearance);
+  PIGEON_SAFETY_FIELD(gamma);
+  PIGEON_SAFETY_FIELD(range);
+  PIGEON_SAFETY_FIELD(max_acceleration);
+  PIGEON_SAFETY_FIELD(braking_share);
+  PIGEON_SAFETY_FIELD(law_period);
+  PIGEON_SAFETY_FIELD(tracking_lag);
+  PIGEON_SAFETY_FIELD(slack_penalty);
+#undef PIGEON_SAFETY_FIELD
+  module.def(
+      "validate_safety_parameters", [](const SafetyParameters& p) { return validate(p); },
+      "'' when valid, else 'field: value: expected ...'.");
+  module.attr("CASCADE_TRACKING_LAG") = kCascadeTrackingLag;
+}
+
 }  // namespace
 
 void register_simulator(py::module_& module) {
   register_baselines(module);
+  register_safety_filter(module);
 
   py::class_<FormationDescription> formation(module, "FormationDescription");
   formation.def(py::init<>())
@@ -194,6 +230,8 @@ void register_simulator(py::module_& module) {
       .def_readwrite("law", &SimulationConfig::law)
       .def_readwrite("potential_field", &SimulationConfig::potential_field)
       .def_readwrite("model_predictive", &SimulationConfig::model_predictive)
+      .def_readwrite("safety_filter", &SimulationConfig::safety_filter)
+      .def_readwrite("safety", &SimulationConfig::safety)
       .def_readwrite("vehicle", &SimulationConfig::vehicle)
       .def_readwrite("cascade", &SimulationConfig::cascade)
       .def_readwrite("sensors", &SimulationConfig::sensors)

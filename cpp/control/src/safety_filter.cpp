@@ -21,9 +21,7 @@ constexpr int kBoxRows = 6;
 constexpr int kRows = kBarrierRows + kBoxRows + 1;
 constexpr int kSlackRow = kRows - 1;
 constexpr int kMaxIterations = 4 * kRows;  // far above what 4 variables need; bounds the time
-// Below this distance past the margin the braking root is held, so the row stays finite.
-constexpr double kSmallestMarginDistance = 1e-3;  // m
-constexpr double kRelaxedSlack = 1e-7;            // m/s^2
+constexpr double kRelaxedSlack = 1e-7;     // m/s^2
 // A neighbour's extrapolation stops here (as the law's); the margin does too.
 constexpr double kMaxNeighbourAge = 1.0;  // s
 
@@ -62,9 +60,11 @@ class NearestRows {
 
 // The braking-distance barrier h = sqrt(2 a_b d) + d' and the bound on the normal component of
 // the relative acceleration that dh/dt >= -gamma h asks for (d'' >= n.(u - u_other) on a convex
-// distance, so the curvature term is dropped on the safe side).
-double barrier_bound(double distance, double rate, double braking, double gamma) {
-  const double root = std::sqrt(2.0 * braking * std::fmax(distance, kSmallestMarginDistance));
+// distance, so the curvature term is dropped on the safe side). The root is held at the speed
+// that braking takes off in one law period, so at the margin (and past it, where sensor noise puts
+// a vehicle) the row asks for a stop within a period instead of an unbounded acceleration.
+double barrier_bound(double distance, double rate, double braking, double gamma, double period) {
+  const double root = std::fmax(std::sqrt(2.0 * braking * std::fmax(distance, 0.0)), braking * period);
   const double h = root + rate;
   return -gamma * h - braking * rate / root;
 }
@@ -161,7 +161,7 @@ SafetyOutput SafetyFilter::filter(const SafetyInputs& inputs) noexcept {
     row.normal = distance > 1e-9 ? Vector3(offset / distance) : Vector3::UnitX();
     row.distance = distance - p.separation - neighbour_margin(neighbour.age);
     const double rate = row.normal.dot(own_velocity - neighbour.velocity);
-    row.bound = 0.5 * barrier_bound(row.distance, rate, pair_braking, p.gamma);
+    row.bound = 0.5 * barrier_bound(row.distance, rate, pair_braking, p.gamma, p.law_period);
     neighbour_rows.add(row);
   }
   // Obstacles do not brake: the whole bound is the vehicle's.
@@ -179,7 +179,7 @@ SafetyOutput SafetyFilter::filter(const SafetyInputs& inputs) noexcept {
     const Vector3 predicted_nearest = obstacle.nearest_point + obstacle.velocity * look;
     row.distance = row.normal.dot(own_position - predicted_nearest) - p.clearance - obstacle_margin_now;
     const double rate = row.normal.dot(own_velocity - obstacle.velocity);
-    row.bound = barrier_bound(row.distance, rate, obstacle_braking, p.gamma);
+    row.bound = barrier_bound(row.distance, rate, obstacle_braking, p.gamma, p.law_period);
     obstacle_rows.add(row);
   }
 
@@ -225,9 +225,9 @@ SafetyOutput SafetyFilter::filter(const SafetyInputs& inputs) noexcept {
   // eiquadprog minimises x'Hx + 2 g'x: |u - U|^2 + s^2 + penalty s.
   solver.hessian.setIdentity();
   solver.gradient << -desired, 0.5 * p.slack_penalty;
-  const auto status = solver.program.solve_quadprog(solver.hessian, solver.gradient, solver.equality_matrix,
-                                                    solver.equality_vector, solver.rows, solver.offsets,
-                                                    solver.solution);
+  const auto status =
+      solver.program.solve_quadprog(solver.hessian, solver.gradient, solver.equality_matrix, solver.equality_vector,
+                                    solver.rows, solver.offsets, solver.solution);
   Vector3 filtered = solver.solution.head<3>();
   double slack = solver.solution(3);
   if (status != eiquadprog::solvers::RT_EIQUADPROG_OPTIMAL || !solver.solution.allFinite()) {

@@ -254,8 +254,8 @@ double closest_approach(const Vector3& start_a, const Vector3& goal_a, const Vec
 void test_head_on_and_crossing_pairs_keep_the_separation() {
   const double head_on = closest_approach(Vector3(-5, 0, 0), Vector3(5, 0, 0), Vector3(5, 0, 0), Vector3(-5, 0, 0));
   // A hair off the line, so the pair has a side to pass on; exactly on it they stop face to face.
-  const double offset = closest_approach(Vector3(-5, 0.01, 0), Vector3(5, 0.01, 0), Vector3(5, 0, 0),
-                                         Vector3(-5, 0, 0));
+  const double offset =
+      closest_approach(Vector3(-5, 0.01, 0), Vector3(5, 0.01, 0), Vector3(5, 0, 0), Vector3(-5, 0, 0));
   const double crossing = closest_approach(Vector3(-5, 0, 0), Vector3(5, 0, 0), Vector3(0, -5, 0), Vector3(0, 5, 0));
   std::printf("double-integrator pairs at v_max: closest head-on %.3f m, offset %.3f m, crossing %.3f m\n", head_on,
               offset, crossing);

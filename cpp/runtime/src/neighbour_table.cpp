@@ -120,6 +120,20 @@ int NeighbourTable::fill_law_inputs(double now, const FormationReference& format
   return written;
 }
 
+int NeighbourTable::fill_safety_inputs(double now, SafetyNeighbour* out) const noexcept {
+  int written = 0;
+  for (int sender = 0; sender < vehicle_count_; ++sender) {
+    const std::size_t index = static_cast<std::size_t>(sender);
+    if (sender == own_id_ || reader_has_copy_[index] == 0) continue;
+    const NeighbourReport& report = reader_copies_[index];
+    SafetyNeighbour& neighbour = out[written++];
+    neighbour.position = as_vector(report.position);
+    neighbour.velocity = as_vector(report.velocity);
+    neighbour.age = now - report.flight_time;
+  }
+  return written;
+}
+
 NeighbourCounters NeighbourTable::counters() const noexcept {
   NeighbourCounters counters;
   counters.accepted = accepted_.load(std::memory_order_relaxed);

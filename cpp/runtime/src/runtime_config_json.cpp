@@ -127,6 +127,8 @@ const EnumName kShapes[] = {{"cylinder", static_cast<int>(ObstacleShape::Cylinde
 const EnumName kMotions[] = {{"static", static_cast<int>(ObstacleMotionKind::Static)},
                              {"constant_velocity", static_cast<int>(ObstacleMotionKind::ConstantVelocity)},
                              {"waypoints", static_cast<int>(ObstacleMotionKind::Waypoints)}};
+const EnumName kSafetyFilters[] = {{"off", static_cast<int>(SafetyFilterKind::None)},
+                                   {"barrier", static_cast<int>(SafetyFilterKind::Barrier)}};
 
 template <std::size_t Count>
 int read_enum(const Json& value, const std::string& path, const EnumName (&names)[Count]) {
@@ -266,6 +268,20 @@ void read_config(ObjectReader& r, SimulationConfig& config) {
     }
   });
   r.object("law", [&](ObjectReader& law) { read_law(law, config.law); });
+  r.read("safety_filter", [&](const Json& value, const std::string& path) {
+    config.safety_filter = static_cast<SafetyFilterKind>(read_enum(value, path, kSafetyFilters));
+  });
+  r.object("safety", [&](ObjectReader& f) {
+    f.number("separation", &config.safety.separation);
+    f.number("clearance", &config.safety.clearance);
+    f.number("gamma", &config.safety.gamma);
+    f.number("range", &config.safety.range);
+    f.number("max_acceleration", &config.safety.max_acceleration);
+    f.number("braking_share", &config.safety.braking_share);
+    f.number("law_period", &config.safety.law_period);
+    f.number("tracking_lag", &config.safety.tracking_lag);
+    f.number("slack_penalty", &config.safety.slack_penalty);
+  });
   r.object("vehicle", [&](ObjectReader& vehicle) { read_vehicle(vehicle, config.vehicle); });
   r.object("cascade", [&](ObjectReader& cascade) { read_cascade(cascade, config.cascade); });
   r.object("sensors", [&](ObjectReader& s) {
@@ -392,6 +408,17 @@ std::string simulation_config_to_json(const SimulationConfig& c) {
               {"k_y_v", l.k_y_v}, {"R_o", l.R_o},     {"pass_half_width", l.pass_half_width},
               {"k1d", l.k1d},     {"k2d", l.k2d},     {"k3d", l.k3d},
               {"v_max", l.v_max}, {"a_max", l.a_max}, {"flight_direction_min_speed", l.flight_direction_min_speed}};
+  j["safety_filter"] = enum_name(static_cast<int>(c.safety_filter), kSafetyFilters);
+  const SafetyParameters& f = c.safety;
+  j["safety"] = {{"separation", f.separation},
+                 {"clearance", f.clearance},
+                 {"gamma", f.gamma},
+                 {"range", f.range},
+                 {"max_acceleration", f.max_acceleration},
+                 {"braking_share", f.braking_share},
+                 {"law_period", f.law_period},
+                 {"tracking_lag", f.tracking_lag},
+                 {"slack_penalty", f.slack_penalty}};
   const QuadrotorParameters& v = c.vehicle;
   j["vehicle"] = {{"mass", v.mass},
                   {"wheelbase", v.wheelbase},

@@ -12,7 +12,9 @@
 
 #include "pigeon/formation_reference.hpp"
 #include "pigeon/loop_rates.hpp"
+#include "pigeon/obstacle_field.hpp"
 #include "pigeon/runtime_config_json.hpp"
+#include "pigeon/safety_filter.hpp"
 #include "pigeon/seqlock.hpp"
 #include "pigeon/vehicle_cascade.hpp"
 #include "pigeon_msgs/command_t.hpp"
@@ -62,7 +64,12 @@ struct ObstacleHandover {
   int id[kRuntimeMaxObstacles];
   double centre[kRuntimeMaxObstacles][3];
   double velocity[kRuntimeMaxObstacles][3];
-  double radius[kRuntimeMaxObstacles];
+  double radius[kRuntimeMaxObstacles];  // of the footprint
+  // The shape, for the safety filter's nearest points (plain values: the seqlock copies bytes).
+  std::int8_t shape[kRuntimeMaxObstacles];  // ObstacleShape
+  double shape_radius[kRuntimeMaxObstacles];
+  double height[kRuntimeMaxObstacles];
+  double half_extents[kRuntimeMaxObstacles][3];
 };
 
 std::vector<int> consensus_senders(const SimulationConfig& config, int vehicle_id) {
@@ -93,12 +100,15 @@ struct VehicleRuntime::Implementation {
         formation(config.formation),
         cascade(config.vehicle, config.cascade),
         law(config.law),
+        safety_filter(config.safety_filter == SafetyFilterKind::Barrier ? config.safety : SafetyParameters()),
         table(config.vehicle_count, id, config.neighbour_timeout, consensus_senders(config, id)),
         yaw_hold(config.initial_yaws.empty() ? 0.0 : config.initial_yaws[static_cast<std::size_t>(id)]),
         mode_logic(safety, kRateLoopHz),  // validates the safety parameters
         neighbour_inputs(static_cast<std::size_t>(config.vehicle_count)),
         neighbour_ages(static_cast<std::size_t>(config.vehicle_count), -1.0),
         obstacle_inputs(static_cast<std::size_t>(kRuntimeMaxObstacles)),
+        safety_neighbours(static_cast<std::size_t>(config.vehicle_count)),
+        safety_obstacles(static_cast<std::size_t>(kRuntimeMaxObstacles)),
         motors_channel_name(motors_channel(id)),
         telemetry_channel_name(telemetry_channel(id)),
         loop_timing_channel_name(loop_timing_channel(id)) {
@@ -174,6 +184,38 @@ struct VehicleRuntime::Implementation {
     return obstacle_snapshot.count;
   }
 
+  // The safety filter after the law: the neighbours as last heard with their ages, the obstacles'
+  // nearest surface points (FCL, from the shapes in the last OBSTACLES list moved to now).
+  void run_safety_filter(double clock, const SensorSample& sample) noexcept {
+    const int neighbour_count = table.fill_safety_inputs(clock, safety_neighbours.data());
+    const double ahead = std::clamp(clock - obstacle_snapshot.flight_time, 0.0, kMaxObstacleExtrapolation);
+    const Vector3& own = sample.kinematics.position;
+    int obstacle_count = 0;
+    for (int k = 0; k < obstacle_snapshot.count; ++k) {
+      ObstacleGeometry geometry;
+      geometry.shape = static_cast<ObstacleShape>(obstacle_snapshot.shape[k]);
+      geometry.radius = obstacle_snapshot.shape_radius[k];
+      geometry.height = obstacle_snapshot.height[k];
+      geometry.half_extents = to_vector(obstacle_snapshot.half_extents[k]);
+      geometry.horizontal_radius = obstacle_snapshot.radius[k];
+      const Vector3 velocity = to_vector(obstacle_snapshot.velocity[k]);
+      geometry.centre = to_vector(obstacle_snapshot.centre[k]) + velocity * ahead;
+      if ((own - geometry.centre).head<2>().norm() - geometry.horizontal_radius > config.safety.range) continue;
+      SafetyObstacle& obstacle = safety_obstacles[static_cast<std::size_t>(obstacle_count)];
+      if (!nearest_obstacle_surface(geometry, own, &obstacle.nearest_point, &obstacle.normal)) continue;
+      obstacle.velocity = velocity;
+      ++obstacle_count;
+    }
+    SafetyInputs inputs;
+    inputs.own = sample.kinematics;
+    inputs.desired_acceleration = law_output.acceleration;
+    inputs.neighbours = safety_neighbours.data();
+    inputs.neighbour_count = neighbour_count;
+    inputs.obstacles = safety_obstacles.data();
+    inputs.obstacle_count = obstacle_count;
+    safety_output = safety_filter.filter(inputs);
+  }
+
   void fill_telemetry(const RuntimeTime& now, const SensorHandover& sensors, bool fresh,
                       const KinematicState& reference, int obstacle_count, const SensorSample& sample) noexcept {
     pigeon_msgs::controller_telemetry_t& t = telemetry_message;
@@ -206,6 +248,14 @@ struct VehicleRuntime::Implementation {
       }
     }
     t.collision_active_count = law_output.collision_active_count;
+    t.safety_enabled = config.safety_filter == SafetyFilterKind::Barrier;
+    t.safety_acted = safety_output.acted;
+    t.safety_relaxed = safety_output.relaxed;
+    t.safety_constraint_count = safety_output.constraint_count;
+    t.safety_active_constraints = safety_output.active_constraints;
+    t.safety_correction = safety_output.correction;
+    copy_vector(t.safety_enabled ? safety_output.acceleration : law_output.acceleration, t.safe_acceleration);
+    t.safety_relaxed_episodes = safety_filter.statistics().relaxed_episodes;
     t.collective_thrust = cascade.attitude_setpoint().collective_thrust;
     for (int motor = 0; motor < 4; ++motor) t.motor_thrust[motor] = motor_thrusts[motor];
     t.mixer_saturated = cascade.last_mixer_output().saturated;
@@ -234,6 +284,8 @@ struct VehicleRuntime::Implementation {
   FormationReference formation;
   VehicleCascade cascade;
   FormationAvoidanceLaw law;
+  SafetyFilter safety_filter;
+  SafetyOutput safety_output;
   NeighbourTable table;
   double yaw_hold;
   double hover_thrust = 0.0;
@@ -265,6 +317,8 @@ struct VehicleRuntime::Implementation {
   std::vector<NeighbourInput> neighbour_inputs;
   std::vector<double> neighbour_ages;
   std::vector<ObstacleInput> obstacle_inputs;
+  std::vector<SafetyNeighbour> safety_neighbours;
+  std::vector<SafetyObstacle> safety_obstacles;
   SensorHandover sensor_copy;
   ObstacleHandover obstacle_snapshot;
 
@@ -353,6 +407,14 @@ void VehicleRuntime::receive_obstacles(const void* data, int size, double /*rece
     const int slot = h.count++;
     h.id[slot] = m.id[k];
     h.radius[slot] = m.horizontal_radius[k];
+    const ObstacleShape shape = m.is_quadrotor[k] != 0 || m.shape[k] == pigeon_msgs::obstacle_list_t::SHAPE_SPHERE
+                                    ? ObstacleShape::Sphere
+                                : m.shape[k] == pigeon_msgs::obstacle_list_t::SHAPE_BOX ? ObstacleShape::Box
+                                                                                        : ObstacleShape::Cylinder;
+    h.shape[slot] = static_cast<std::int8_t>(shape);
+    h.shape_radius[slot] = m.radius[k];
+    h.height[slot] = m.height[k];
+    for (int axis = 0; axis < 3; ++axis) h.half_extents[slot][axis] = m.half_extents[k][axis];
     for (int axis = 0; axis < 3; ++axis) {
       h.centre[slot][axis] = m.centre[k][axis];
       h.velocity[slot][axis] = m.velocity[k][axis];
@@ -404,7 +466,12 @@ const OutgoingMessages& VehicleRuntime::law_step(const RuntimeTime& now) noexcep
     inputs.obstacles = s.obstacle_inputs.data();
     inputs.obstacle_count = obstacle_count;
     s.law_output = s.law.update(inputs, 1.0 / kLawLoopHz);
-    s.cascade.set_acceleration_command(s.law_output.acceleration);
+    if (s.config.safety_filter == SafetyFilterKind::Barrier) {
+      s.run_safety_filter(clock, sample);
+      s.cascade.set_acceleration_command(s.safety_output.acceleration);
+    } else {
+      s.cascade.set_acceleration_command(s.law_output.acceleration);
+    }
   }
 
   if (have_sensors) {

@@ -49,9 +49,12 @@ struct LockstepSimulator::Vehicle {
         model_predictive(config.controller == FormationController::ModelPredictive
                              ? std::make_unique<ModelPredictiveController>(config.model_predictive)
                              : nullptr),
+        safety(config.safety_filter == SafetyFilterKind::Barrier ? config.safety : SafetyParameters()),
         heard(static_cast<std::size_t>(config.vehicle_count)),
         is_consensus_neighbour(static_cast<std::size_t>(config.vehicle_count), 0) {
     neighbour_inputs.reserve(static_cast<std::size_t>(config.vehicle_count));
+    safety_neighbours.reserve(static_cast<std::size_t>(config.vehicle_count));
+    safety_obstacles.reserve(config.obstacles.size());
   }
   QuadrotorPlant plant;
   VehicleCascade cascade;
@@ -59,12 +62,16 @@ struct LockstepSimulator::Vehicle {
   FormationAvoidanceLaw law;
   ArtificialPotentialField potential_field;
   std::unique_ptr<ModelPredictiveController> model_predictive;  // only when it is the controller
+  SafetyFilter safety;
   SensorSample sample;
   LawOutput law_output;
+  SafetyOutput safety_output;
   Vector4 motor_commands = Vector4::Zero();  // N, held between 250 Hz rate-loop ticks
   std::vector<HeardNeighbour> heard;
   std::vector<unsigned char> is_consensus_neighbour;
   std::vector<NeighbourInput> neighbour_inputs;
+  std::vector<SafetyNeighbour> safety_neighbours;
+  std::vector<SafetyObstacle> safety_obstacles;
 };
 
 LockstepSimulator::LockstepSimulator(const SimulationConfig& config)
@@ -100,6 +107,46 @@ const QuadrotorState& LockstepSimulator::vehicle_state(int vehicle) const {
 
 const LawOutput& LockstepSimulator::last_law_output(int vehicle) const {
   return vehicles_.at(static_cast<std::size_t>(vehicle)).law_output;
+}
+
+const SafetyOutput& LockstepSimulator::last_safety_output(int vehicle) const {
+  return vehicles_.at(static_cast<std::size_t>(vehicle)).safety_output;
+}
+
+// The filter sees what the vehicle knows: its own estimate, every neighbour as last heard and how
+// old that is, and the obstacles' nearest surface points from FCL, measured from its estimate.
+void LockstepSimulator::run_safety_filter(int index, double now) noexcept {
+  Vehicle& vehicle = vehicles_[index];
+  const Vector3& own_position = vehicle.sample.kinematics.position;
+  vehicle.safety_neighbours.clear();  // capacity reserved: no allocation
+  for (int j = 0; j < config_.vehicle_count; ++j) {
+    const HeardNeighbour& heard = vehicle.heard[j];
+    if (j == index || !heard.heard) continue;
+    SafetyNeighbour neighbour;
+    neighbour.position = heard.state.position;
+    neighbour.velocity = heard.state.velocity;
+    neighbour.age = now - heard.send_time;
+    vehicle.safety_neighbours.push_back(neighbour);
+  }
+  vehicle.safety_obstacles.clear();
+  const double range = config_.safety.range;
+  for (int k = 0; k < obstacles_.count(); ++k) {
+    const Vector3 offset = own_position - obstacles_.centre(k);
+    if (offset.head<2>().norm() - obstacles_.horizontal_radius(k) > range) continue;  // cheap cut before FCL
+    SafetyObstacle obstacle;
+    if (!obstacles_.nearest_surface(k, own_position, &obstacle.nearest_point, &obstacle.normal)) continue;
+    obstacle.velocity = obstacles_.velocity(k);
+    vehicle.safety_obstacles.push_back(obstacle);
+  }
+  SafetyInputs inputs;
+  inputs.own = vehicle.sample.kinematics;
+  inputs.desired_acceleration = vehicle.law_output.acceleration;
+  inputs.neighbours = vehicle.safety_neighbours.data();
+  inputs.neighbour_count = static_cast<int>(vehicle.safety_neighbours.size());
+  inputs.obstacles = vehicle.safety_obstacles.data();
+  inputs.obstacle_count = static_cast<int>(vehicle.safety_obstacles.size());
+  vehicle.safety_output = vehicle.safety.filter(inputs);
+  vehicle.law_output.acceleration = vehicle.safety_output.acceleration;
 }
 
 void LockstepSimulator::run_law(int index) noexcept {
@@ -139,6 +186,7 @@ void LockstepSimulator::run_law(int index) noexcept {
     case FormationController::PaperLaw:
     default: vehicle.law_output = vehicle.law.update(inputs, law_period); break;
   }
+  if (config_.safety_filter == SafetyFilterKind::Barrier) run_safety_filter(index, now);
   vehicle.cascade.set_acceleration_command(vehicle.law_output.acceleration);
 }
 
@@ -211,6 +259,10 @@ void LockstepSimulator::record(SimulationRecord* record) const {
                                                              : std::numeric_limits<double>::infinity());
     record->detected_obstacles.push_back(vehicle.law_output.detected_obstacle_count);
     record->collision_active.push_back(vehicle.law_output.collision_active_count);
+    record->safety_acted.push_back(vehicle.safety_output.acted ? 1 : 0);
+    record->safety_active_constraints.push_back(vehicle.safety_output.active_constraints);
+    record->safety_corrections.push_back(vehicle.safety_output.correction);
+    record->safety_relaxed.push_back(vehicle.safety_output.relaxed ? 1 : 0);
   }
   for (int k = 0; k < obstacle_count; ++k) {
     const Vector3 centre = obstacles_.centre(k);
@@ -236,6 +288,10 @@ SimulationRecord LockstepSimulator::run(const std::function<bool(double)>& progr
   result.obstacle_clearances.reserve(samples * vehicles);
   result.detected_obstacles.reserve(samples * vehicles);
   result.collision_active.reserve(samples * vehicles);
+  for (auto* series : {&result.safety_acted, &result.safety_active_constraints, &result.safety_relaxed}) {
+    series->reserve(samples * vehicles);
+  }
+  result.safety_corrections.reserve(samples * vehicles);
   result.obstacle_centres.reserve(samples * static_cast<std::size_t>(obstacles_.count()) * 3);
 
   const std::uint64_t progress_steps =
@@ -254,6 +310,12 @@ SimulationRecord LockstepSimulator::run(const std::function<bool(double)>& progr
   for (const Vehicle& vehicle : vehicles_) {
     result.rejected_law_inputs += vehicle.law.rejected_input_count() + vehicle.potential_field.rejected_input_count() +
                                   (vehicle.model_predictive ? vehicle.model_predictive->rejected_input_count() : 0);
+    const SafetyStatistics& safety = vehicle.safety.statistics();
+    result.safety_totals.steps += safety.steps;
+    result.safety_totals.acted_steps += safety.acted_steps;
+    result.safety_totals.relaxed_steps += safety.relaxed_steps;
+    result.safety_totals.relaxed_episodes += safety.relaxed_episodes;
+    result.safety_totals.correction_sum += safety.correction_sum;
   }
   result.wall_time_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return result;

@@ -252,6 +252,45 @@ double ObstacleField::horizontal_radius(int index) const noexcept {
   return implementation_->obstacles[static_cast<std::size_t>(index)].horizontal_radius;
 }
 
+namespace {
+
+// FCL's closed-form distance from a point (a sphere of radius 0) to the obstacle, with the nearest
+// point on the obstacle when separated. No allocation.
+bool point_distance(const fcl::detail::GJKSolver_libccd<double>& solver, const fcl::Sphered& point_shape,
+                    const Obstacle& obstacle, const Vector3& point, double* distance, Vector3* nearest) {
+  fcl::Transform3d point_pose = fcl::Transform3d::Identity();
+  point_pose.translation() = point;
+  Vector3 on_point = Vector3::Zero();
+  switch (obstacle.description.shape) {
+    case ObstacleShape::Cylinder:
+      return solver.shapeDistance(point_shape, point_pose, obstacle.cylinder, obstacle.pose, distance, &on_point,
+                                  nearest);
+    case ObstacleShape::Sphere:
+      return solver.shapeDistance(point_shape, point_pose, obstacle.sphere, obstacle.pose, distance, &on_point,
+                                  nearest);
+    case ObstacleShape::Box: break;
+  }
+  return solver.shapeDistance(point_shape, point_pose, obstacle.box, obstacle.pose, distance, &on_point, nearest);
+}
+
+// The outward normal from the nearest point; on or inside the surface, away from the axis to the
+// horizontal footprint (exact for a cylinder, the circumscribed circle for a box).
+bool surface_and_normal(bool separated, double distance, const Vector3& point, const Vector3& centre,
+                        double horizontal_radius, Vector3* nearest, Vector3* normal) {
+  if (separated && distance > 1e-9) {
+    *normal = (point - *nearest) / distance;
+    return true;
+  }
+  Vector3 away = point - centre;
+  away.z() = 0.0;
+  *normal = away.norm() > 1e-9 ? Vector3(away.normalized()) : Vector3::UnitX();
+  *nearest = centre + *normal * horizontal_radius;
+  nearest->z() = point.z();
+  return true;
+}
+
+}  // namespace
+
 double ObstacleField::clearance(int index, const Vector3& point) const noexcept {
   if (index < 0 || index >= count() || !point.allFinite()) return kNotANumber;
   const Implementation& implementation = *implementation_;
@@ -259,21 +298,9 @@ double ObstacleField::clearance(int index, const Vector3& point) const noexcept 
   fcl::Transform3d point_pose = fcl::Transform3d::Identity();
   point_pose.translation() = point;
   double distance = kNotANumber;
-  bool separated = false;
-  switch (obstacle.description.shape) {
-    case ObstacleShape::Cylinder:
-      separated = implementation.solver.shapeDistance(implementation.point, point_pose, obstacle.cylinder,
-                                                      obstacle.pose, &distance, nullptr, nullptr);
-      break;
-    case ObstacleShape::Sphere:
-      separated = implementation.solver.shapeDistance(implementation.point, point_pose, obstacle.sphere, obstacle.pose,
-                                                      &distance, nullptr, nullptr);
-      break;
-    case ObstacleShape::Box:
-      separated = implementation.solver.shapeDistance(implementation.point, point_pose, obstacle.box, obstacle.pose,
-                                                      &distance, nullptr, nullptr);
-      break;
-  }
+  Vector3 nearest;
+  const bool separated =
+      point_distance(implementation.solver, implementation.point, obstacle, point, &distance, &nearest);
   if (separated) return distance;
   // On or inside the surface: the distance query only says "not separated"; the contact query
   // gives the exact penetration depth for a sphere against these shapes.
@@ -297,6 +324,43 @@ double ObstacleField::minimum_clearance(const Vector3& point, int* closest_index
   if (!point.allFinite() && count() > 0) smallest = kNotANumber;
   if (closest_index != nullptr) *closest_index = closest;
   return smallest;
+}
+
+bool ObstacleField::nearest_surface(int index, const Vector3& point, Vector3* nearest, Vector3* normal) const noexcept {
+  if (index < 0 || index >= count() || !point.allFinite()) return false;
+  const Implementation& implementation = *implementation_;
+  const Obstacle& obstacle = implementation.obstacles[static_cast<std::size_t>(index)];
+  double distance = kNotANumber;
+  const bool separated =
+      point_distance(implementation.solver, implementation.point, obstacle, point, &distance, nearest);
+  return surface_and_normal(separated, distance, point, obstacle.centre, obstacle.horizontal_radius, nearest, normal);
+}
+
+bool nearest_obstacle_surface(const ObstacleGeometry& geometry, const Vector3& point, Vector3* nearest,
+                              Vector3* normal) noexcept {
+  if (!point.allFinite() || !geometry.centre.allFinite() || !(geometry.horizontal_radius >= 0.0)) return false;
+  Obstacle obstacle;
+  obstacle.description.shape = geometry.shape;
+  switch (geometry.shape) {
+    case ObstacleShape::Cylinder:
+      if (!(geometry.radius > 0.0 && geometry.height > 0.0)) return false;
+      obstacle.cylinder = fcl::Cylinderd(geometry.radius, geometry.height);
+      break;
+    case ObstacleShape::Sphere:
+      if (!(geometry.radius > 0.0)) return false;
+      obstacle.sphere = fcl::Sphered(geometry.radius);
+      break;
+    case ObstacleShape::Box:
+      if (!(geometry.half_extents.minCoeff() > 0.0)) return false;
+      obstacle.box = fcl::Boxd(2.0 * geometry.half_extents);
+      break;
+  }
+  obstacle.pose.translation() = geometry.centre;
+  const fcl::detail::GJKSolver_libccd<double> solver;
+  const fcl::Sphered point_shape(0.0);
+  double distance = kNotANumber;
+  const bool separated = point_distance(solver, point_shape, obstacle, point, &distance, nearest);
+  return surface_and_normal(separated, distance, point, geometry.centre, geometry.horizontal_radius, nearest, normal);
 }
 
 void ObstacleField::fill_law_inputs(ObstacleInput* out) const noexcept {

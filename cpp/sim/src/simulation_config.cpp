@@ -84,6 +84,7 @@ std::string validate(const SimulationConfig& config) {
   } else if (config.controller == FormationController::ModelPredictive) {
     append_problem(message, "model_predictive.", config.model_predictive);
   }
+  if (config.safety_filter == SafetyFilterKind::Barrier) append_problem(message, "safety.", config.safety);
   append_problem(message, "vehicle.", config.vehicle);
   append_problem(message, "network.", config.network);
   return message.str();

@@ -210,3 +210,15 @@ def format_metrics_table(metrics: Dict[str, Any]) -> str:
             rows.append((key, show(value)))
     width = max(len(name) for name, _ in rows)
     return "\n".join(f"{name.ljust(width)}  {value}" for name, value in rows)
+
+
+def safety_metrics(totals: Dict[str, float]) -> Dict[str, Any]:
+    """The safety filter's metrics from its totals over every law tick of every vehicle (a
+    SimulationResult's safety_totals): the share of ticks it changed U, its episodes of relaxed
+    barrier rows, and its mean correction ||u - U|| over all ticks (m/s^2)."""
+    steps = int(totals.get("steps", 0))
+    return {
+        "safety_active_share": float(totals.get("acted_steps", 0)) / steps if steps else 0.0,
+        "safety_relaxed_count": int(totals.get("relaxed_episodes", 0)),
+        "mean_safety_correction_mps2": float(totals.get("correction_sum", 0.0)) / steps if steps else 0.0,
+    }

@@ -23,6 +23,7 @@ COMMANDS = (
     ("plant", "node"),
     ("experiment", "experiment"),
     ("sweep", "sweep"),
+    ("forest", "forest"),
     ("log", "log"),
     ("spy", "spy"),
 )

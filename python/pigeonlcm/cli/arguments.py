@@ -85,3 +85,16 @@ def positive_seconds(text: str) -> float:
     if not value > 0.0 or value != value or value == float("inf"):
         raise argparse.ArgumentTypeError(f"{text!r}: expected a positive, finite duration in seconds")
     return value
+
+
+def add_safety_argument(parser) -> None:
+    """--safety none|barrier: the safety filter after the controller, over the scenario's field."""
+    from pigeonlcm.scenario.safety import SAFETY_FILTERS
+
+    parser.add_argument(
+        "--safety",
+        choices=SAFETY_FILTERS,
+        default=None,
+        help="the safety filter after the controller (docs/safety-filter.md); default: the scenario's "
+        "safety.filter, none when it has none",
+    )

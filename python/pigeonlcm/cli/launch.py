@@ -8,10 +8,18 @@ its two parked quadrotors (scenarios/four-square-static.yaml, shipped in the pac
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import os
 import sys
 
-from pigeonlcm.cli.arguments import UsageError, check_output_directory, positive_seconds, seed_argument, vehicle_count
+from pigeonlcm.cli.arguments import (
+    UsageError,
+    add_safety_argument,
+    check_output_directory,
+    positive_seconds,
+    seed_argument,
+    vehicle_count,
+)
 from pigeonlcm.scenario import Scenario, ScenarioError
 from pigeonlcm.scenario.packaged import packaged_scenario_path
 
@@ -101,6 +109,7 @@ def register(subparsers, name: str) -> None:
         help="seconds past the scenario's end to wait for the plant's COMMAND \"stop\" before ending the run "
         "as a failure (default 30)",
     )
+    add_safety_argument(parser)
     parser.set_defaults(func=run)
 
 
@@ -135,6 +144,8 @@ def run(args: argparse.Namespace) -> int:
     from pigeonlcm.runtime.processes import LaunchError
 
     scenario = load_launch_scenario(args.scenario, args.vehicles, args.duration)
+    if args.safety is not None:
+        scenario = dataclasses.replace(scenario, safety=scenario.safety.with_filter(args.safety))
     directory = args.out if args.out is not None else os.path.join("out", f"launch-{scenario.name}")
     check_output_directory(directory)
     options = LaunchOptions(

@@ -13,7 +13,13 @@ import numpy as np
 import yaml
 
 from pigeonlcm.analysis.metrics import format_metrics_table
-from pigeonlcm.cli.arguments import UsageError, check_output_directory, seed_argument, staged_output_directory
+from pigeonlcm.cli.arguments import (
+    UsageError,
+    add_safety_argument,
+    check_output_directory,
+    seed_argument,
+    staged_output_directory,
+)
 from pigeonlcm.cli.progress import ProgressBar
 from pigeonlcm.scenario import Scenario, ScenarioError
 
@@ -30,6 +36,7 @@ def register(subparsers, name: str) -> None:
     parser.add_argument("--out", metavar="DIR", default=None, help="output directory (default ./out/SCENARIO_NAME)")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
     parser.add_argument("--check", action="store_true", help="exit with status 1 when the run is not a success")
+    add_safety_argument(parser)
     parser.set_defaults(func=run)
 
 
@@ -83,7 +90,7 @@ def run(args: argparse.Namespace) -> int:
     check_output_directory(directory)
     bar = None if args.quiet else ProgressBar(scenario.duration_s, label=scenario.name)
     try:
-        result = simulate(scenario, seed=args.seed, progress=bar)
+        result = simulate(scenario, seed=args.seed, progress=bar, safety=args.safety)
     except ScenarioError as error:
         raise UsageError(f"{args.scenario}: {error}") from None
     if bar is not None:

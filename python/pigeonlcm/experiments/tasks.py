@@ -39,13 +39,15 @@ def run_tasks(
     tasks: Sequence[Tuple[Dict[str, Any], int, bool]],
     jobs: int = 1,
     on_done: Optional[Callable[[int, Dict[str, Any]], None]] = None,
+    worker: Callable[[Any], Tuple[Dict[str, Any], Any]] = run_one,
 ) -> List[Tuple[Dict[str, Any], Any]]:
-    """Runs every task (in order when jobs is 1, else in a pool of `jobs` processes); on_done(index,
-    metrics) after each. The results come back in the order of the tasks."""
+    """Runs worker (run_one unless given: a top-level function, for the worker processes) on every
+    task, in order when jobs is 1, else in a pool of `jobs` processes; on_done(index, metrics)
+    after each. The results come back in the order of the tasks."""
     results: List[Any] = [None] * len(tasks)
     if jobs <= 1 or len(tasks) <= 1:
         for index, task in enumerate(tasks):
-            results[index] = run_one(task)
+            results[index] = worker(task)
             if on_done is not None:
                 on_done(index, results[index][0])
         return results
@@ -54,7 +56,7 @@ def run_tasks(
     methods = multiprocessing.get_all_start_methods()
     context = multiprocessing.get_context("fork" if "fork" in methods else "spawn")
     with ProcessPoolExecutor(max_workers=min(jobs, len(tasks)), mp_context=context) as pool:
-        futures = {pool.submit(run_one, task): index for index, task in enumerate(tasks)}
+        futures = {pool.submit(worker, task): index for index, task in enumerate(tasks)}
         try:
             for future in as_completed(futures):
                 index = futures[future]

@@ -32,6 +32,8 @@ RUNTIME_CONFIG_FIELDS = (
     "edges",
     "obstacles",
     "law",
+    "safety_filter",
+    "safety",
     "vehicle",
     "sensors",
     "wind",

@@ -11,6 +11,7 @@ from pigeonlcm.scenario.fields import (
     WIND_FIELDS,
 )
 from pigeonlcm.scenario.model import Scenario
+from pigeonlcm.scenario.safety import SAFETY_FILTERS, SafetySpec
 from pigeonlcm.scenario.schema import ScenarioError
 from pigeonlcm.scenario.specs import (
     ControllerSpec,
@@ -28,6 +29,8 @@ __all__ = [
     "ObstacleSpec",
     "NetworkSpec",
     "ControllerSpec",
+    "SafetySpec",
+    "SAFETY_FILTERS",
     "LAW_PARAMETER_NAMES",
     "VEHICLE_PARAMETER_NAMES",
     "SENSOR_FIELDS",

@@ -120,6 +120,7 @@ TOP_LEVEL_FIELDS = (
     "sensors",
     "wind",
     "network",
+    "safety",
 )
 
 # The controller in each vehicle's 20 Hz slot: the paper's law (its parameters are `gains`) or a

@@ -20,6 +20,7 @@ from pigeonlcm.scenario.fields import (
     NAME_PATTERN,
 )
 from pigeonlcm.scenario.parsing import StrictLoader, scenario_fields, scenario_to_dict
+from pigeonlcm.scenario.safety import SafetySpec
 from pigeonlcm.scenario.schema import MISSING, ScenarioError
 from pigeonlcm.scenario.specs import (
     ControllerSpec,
@@ -51,6 +52,7 @@ class Scenario:
     sensors: Dict[str, Any] = field(default_factory=dict)
     wind: Dict[str, Any] = field(default_factory=dict)
     network: NetworkSpec = field(default_factory=NetworkSpec)
+    safety: SafetySpec = field(default_factory=SafetySpec)
     physics_rate_hz: int = DEFAULT_PHYSICS_RATE_HZ
     record_rate_hz: int = DEFAULT_RECORD_RATE_HZ
     seed: int = DEFAULT_SEED

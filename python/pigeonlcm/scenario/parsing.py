@@ -32,6 +32,7 @@ from pigeonlcm.scenario.fields import (
     positive_number,
     probability,
 )
+from pigeonlcm.scenario.safety import parse_safety, safety_to_dict
 from pigeonlcm.scenario.schema import (
     MISSING,
     MappingReader,
@@ -130,6 +131,7 @@ def scenario_fields(data: Any, default_name: str) -> Dict[str, Any]:
     sensors = _parse_fields(top.take("sensors", _identity("a mapping"), {}), "sensors", SENSOR_FIELDS)
     wind = _parse_fields(top.take("wind", _identity("a mapping"), {}), "wind", WIND_FIELDS)
     network = _parse_network(top.take("network", _identity("a mapping"), {}))
+    safety = parse_safety(top.take("safety", _identity("a mapping with filter (none or barrier)"), {}))
     return dict(
         name=name,
         description=description,
@@ -147,6 +149,7 @@ def scenario_fields(data: Any, default_name: str) -> Dict[str, Any]:
         sensors=sensors,
         wind=wind,
         network=network,
+        safety=safety,
         physics_rate_hz=physics_rate,
         record_rate_hz=record_rate,
         seed=seed,
@@ -444,6 +447,9 @@ def scenario_to_dict(scenario: Any) -> Dict[str, Any]:
     }
     if scenario.gains_tuned is not None:
         result["gains_tuned"] = _plain(dict(scenario.gains_tuned))
+    safety = safety_to_dict(scenario.safety)
+    if safety is not None:
+        result["safety"] = safety
     if scenario.controller != ControllerSpec():
         result["controller"] = {"kind": scenario.controller.kind, **_plain(dict(scenario.controller.parameters))}
     return result

@@ -4,6 +4,7 @@ to_simulation_config()."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import numbers
 import os
@@ -13,7 +14,7 @@ from typing import Any, Callable, Dict, Mapping, Optional, Union
 
 import numpy as np
 
-from pigeonlcm.analysis.metrics import compute_metrics, formation_error
+from pigeonlcm.analysis.metrics import compute_metrics, formation_error, safety_metrics
 from pigeonlcm.scenario import Scenario, ScenarioError
 
 ProgressCallback = Callable[[float], Optional[bool]]
@@ -30,6 +31,10 @@ RECORD_ARRAYS = (
     "detected_obstacles",
     "collision_active",
     "commanded_accelerations",
+    "safety_acted",
+    "safety_active_constraints",
+    "safety_corrections",
+    "safety_relaxed",
 )
 
 
@@ -40,7 +45,10 @@ class SimulationResult:
     times (T,) s; positions, velocities, roll_pitch_yaw, reference_positions (c_i(t)),
     commanded_accelerations (T, N, 3); obstacle_centres (T, K, 3), the obstacles' tracks;
     obstacle_clearances (T, N) m from each vehicle's centre to the nearest obstacle surface;
-    detected_obstacles, collision_active (T, N) the law's avoidance telemetry."""
+    detected_obstacles, collision_active (T, N) the law's avoidance telemetry; safety_acted,
+    safety_active_constraints, safety_corrections (||u - U||, m/s^2), safety_relaxed (T, N) the
+    safety filter's last law tick (zeros with the filter off), safety_totals its counts over every
+    law tick of every vehicle (steps, acted_steps, relaxed_steps, relaxed_episodes, correction_sum)."""
 
     scenario: Scenario
     seed: int
@@ -54,6 +62,11 @@ class SimulationResult:
     detected_obstacles: np.ndarray
     collision_active: np.ndarray
     commanded_accelerations: np.ndarray
+    safety_acted: np.ndarray
+    safety_active_constraints: np.ndarray
+    safety_corrections: np.ndarray
+    safety_relaxed: np.ndarray
+    safety_totals: Dict[str, float] = field(default_factory=dict)
     network: Dict[str, int] = field(default_factory=dict)
     rejected_law_inputs: int = 0
     wall_time_seconds: float = 0.0
@@ -75,7 +88,7 @@ class SimulationResult:
         """The run's metrics (analysis/metrics.py) from its ground truth; {} for a run of no samples."""
         if not len(self.times):
             return {}
-        return compute_metrics(
+        metrics = compute_metrics(
             self.times,
             self.positions,
             self.velocities,
@@ -85,6 +98,9 @@ class SimulationResult:
             self.collision_active,
             vehicle_radius=self.scenario.vehicle_radius(),
         )
+        if self.scenario.safety.enabled:
+            metrics.update(safety_metrics(self.safety_totals))
+        return metrics
 
     def arrays(self) -> Dict[str, np.ndarray]:
         """Every recorded array, plus the derived formation error and the scenario's geometry."""
@@ -212,6 +228,7 @@ def to_simulation_config(scenario: Scenario, seed: Optional[int] = None):
         if overrides:
             setattr(config, attribute, _with_overrides(getattr(config, attribute), overrides, renames))
     _set_controller(core, config, scenario)
+    _set_safety(core, config, scenario)
     network = core.NetworkParameters()
     network_spec = scenario.network
     network.latency = network_spec.latency_ms / 1000.0
@@ -244,9 +261,28 @@ def _set_controller(core, config, scenario: Scenario) -> None:
         setattr(config, attribute, parameters)
 
 
+def _set_safety(core, config, scenario: Scenario) -> None:
+    """The scenario's `safety`: the filter after the controller, with the a_max of that controller."""
+    spec = scenario.safety
+    if not spec.enabled:
+        return
+    config.safety_filter = core.SafetyFilterKind.Barrier
+    parameters = core.SafetyParameters()
+    parameters.separation = float(spec.separation_m)
+    parameters.clearance = float(spec.clearance_m)
+    parameters.gamma = float(spec.gamma)
+    parameters.range = float(spec.range_m)
+    controller_parameters = {"paper": config.law, "apf": config.potential_field, "mpc": config.model_predictive}
+    parameters.max_acceleration = float(controller_parameters[scenario.controller.kind].a_max)
+    config.safety = parameters
+
+
 # The core names its fields as SimulationConfig does; a scenario names them as in the YAML.
 _CORE_FIELD_PREFIXES = (
     (r"^law\.", "gains."),
+    (r"^safety\.separation\b", "safety.separation_m"),
+    (r"^safety\.clearance\b", "safety.clearance_m"),
+    (r"^safety\.range\b", "safety.range_m"),
     (r"^potential_field\.", "controller."),
     (r"^model_predictive\.", "controller."),
     (r"^(?:config\.)?initial_positions", "vehicles.initial_positions"),
@@ -299,14 +335,17 @@ def simulate(
     seed: Optional[int] = None,
     progress: Optional[ProgressCallback] = None,
     progress_interval: float = 0.5,
+    safety: Optional[str] = None,
 ) -> SimulationResult:
     """Runs scenario (a Scenario, a mapping as in YAML, or a YAML path) in the lockstep simulator.
 
     seed overrides the scenario's seed (it also draws the seeded initial spread). progress(t) is
     called about every progress_interval simulated seconds; returning False stops the run early
-    (the result then has completed=False). Invalid scenarios raise ScenarioError, a ValueError
-    naming the field."""
+    (the result then has completed=False). safety ("none" or "barrier") overrides the scenario's
+    safety.filter. Invalid scenarios raise ScenarioError, a ValueError naming the field."""
     checked = as_scenario(scenario)
+    if safety is not None:
+        checked = dataclasses.replace(checked, safety=checked.safety.with_filter(safety))
     run_seed = checked.seed if seed is None else _check_seed(seed)
     config = to_simulation_config(checked, run_seed)
     validate_config(config)
@@ -336,6 +375,7 @@ def simulate(
         scenario=checked,
         seed=run_seed,
         **arrays,
+        safety_totals={key: value for key, value in dict(record.get("safety_totals", {})).items()},
         network={key: int(value) for key, value in dict(record.get("network", {})).items()},
         rejected_law_inputs=int(record.get("rejected_law_inputs", 0)),
         wall_time_seconds=float(record.get("wall_time_seconds", 0.0)),

@@ -14,7 +14,7 @@ namespace pigeon {
 // The plant follows U with a delay: the time its horizontal acceleration takes to reach 63 % of a
 // step in U through the cascade (eq. (11), attitude and rate loops, motors). Measured on the
 // paper's vehicle by cpp/sim/tests/test_safety_tracking_lag.cpp, which fails when this is short.
-constexpr double kCascadeTrackingLag = 0.12;  // s
+constexpr double kCascadeTrackingLag = 0.13;  // s
 
 // Constraints the filter keeps per step; beyond these the nearest ones are kept.
 constexpr int kMaxSafetyNeighbours = 16;
@@ -51,14 +51,14 @@ struct SafetyNeighbour {
 // An obstacle as plain geometry, computed by the layer that owns the shapes (FCL in the simulator
 // and the plant): the surface point nearest to the vehicle and the outward unit normal there.
 struct SafetyObstacle {
-  Vector3 nearest_point = Vector3::Zero();    // m
-  Vector3 normal = Vector3::UnitX();          // unit, from the obstacle toward the vehicle
-  Vector3 velocity = Vector3::Zero();         // m/s of the obstacle
+  Vector3 nearest_point = Vector3::Zero();  // m
+  Vector3 normal = Vector3::UnitX();        // unit, from the obstacle toward the vehicle
+  Vector3 velocity = Vector3::Zero();       // m/s of the obstacle
 };
 
 struct SafetyInputs {
-  KinematicState own;                                // the vehicle's estimate of itself
-  Vector3 desired_acceleration = Vector3::Zero();    // U from the controller, m/s^2
+  KinematicState own;                              // the vehicle's estimate of itself
+  Vector3 desired_acceleration = Vector3::Zero();  // U from the controller, m/s^2
   const SafetyNeighbour* neighbours = nullptr;
   int neighbour_count = 0;
   const SafetyObstacle* obstacles = nullptr;

@@ -12,6 +12,7 @@
 
 #include "pigeon/formation_reference.hpp"
 #include "pigeon/law_interface.hpp"
+#include "pigeon/safety_filter.hpp"
 #include "pigeon/seqlock.hpp"
 
 namespace pigeon {
@@ -74,6 +75,11 @@ class NeighbourTable {
   // when never heard (and for own_id). Returns the count written to out, which must hold
   // vehicle_count entries. No allocation.
   int fill_law_inputs(double now, const FormationReference& formation, NeighbourInput* out, double* ages) noexcept;
+
+  // Reader side, after fill_law_inputs at the same tick: every neighbour heard as the safety filter
+  // takes it (its report's state, unextrapolated, and the report's age at flight time now).
+  // Returns the count written to out, which must hold vehicle_count entries. No allocation.
+  int fill_safety_inputs(double now, SafetyNeighbour* out) const noexcept;
 
   NeighbourCounters counters() const noexcept;
   int vehicle_count() const noexcept { return vehicle_count_; }

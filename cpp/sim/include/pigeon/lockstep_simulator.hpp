@@ -36,7 +36,14 @@ struct SimulationRecord {
   std::vector<double> obstacle_clearances;      // T x N, FCL distance to the nearest obstacle surface
   std::vector<int> detected_obstacles;          // T x N, obstacles in view or engaged (law telemetry)
   std::vector<int> collision_active;            // T x N, neighbours within R_c (law telemetry)
-  std::vector<double> commanded_accelerations;  // T x N x 3, U_i
+  std::vector<double> commanded_accelerations;  // T x N x 3, U_i (after the safety filter when on)
+  // The safety filter's last law tick (zero with the filter off), T x N.
+  std::vector<int> safety_acted;               // 1 when u != U
+  std::vector<int> safety_active_constraints;  // rows active at the QP's solution
+  std::vector<double> safety_corrections;      // ||u - U||, m/s^2
+  std::vector<int> safety_relaxed;             // 1 when the barrier rows were relaxed
+  // Totals over every vehicle's law ticks (SafetyStatistics summed).
+  SafetyStatistics safety_totals;
   NetworkCounters network;
   std::uint64_t rejected_law_inputs = 0;
   double wall_time_seconds = 0.0;  // of run()
@@ -54,6 +61,7 @@ class LockstepSimulator {
   std::uint64_t step_count() const { return step_count_; }
   const QuadrotorState& vehicle_state(int vehicle) const;
   const LawOutput& last_law_output(int vehicle) const;
+  const SafetyOutput& last_safety_output(int vehicle) const;
   const ObstacleField& obstacles() const { return obstacles_; }
   const SimulationConfig& config() const { return config_; }
 
@@ -64,6 +72,7 @@ class LockstepSimulator {
  private:
   struct Vehicle;
   void run_law(int vehicle) noexcept;
+  void run_safety_filter(int vehicle, double now) noexcept;
   void record(SimulationRecord* record) const;
 
   SimulationConfig config_;

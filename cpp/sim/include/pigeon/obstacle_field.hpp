@@ -37,6 +37,24 @@ struct ObstacleDescription {
 // Empty when valid; otherwise "field: value: what was expected".
 std::string validate(const ObstacleDescription& description);
 
+// One obstacle's shape at its current pose, as a vehicle that heard the plant's OBSTACLES list
+// knows it (the runtime has no ObstacleField).
+struct ObstacleGeometry {
+  ObstacleShape shape = ObstacleShape::Cylinder;
+  Vector3 centre = Vector3::Zero();  // m; a cylinder's at half its height
+  double radius = 0.5;               // m (cylinder, sphere)
+  double height = 50.0;              // m (cylinder)
+  Vector3 half_extents = Vector3(0.5, 0.5, 5);
+  double horizontal_radius = 0.5;  // m, of the footprint (circumscribed for boxes)
+};
+
+// The surface point of the obstacle nearest to point and the outward unit normal there, as the
+// safety filter takes them: FCL's closed-form nearest points, no allocation. On or inside the
+// surface the normal points horizontally away from the obstacle's axis and the point lies on its
+// horizontal footprint. False for a non-finite point or geometry.
+bool nearest_obstacle_surface(const ObstacleGeometry& geometry, const Vector3& point, Vector3* nearest,
+                              Vector3* normal) noexcept;
+
 class ObstacleField {
  public:
   // Builds the FCL geometry (allocates); throws std::invalid_argument for invalid descriptions
@@ -71,6 +89,12 @@ class ObstacleField {
   // Smallest clearance over all obstacles (+infinity and index -1 with none); allocates like
   // clearance() when the point is inside an obstacle.
   double minimum_clearance(const Vector3& point, int* closest_index = nullptr) const noexcept;
+
+  // The point of obstacle index's surface nearest to point and the outward unit normal there, as
+  // the safety filter takes them: FCL's closed-form nearest points, no allocation. On or inside
+  // the surface the normal points horizontally away from the obstacle's axis and the point lies
+  // on its horizontal footprint. False for a bad index or a non-finite point.
+  bool nearest_surface(int index, const Vector3& point, Vector3* nearest, Vector3* normal) const noexcept;
 
   // Fills out[0 .. count()-1] with the current obstacles as the law sees them (id = index).
   void fill_law_inputs(ObstacleInput* out) const noexcept;

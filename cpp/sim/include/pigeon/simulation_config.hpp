@@ -14,6 +14,7 @@
 #include "pigeon/network_model.hpp"
 #include "pigeon/obstacle_field.hpp"
 #include "pigeon/quadrotor_parameters.hpp"
+#include "pigeon/safety_filter.hpp"
 #include "pigeon/sensor_model.hpp"
 #include "pigeon/vehicle_cascade.hpp"
 #include "pigeon/wind_model.hpp"
@@ -42,6 +43,9 @@ struct SimulationConfig {
   LawParameters law;                                   // PaperLaw
   ArtificialPotentialFieldParameters potential_field;  // ArtificialPotentialField
   ModelPredictiveParameters model_predictive;          // ModelPredictive
+  // After whichever controller, in the same slot: none (the controller alone) or the barrier filter.
+  SafetyFilterKind safety_filter = SafetyFilterKind::None;
+  SafetyParameters safety;
   QuadrotorParameters vehicle;
   CascadeParameters cascade;
   SensorNoiseParameters sensors;

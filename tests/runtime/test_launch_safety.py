@@ -1,0 +1,75 @@
+"""The safety filter in the distributed runtime (`pigeon-swarm launch --safety barrier`), judged from
+the plant's ground truth (the launch's trajectories.npz): two vehicles flown head-on at v_max with
+the law's repulsion off (k2d = 0), which collide without the filter and keep the separation with
+it, and the default four-vehicle launch with the filter, which keeps the separation and the
+clearance."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import yaml
+
+from launcher_run import REALTIME, LauncherRun, summary_of
+from pigeonlcm.analysis.metrics import DEFAULT_VEHICLE_RADIUS, minimum_pair_distances
+from pigeonlcm.runtime.netns import NetworkNamespace
+from runtime_availability import needs_runtime
+
+SEPARATION = 0.8  # m, the filter's default
+CLEARANCE = 0.4  # m
+TOLERANCE = 0.05  # m
+CONTACT_DISTANCE = 2.0 * DEFAULT_VEHICLE_RADIUS
+
+HEAD_ON_PAIR = {
+    "name": "head-on-pair",
+    "duration_s": 10.0,
+    "vehicles": {"count": 2, "initial_positions": [[5.0, 0.0, 2.0], [-5.0, 0.0, 2.0]]},
+    "formation": {"offsets": [[-5.0, 0.0, 0.0], [5.0, 0.0, 0.0]], "center": {"start": [0.0, 0.0, 2.0]}},
+    "gains": {"k2d": 0.0},
+}
+
+
+@pytest.fixture
+def namespace():
+    with NetworkNamespace() as created:
+        yield created
+
+
+def launch(namespace, directory, arguments, expect_success: bool) -> dict:
+    directory.mkdir()
+    out = directory / "out"
+    run = LauncherRun(namespace, [*arguments, "--no-plots", *REALTIME, "--out", str(out)])
+    code = run.finish(timeout=150)
+    summary = summary_of(out)
+    assert summary["completed"] and summary["failed_vehicles"] == [], run.stderr
+    if expect_success:
+        assert code == 0, run.stderr
+    return dict(np.load(out / "trajectories.npz"))
+
+
+def pair_scenario(tmp_path) -> str:
+    path = tmp_path / "head-on-pair.yaml"
+    path.write_text(yaml.safe_dump(HEAD_ON_PAIR, sort_keys=False))
+    return str(path)
+
+
+@needs_runtime
+def test_a_head_on_pair_through_the_processes_collides_without_the_filter(namespace, tmp_path):
+    truth = launch(namespace, tmp_path / "none", ["--scenario", pair_scenario(tmp_path)], expect_success=False)
+    assert minimum_pair_distances(truth["positions"]).min() < CONTACT_DISTANCE
+
+
+@needs_runtime
+def test_a_head_on_pair_through_the_processes_keeps_the_separation_with_the_filter(namespace, tmp_path):
+    arguments = ["--scenario", pair_scenario(tmp_path), "--safety", "barrier"]
+    truth = launch(namespace, tmp_path / "barrier", arguments, expect_success=True)
+    assert np.linalg.norm(truth["velocities"], axis=-1).max() >= 1.8  # they did fly at each other fast
+    assert minimum_pair_distances(truth["positions"]).min() >= SEPARATION - TOLERANCE
+
+
+@needs_runtime
+def test_the_four_vehicle_launch_with_the_filter_keeps_separation_and_clearance(namespace, tmp_path):
+    truth = launch(namespace, tmp_path / "four", ["--safety", "barrier", "--duration", "40"], expect_success=True)
+    assert truth["positions"].shape[1] == 4
+    assert minimum_pair_distances(truth["positions"]).min() >= SEPARATION - TOLERANCE
+    assert truth["obstacle_clearances"].min() >= CLEARANCE - TOLERANCE

@@ -1,0 +1,132 @@
+"""The barrier safety filter flown in the lockstep simulator, judged from the plant's ground truth:
+pairs head-on and crossing at v_max with the law's repulsion off (k2d = 0) keep the separation, a
+formation whose reference runs through a wall of poles stops short of it with the law's obstacle
+steering off (k3d = 0), and random forests fly without collision. Each flight is also flown without
+the filter, which must collide, so the filter is what passes the test."""
+
+import math
+
+import numpy as np
+import pytest
+
+from pigeonlcm import simulate
+from pigeonlcm.experiments.forest import FOREST_FORMATIONS, forest_specs, run_forests, summarise_forests
+
+SEPARATION = 0.8  # m, the filter's default, centre to centre
+CLEARANCE = 0.4  # m, the filter's default, centre to surface
+TOLERANCE = 0.05  # m, what the issue allows below either
+
+
+def pair(offsets, starts, safety, seed=1):
+    """Two vehicles whose formation slots are across from where they start, so the formation term
+    flies them at each other at v_max; k2d = 0 turns the law's own repulsion off."""
+    return simulate(
+        {
+            "name": "pair",
+            "duration_s": 14.0,
+            "seed": seed,
+            "vehicles": {"count": 2, "initial_positions": starts},
+            "formation": {"offsets": offsets, "center": {"start": [0.0, 0.0, 2.0]}},
+            "gains": {"k2d": 0.0},
+            "safety": {"filter": safety},
+        }
+    )
+
+
+HEAD_ON = ([[-5.0, 0.0, 0.0], [5.0, 0.0, 0.0]], [[5.0, 0.0, 2.0], [-5.0, 0.0, 2.0]])
+CROSSING = ([[5.0, 0.0, 0.0], [0.0, 5.0, 0.0]], [[-5.0, 0.0, 2.0], [0.0, -5.0, 2.0]])
+
+
+@pytest.mark.parametrize("geometry", [HEAD_ON, CROSSING], ids=["head-on", "crossing"])
+def test_a_pair_at_v_max_without_repulsion_keeps_the_separation(geometry):
+    offsets, starts = geometry
+    unfiltered = pair(offsets, starts, "none")
+    assert unfiltered.metrics["collisions"]["vehicle_vehicle"] >= 1  # the law alone, k2d = 0, collides
+    filtered = pair(offsets, starts, "barrier")
+    speeds = np.linalg.norm(filtered.velocities, axis=-1)
+    assert speeds.max() >= 1.9  # they did fly at v_max (2 m/s) toward each other
+    assert filtered.metrics["min_inter_vehicle_distance_m"] >= SEPARATION - TOLERANCE
+    assert filtered.metrics["collisions"]["vehicle_vehicle"] == 0
+    assert filtered.metrics["safety_active_share"] > 0.0
+
+
+def wall_of_poles(safety, heading_rad):
+    """Four vehicles in a line fly along heading_rad at 1 m/s; 10 m ahead stands a wall of poles
+    (radius 0.3 m, 0.9 m apart: gaps no vehicle fits through with 0.4 m clearance)."""
+    along = np.array([math.cos(heading_rad), math.sin(heading_rad)])
+    across = np.array([-along[1], along[0]])
+    poles = [
+        {"shape": "cylinder", "center": [float(c) for c in 10.0 * along + 0.9 * k * across], "radius": 0.3}
+        for k in range(-8, 9)
+    ]
+    result = simulate(
+        {
+            "name": "wall",
+            "duration_s": 25.0,
+            "vehicles": {"count": 4},
+            "formation": {
+                "shape": "line",
+                "spacing_m": 2.0,
+                "center": {"start": [0.0, 0.0, 2.0], "velocity": [along[0], along[1], 0.0], "start_time_s": 2.0},
+            },
+            "obstacles": poles,
+            "gains": {"k3d": 0.0},
+            "safety": {"filter": safety},
+        }
+    )
+    travelled = result.positions[:, :, 0] * along[0] + result.positions[:, :, 1] * along[1]
+    return result, float(travelled.max())
+
+
+@pytest.mark.parametrize("heading_deg", [0.0, 127.0])
+def test_a_reference_through_a_wall_of_poles_stops_short_of_it(heading_deg):
+    unfiltered, unfiltered_farthest = wall_of_poles("none", math.radians(heading_deg))
+    assert unfiltered.metrics["collisions"]["vehicle_obstacle"] >= 1
+    assert unfiltered_farthest > 10.5  # the law alone, blind to the poles, flies through the wall
+    filtered, farthest = wall_of_poles("barrier", math.radians(heading_deg))
+    assert filtered.metrics["collisions"]["vehicle_obstacle"] == 0
+    assert filtered.metrics["min_obstacle_clearance_m"] >= CLEARANCE - TOLERANCE
+    assert farthest < 10.0 - 0.3  # short of the line of the poles' near faces
+    assert farthest > 7.0  # and it did fly up to the wall, not stop at the start
+
+
+def test_nothing_near_leaves_the_flight_unchanged():
+    """Two vehicles far apart with no obstacle: the filter never acts, so the flight is the law's,
+    bit for bit."""
+    offsets, starts = [[-4.0, 0.0, 0.0], [4.0, 0.0, 0.0]], [[-4.0, 0.0, 2.0], [4.0, 0.0, 2.0]]
+    unfiltered = pair(offsets, starts, "none")
+    filtered = pair(offsets, starts, "barrier")
+    assert filtered.metrics["safety_active_share"] == 0.0
+    assert np.array_equal(filtered.positions, unfiltered.positions)
+    assert np.array_equal(filtered.commanded_accelerations, unfiltered.commanded_accelerations)
+
+
+def check_forest_rows(rows):
+    for row in rows:
+        assert row["vehicle_vehicle"] == 0 and row["vehicle_obstacle"] == 0, row
+        assert row["min_distance_m"] >= SEPARATION - TOLERANCE, row
+        assert row["min_clearance_m"] >= CLEARANCE - TOLERANCE, row
+
+
+def test_one_forest_of_each_formation_flies_without_collision():
+    specs = forest_specs(len(FOREST_FORMATIONS), first_seed=101)
+    rows = run_forests(specs, filters=("barrier",), jobs=2)
+    assert {row["name"].split("-")[1].rstrip("0123456789") for row in rows} == set(FOREST_FORMATIONS)
+    check_forest_rows(rows)
+
+
+@pytest.mark.slow
+def test_two_hundred_random_forests_fly_without_collision():
+    """>= 200 forests: five formations of 4-12 vehicles, seven headings, the paper's gains and random
+    gains within 50 % of them, noise and wind on; with the filter none collides, and the time to
+    cross grows by at most 20 % over the law alone."""
+    specs = forest_specs(210, first_seed=1)
+    rows = run_forests(specs, filters=("none", "barrier"), jobs=2)
+    filtered = [row for row in rows if row["safety"] == "barrier"]
+    check_forest_rows(filtered)
+    summary = summarise_forests(rows)
+    assert summary["none"]["flights_with_collision"] > 0  # the forests are hard for the law alone
+    assert summary["barrier"]["not_crossed"] == 0
+    assert summary["barrier"]["mean_crossing_time_s"] <= 1.2 * summary["none"]["mean_crossing_time_s"]
+    assert len({spec.heading_deg for spec in specs}) >= 3
+    assert any(spec.gains for spec in specs) and any(not spec.gains for spec in specs)
