@@ -40,6 +40,7 @@ def launch(namespace, directory, arguments, expect_success: bool) -> dict:
     out = directory / "out"
     run = LauncherRun(namespace, [*arguments, "--no-plots", *REALTIME, "--out", str(out)])
     code = run.finish(timeout=150)
+    assert (out / "summary.json").exists(), run.stderr
     summary = summary_of(out)
     assert summary["completed"] and summary["failed_vehicles"] == [], run.stderr
     if expect_success:

@@ -3,8 +3,9 @@
 // plant's physics and status steps, every receive path (decoding and screening) with every kind of
 // bad input (non-finite, unknown sender, older sequence, older start time, a restarted sender,
 // bad motor commands, non-finite obstacles, garbage bytes), the failsafe and landing modes, and
-// the loop bookkeeping. The swarm harness passes messages by pointer, so everything counted here is
-// the runtimes' own.
+// the loop bookkeeping, with the safety filter on after the law (its nearest points from FCL over
+// the shapes of the OBSTACLES list, its QP). The swarm harness passes messages by pointer, so everything counted here
+// is the runtimes' own.
 #include <cmath>
 #include <cstdlib>
 #include <functional>
@@ -66,7 +67,9 @@ int main() {
   CHECK(pigeon_test::allocation_count() >= before_probe + 2);
   delete probe;
 
-  pigeon_test::InProcessSwarm swarm(pigeon_test::four_square_config(30.0));
+  SimulationConfig config = pigeon_test::four_square_config(30.0);
+  config.safety_filter = SafetyFilterKind::Barrier;
+  pigeon_test::InProcessSwarm swarm(config);
   PeriodicLoop loops[] = {PeriodicLoop("law", kLawLoopHz), PeriodicLoop("attitude", kAttitudeLoopHz),
                           PeriodicLoop("rate", kRateLoopHz)};
   PeriodicLoop physics("physics", 1000.0, MissedDeadlinePolicy::CatchUp);

@@ -1,5 +1,7 @@
 // The lockstep simulator's step() and the law's update() allocate nothing once constructed, with
-// neighbours, obstacles (moving too), sensor noise, wind and a lossy, jittery network.
+// neighbours, obstacles (moving too), sensor noise, wind and a lossy, jittery network; and with the
+// safety filter on, its FCL nearest points and its QP included (malloc family counted too).
+#include <cstdio>
 #include <vector>
 
 #include "allocation_counter.hpp"
@@ -56,6 +58,26 @@ int main() {
   for (int step = 0; step < 5000; ++step) simulator.step();
   CHECK(pigeon_test::allocation_count() == before);
   CHECK(simulator.time() > 5.9);
+
+  SimulationConfig filtered_config = busy_config();
+  filtered_config.safety_filter = SafetyFilterKind::Barrier;
+  filtered_config.initial_positions[1].x() = 1.0;  // 1 m from its neighbour: the filter has work
+  LockstepSimulator filtered(filtered_config);
+  for (int step = 0; step < 1000; ++step) filtered.step();
+  int acted = 0;
+  long long filtered_allocations = 0;
+  {
+    pigeon_test::AllocationCountingScope scope;
+    for (int step = 0; step < 5000; ++step) {
+      filtered.step();
+      for (int i = 0; i < 4; ++i) acted += filtered.last_safety_output(i).acted ? 1 : 0;
+    }
+    filtered_allocations = scope.allocations();
+  }
+  std::printf("lockstep with the safety filter: %lld allocations over 5000 steps; acted in %d vehicle-steps\n",
+              filtered_allocations, acted);
+  CHECK(filtered_allocations == 0);
+  CHECK(acted > 0);
 
   FormationAvoidanceLaw law;
   std::vector<NeighbourInput> neighbours(8);

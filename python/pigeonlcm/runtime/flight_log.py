@@ -312,6 +312,20 @@ def _obstacle_arrays(messages: List[Any]):
     )
 
 
+# SimulationResult's safety arrays and the controller_telemetry_t (version 2) fields they hold.
+SAFETY_TELEMETRY = {
+    "safety_acted": "safety_acted",
+    "safety_active_constraints": "safety_active_constraints",
+    "safety_corrections": "safety_correction",
+    "safety_relaxed": "safety_relaxed",
+}
+
+
+def _filtered(message: Any) -> bool:
+    """The safety filter ran at this law tick (False for version 1 telemetry, which has no filter)."""
+    return bool(getattr(message, "safety_enabled", False))
+
+
 def _hold(sample_times: np.ndarray, times: np.ndarray, values: np.ndarray, before: float) -> np.ndarray:
     """values (S, ...) at sample_times, held (zero-order) at times (T,); `before` where none came yet."""
     values = np.asarray(values, dtype=float)
@@ -350,6 +364,8 @@ def flight_result(
     detected = np.zeros((len(times), count), dtype=np.int64)
     collision = np.zeros((len(times), count), dtype=np.int64)
     accelerations = np.zeros((len(times), count, 3))
+    safety = {name: np.zeros((len(times), count)) for name in SAFETY_TELEMETRY}
+    totals = {"steps": 0, "acted_steps": 0, "relaxed_steps": 0, "relaxed_episodes": 0, "correction_sum": 0.0}
     for vehicle, messages in flight.telemetry.items():
         if not 0 <= vehicle < count or not messages:
             continue
@@ -357,7 +373,21 @@ def flight_result(
         sample_times = np.array([message.flight_time for message in ordered], dtype=float)
         detected[:, vehicle] = _hold(sample_times, times, [m.detected_obstacle_count for m in ordered], 0.0)
         collision[:, vehicle] = _hold(sample_times, times, [m.collision_active_count for m in ordered], 0.0)
-        accelerations[:, vehicle] = _hold(sample_times, times, [m.acceleration for m in ordered], 0.0)
+        # What the cascade was given: the filter's u when it ran (version 2 telemetry), else U.
+        commanded = [
+            getattr(m, "safe_acceleration", m.acceleration) if _filtered(m) else m.acceleration for m in ordered
+        ]
+        accelerations[:, vehicle] = _hold(sample_times, times, commanded, 0.0)
+        for name, field_name in SAFETY_TELEMETRY.items():
+            safety[name][:, vehicle] = _hold(
+                sample_times, times, [float(getattr(m, field_name, 0)) for m in ordered], 0.0
+            )
+        filtered = [m for m in ordered if _filtered(m)]
+        totals["steps"] += len(filtered)
+        totals["acted_steps"] += sum(1 for m in filtered if m.safety_acted)
+        totals["relaxed_steps"] += sum(1 for m in filtered if m.safety_relaxed)
+        totals["relaxed_episodes"] += int(filtered[-1].safety_relaxed_episodes) if filtered else 0
+        totals["correction_sum"] += float(sum(m.safety_correction for m in filtered))
 
     selected = list(range(count)) if vehicles is None else list(vehicles)
     result = SimulationResult(
@@ -373,6 +403,11 @@ def flight_result(
         detected_obstacles=detected[:, selected],
         collision_active=collision[:, selected],
         commanded_accelerations=accelerations[:, selected],
+        safety_acted=safety["safety_acted"][:, selected].astype(np.int64),
+        safety_active_constraints=safety["safety_active_constraints"][:, selected].astype(np.int64),
+        safety_corrections=safety["safety_corrections"][:, selected],
+        safety_relaxed=safety["safety_relaxed"][:, selected].astype(np.int64),
+        safety_totals=totals,
     )
     result.metrics = result.compute_metrics()
     return result

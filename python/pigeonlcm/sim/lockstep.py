@@ -62,10 +62,11 @@ class SimulationResult:
     detected_obstacles: np.ndarray
     collision_active: np.ndarray
     commanded_accelerations: np.ndarray
-    safety_acted: np.ndarray
-    safety_active_constraints: np.ndarray
-    safety_corrections: np.ndarray
-    safety_relaxed: np.ndarray
+    # Empty (0, 0) when the result comes from elsewhere without them.
+    safety_acted: np.ndarray = field(default_factory=lambda: np.zeros((0, 0), dtype=np.int64))
+    safety_active_constraints: np.ndarray = field(default_factory=lambda: np.zeros((0, 0), dtype=np.int64))
+    safety_corrections: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
+    safety_relaxed: np.ndarray = field(default_factory=lambda: np.zeros((0, 0), dtype=np.int64))
     safety_totals: Dict[str, float] = field(default_factory=dict)
     network: Dict[str, int] = field(default_factory=dict)
     rejected_law_inputs: int = 0
