@@ -106,13 +106,23 @@ def main() -> int:
     )
     record("law step median, 10 neighbours + 10 obstacles", law["median_ns"], "ns")
     record("law step, plain numpy reference", numpy_ns, "ns")
+    safety = run_cpp(build, "safety_filter_benchmark")[0]
+    print(
+        f"safety filter step, 10 neighbours + 10 obstacles ({safety['active_constraints']} rows active): "
+        f"p50 {safety['median_ns'] / 1000:.2f} us, p99 {safety['p99_ns'] / 1000:.2f} us"
+    )
+    record("safety filter step p50, 10 neighbours + 10 obstacles", safety["median_ns"], "ns")
+    record("safety filter step p99, 10 neighbours + 10 obstacles", safety["p99_ns"], "ns")
     for row in run_cpp(build, "lockstep_benchmark"):
+        filtered = row.get("safety_filter", False)
         print(
-            f"lockstep, {row['vehicles']:4d} vehicles, 10 obstacles, full cascade, 1 kHz: "
+            f"lockstep, {row['vehicles']:4d} vehicles, 10 obstacles, full cascade, 1 kHz"
+            f"{', safety filter' if filtered else ''}: "
             f"{row['real_time_factor']:8.1f}x real time on one core "
             f"({row['vehicle_steps_per_s']:.3g} vehicle-steps/s)"
         )
-        record(f"lockstep real-time factor, {row['vehicles']} vehicles", row["real_time_factor"], "x")
+        suffix = ", safety filter" if filtered else ""
+        record(f"lockstep real-time factor, {row['vehicles']} vehicles{suffix}", row["real_time_factor"], "x")
     if (build / "benchmarks" / "plant_step_benchmark").exists():
         text = subprocess.run(
             [str(build / "benchmarks" / "plant_step_benchmark")], capture_output=True, text=True

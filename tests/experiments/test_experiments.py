@@ -16,7 +16,7 @@ import pytest
 from conftest import SCENARIOS
 from pigeonlcm import Scenario, simulate
 from pigeonlcm.cli import main
-from pigeonlcm.experiments.registry import BASELINE, CLAIM, EXPERIMENTS, get_experiment, variant_scenario
+from pigeonlcm.experiments.registry import BASELINE, CLAIM, EXPERIMENTS, SAFETY, get_experiment, variant_scenario
 from pigeonlcm.experiments.runner import check_claim, run_experiment
 
 DEFAULT_SEEDS = 2
@@ -71,6 +71,12 @@ def test_registry_is_complete_and_its_scenarios_parse():
             used.add(variant.scenario)
             if variant.role == BASELINE:
                 assert scenario.controller.kind in ("apf", "mpc")
+            assert scenario.safety.enabled == (variant.role == SAFETY)
+            if variant.role == SAFETY:  # beside the variant it filters, with the same scenario otherwise
+                (plain,) = [other for other in experiment.variants if f"{other.label} + safety filter" == variant.label]
+                filtered = scenario.to_dict()
+                assert filtered.pop("safety")["filter"] == "barrier"
+                assert variant_scenario(plain).to_dict() == filtered
     # Every shipped scenario belongs to an experiment.
     assert used == {path.name for path in SCENARIOS.glob("*.yaml")}
 
@@ -219,9 +225,11 @@ def test_launch_runtime_skips_the_baselines(monkeypatch, tmp_path):
         get_experiment("fig19-21-comparison"), [1], runtime="launch", launch_directory=str(tmp_path)
     )
     skipped = [variant for variant in result.variants if variant.skipped]
-    assert {variant.variant.role for variant in skipped} == {BASELINE} and len(skipped) == 4
-    assert len(launched) == 3 and all(seed == 1 for _, seed, _ in launched)
-    assert launched[2][0] == "three-triangle-moving-obstacle-tuned"
+    # The four baselines and their safety-filter variants (which run a baseline too).
+    assert {variant.variant.role for variant in skipped} == {BASELINE, SAFETY} and len(skipped) == 8
+    # The paper's law's three variants, each also with the safety filter: six flights.
+    assert len(launched) == 6 and all(seed == 1 for _, seed, _ in launched)
+    assert [name for name, _, _ in launched].count("three-triangle-moving-obstacle-tuned") == 2
     assert all(check_claim(variant)[0] for variant in result.variants if variant.variant.role == CLAIM)
     # The comparison metrics are computed from the flight's trajectories.
     flown = [variant for variant in result.variants if not variant.skipped]

@@ -10,6 +10,8 @@ each reproduces: docs/experiments.md."""
 
 from __future__ import annotations
 
+import copy
+import dataclasses
 import os
 import pathlib
 from dataclasses import dataclass, field
@@ -27,6 +29,7 @@ PAPER_GAINS = "paper gains"  # our law with the paper's gains where a tuned set 
 CASE = "case"  # a parameter case of our law: reported
 BASELINE = "baseline"  # APF or MPC: reported, never asserted
 SENSITIVITY = "sensitivity"  # another geometry the paper leaves open: reported
+SAFETY = "safety filter"  # a variant above with the barrier safety filter under it: reported
 
 
 @dataclass(frozen=True)
@@ -326,6 +329,26 @@ EXPERIMENTS: Tuple[Experiment, ...] = (
 
 def experiment_names() -> List[str]:
     return [experiment.name for experiment in EXPERIMENTS]
+
+
+def with_safety_filter(variants: Tuple[Variant, ...]) -> Tuple[Variant, ...]:
+    """Every variant with the paper's gains, the tuned set or a baseline, followed by the same
+    variant with the barrier safety filter after its controller (docs/safety-filter.md), so that
+    the report shows the two side by side."""
+    result = []
+    for variant in variants:
+        result.append(variant)
+        if variant.role in (CLAIM, PAPER_GAINS, BASELINE):
+            overrides = deep_merge(copy.deepcopy(dict(variant.overrides)), {"safety": {"filter": "barrier"}})
+            result.append(
+                dataclasses.replace(variant, label=f"{variant.label} + safety filter", role=SAFETY, overrides=overrides)
+            )
+    return tuple(result)
+
+
+EXPERIMENTS = tuple(
+    dataclasses.replace(experiment, variants=with_safety_filter(experiment.variants)) for experiment in EXPERIMENTS
+)
 
 
 def get_experiment(name: str) -> Experiment:
