@@ -130,3 +130,25 @@ def test_two_hundred_random_forests_fly_without_collision():
     assert summary["barrier"]["mean_crossing_time_s"] <= 1.2 * summary["none"]["mean_crossing_time_s"]
     assert len({spec.heading_deg for spec in specs}) >= 3
     assert any(spec.gains for spec in specs) and any(not spec.gains for spec in specs)
+
+
+@pytest.mark.slow
+def test_the_network_fault_matrix_flies_without_collision():
+    """The four- and ten-vehicle scenarios with the filter over loss 0/10/30/50 % x latency
+    0/50/100/200 ms: no collision, separation and clearance kept."""
+    from conftest import SCENARIOS
+    from pigeonlcm import Scenario
+    from pigeonlcm.experiments.tasks import run_tasks
+
+    tasks = []
+    for name in ("four-square-static", "ten-triangle-static"):
+        base = Scenario.from_file(SCENARIOS / f"{name}.yaml").to_dict()
+        for loss in (0.0, 0.1, 0.3, 0.5):
+            for latency in (0, 50, 100, 200):
+                data = {**base, "name": f"{name}-{loss}-{latency}", "safety": {"filter": "barrier"}}
+                data["network"] = {**base["network"], "loss": loss, "latency_ms": latency}
+                tasks.append((data, 1, False))
+    for (data, _, _), (metrics, _) in zip(tasks, run_tasks(tasks, jobs=2)):
+        assert metrics["collisions"] == {"vehicle_vehicle": 0, "vehicle_obstacle": 0}, data["name"]
+        assert metrics["min_inter_vehicle_distance_m"] >= SEPARATION - TOLERANCE, data["name"]
+        assert metrics["min_obstacle_clearance_m"] >= CLEARANCE - TOLERANCE, data["name"]
