@@ -10,7 +10,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ArtificialPotentialField', 'ArtificialPotentialFieldParameters', 'AttitudeController', 'AttitudeControllerParameters', 'AttitudeSetpoint', 'CascadeParameters', 'FormationAvoidanceLaw', 'FormationController', 'FormationDescription', 'FormationReference', 'KinematicState', 'LawOutput', 'LawParameters', 'LockstepSimulator', 'MAX_TRACKED_OBSTACLES', 'MixerOutput', 'ModelPredictiveController', 'ModelPredictiveParameters', 'MotorMixer', 'NeighbourInput', 'NeighbourMessage', 'NetworkCounters', 'NetworkModel', 'NetworkParameters', 'ObstacleDescription', 'ObstacleField', 'ObstacleInput', 'ObstacleMotionKind', 'ObstacleShape', 'QuadrotorParameters', 'QuadrotorPlant', 'QuadrotorState', 'RateController', 'RateControllerParameters', 'SensorModel', 'SensorNoiseParameters', 'SensorSample', 'SimulationConfig', 'VehicleCascade', 'WindModel', 'WindParameters', 'attitude_from_acceleration', 'collision_repulsion', 'euler_angles_from_quaternion', 'obstacle_in_field_of_view', 'quaternion_from_euler_angles', 'validate_law_parameters', 'validate_model_predictive_parameters', 'validate_network', 'validate_obstacle', 'validate_potential_field_parameters', 'validate_quadrotor_parameters', 'validate_simulation_config']
+__all__: list[str] = ['ArtificialPotentialField', 'ArtificialPotentialFieldParameters', 'AttitudeController', 'AttitudeControllerParameters', 'AttitudeSetpoint', 'CASCADE_TRACKING_LAG', 'CascadeParameters', 'FormationAvoidanceLaw', 'FormationController', 'FormationDescription', 'FormationReference', 'KinematicState', 'LawOutput', 'LawParameters', 'LockstepSimulator', 'MAX_TRACKED_OBSTACLES', 'MixerOutput', 'ModelPredictiveController', 'ModelPredictiveParameters', 'MotorMixer', 'NeighbourInput', 'NeighbourMessage', 'NetworkCounters', 'NetworkModel', 'NetworkParameters', 'ObstacleDescription', 'ObstacleField', 'ObstacleInput', 'ObstacleMotionKind', 'ObstacleShape', 'QuadrotorParameters', 'QuadrotorPlant', 'QuadrotorState', 'RateController', 'RateControllerParameters', 'SafetyFilterKind', 'SafetyParameters', 'SensorModel', 'SensorNoiseParameters', 'SensorSample', 'SimulationConfig', 'VehicleCascade', 'WindModel', 'WindParameters', 'attitude_from_acceleration', 'collision_repulsion', 'euler_angles_from_quaternion', 'obstacle_in_field_of_view', 'quaternion_from_euler_angles', 'validate_law_parameters', 'validate_model_predictive_parameters', 'validate_network', 'validate_obstacle', 'validate_potential_field_parameters', 'validate_quadrotor_parameters', 'validate_safety_parameters', 'validate_simulation_config']
 class KinematicState:
     @typing.overload
     def __init__(self) -> None:
@@ -1338,6 +1338,111 @@ class ModelPredictiveController:
     @property
     def rejected_input_count(self) -> int:
         ...
+class SafetyFilterKind:
+    """
+    Members:
+    
+      Off
+    
+      Barrier
+    """
+    Barrier: typing.ClassVar[SafetyFilterKind]
+    Off: typing.ClassVar[SafetyFilterKind]
+    __members__: typing.ClassVar[dict[str, SafetyFilterKind]]
+    @typing.overload
+    def __eq__(self, other: SafetyFilterKind) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: SafetyFilterKind) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class SafetyParameters:
+    """
+    Parameters of the barrier safety filter (docs/safety-filter.md).
+    """
+    def __init__(self) -> None:
+        ...
+    @property
+    def braking_share(self) -> float:
+        ...
+    @braking_share.setter
+    def braking_share(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def clearance(self) -> float:
+        ...
+    @clearance.setter
+    def clearance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def gamma(self) -> float:
+        ...
+    @gamma.setter
+    def gamma(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def law_period(self) -> float:
+        ...
+    @law_period.setter
+    def law_period(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_acceleration(self) -> float:
+        ...
+    @max_acceleration.setter
+    def max_acceleration(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def range(self) -> float:
+        ...
+    @range.setter
+    def range(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def separation(self) -> float:
+        ...
+    @separation.setter
+    def separation(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def slack_penalty(self) -> float:
+        ...
+    @slack_penalty.setter
+    def slack_penalty(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def tracking_lag(self) -> float:
+        ...
+    @tracking_lag.setter
+    def tracking_lag(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
 class FormationDescription:
     def __init__(self) -> None:
         ...
@@ -1388,6 +1493,8 @@ class SimulationConfig:
     model_predictive: ModelPredictiveParameters
     network: NetworkParameters
     potential_field: ArtificialPotentialFieldParameters
+    safety: SafetyParameters
+    safety_filter: SafetyFilterKind
     sensors: SensorNoiseParameters
     vehicle: QuadrotorParameters
     wind: WindParameters
@@ -1518,8 +1625,13 @@ def validate_quadrotor_parameters(parameters: QuadrotorParameters) -> str:
     """
     '' when valid, else 'field: value: expected ...'.
     """
+def validate_safety_parameters(arg0: SafetyParameters) -> str:
+    """
+    '' when valid, else 'field: value: expected ...'.
+    """
 def validate_simulation_config(arg0: SimulationConfig) -> str:
     """
     '' when valid, else 'field: value: expected ...'.
     """
+CASCADE_TRACKING_LAG: float = 0.13
 MAX_TRACKED_OBSTACLES: int = 256
