@@ -24,6 +24,7 @@ COMMANDS = (
     ("plant", "node"),
     ("experiment", "experiment"),
     ("sweep", "sweep"),
+    ("forest", "forest"),
     ("log", "log"),
     ("spy", "spy"),
     ("animate", "animate"),

@@ -118,6 +118,8 @@ def load_keys_or_usage_error(directory: Optional[str], option: str = "--key-dir"
         return _core.load_authentication_keys(directory, False)
     except ValueError as error:
         raise UsageError(f"{option}: {error}") from None
+
+
 def add_executor_arguments(parser: argparse.ArgumentParser) -> None:
     """--executor and --scheduler of `sweep` and `experiment` (experiments/executors.py)."""
     parser.add_argument(
@@ -146,3 +148,16 @@ def executor_choice(args: argparse.Namespace, jobs: int):
     except (ValueError, ExecutorUnavailable) as error:
         raise UsageError(str(error)) from None
     return choice
+
+
+def add_safety_argument(parser) -> None:
+    """--safety none|barrier: the safety filter after the controller, over the scenario's field."""
+    from pigeonlcm.scenario.safety import SAFETY_FILTERS
+
+    parser.add_argument(
+        "--safety",
+        choices=SAFETY_FILTERS,
+        default=None,
+        help="the safety filter after the controller (docs/safety-filter.md); default: the scenario's "
+        "safety.filter, none when it has none",
+    )

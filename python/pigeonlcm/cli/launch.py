@@ -8,12 +8,14 @@ its two parked quadrotors (scenarios/four-square-static.yaml, shipped in the pac
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import os
 import sys
 
 from pigeonlcm.cli.arguments import (
     UsageError,
     add_authentication_options,
+    add_safety_argument,
     check_output_directory,
     checked_key_directory,
     positive_seconds,
@@ -120,6 +122,7 @@ def register(subparsers, name: str) -> None:
         "the keys of `pigeon-swarm keygen DIR` (default: a fresh swarm key and ground-station key pair for this "
         "flight, discarded after it)",
     )
+    add_safety_argument(parser)
     parser.set_defaults(func=run)
 
 
@@ -166,6 +169,8 @@ def run(args: argparse.Namespace) -> int:
     from pigeonlcm.runtime.processes import LaunchError
 
     scenario = load_launch_scenario(args.scenario, args.vehicles, args.duration)
+    if args.safety is not None:
+        scenario = dataclasses.replace(scenario, safety=scenario.safety.with_filter(args.safety))
     directory = args.out if args.out is not None else os.path.join("out", f"launch-{scenario.name}")
     check_output_directory(directory)
     if args.mcap:

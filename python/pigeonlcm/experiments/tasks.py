@@ -41,11 +41,12 @@ def run_tasks(
     jobs: int = 1,
     on_done: Optional[Callable[[int, Dict[str, Any]], None]] = None,
     executor: Optional[ExecutorChoice] = None,
-    function: Callable[[Tuple[Dict[str, Any], int, bool]], Tuple[Dict[str, Any], Any]] = run_one,
+    function: Callable[[Any], Tuple[Dict[str, Any], Any]] = run_one,
 ) -> List[Tuple[Dict[str, Any], Any]]:
     """Runs every task (in order when jobs is 1, else in a pool of `jobs` processes, or where
     executor says: executors.py); on_done(index, metrics) after each. The results come back in the
-    order of the tasks. function: what runs one task (run_one; tests wrap it)."""
+    order of the tasks. function: what runs one task (run_one unless given; a top-level function,
+    for the worker processes)."""
     choice = executor if executor is not None else ExecutorChoice(jobs=jobs)
     results: List[Any] = [None] * len(tasks)
     if choice.sequential or (choice.kind == "local" and len(tasks) <= 1):
