@@ -49,6 +49,16 @@ void register_law(py::module_& module) {
   PIGEON_LAW_FIELD(a_max);
   PIGEON_LAW_FIELD(flight_direction_min_speed);
 #undef PIGEON_LAW_FIELD
+  // The readings of the text (docs/control-law.md) as their names: "proportional", "constant", ...
+  for (const LawReading& reading : kLawReadings) {
+    const std::string field = reading.field;
+    parameters.def_property(
+        reading.field, [field](const LawParameters& p) { return std::string(law_reading(p, field)); },
+        [field](LawParameters& p, const std::string& name) {
+          const std::string problem = set_law_reading(&p, field, name);
+          if (!problem.empty()) throw py::value_error(problem);
+        });
+  }
   module.def(
       "validate_law_parameters", [](const LawParameters& p) { return validate(p); },
       "'' when valid, else 'field: value: expected ...'.");

@@ -273,10 +273,27 @@ void register_controllers(py::module_& module) {
                                                             "Body torque (N m).")
       .def("set_saturation_status", &RateController::set_saturation_status, py::arg("mixer_output"));
 
-  FieldBinder<CascadeParameters>(module, "CascadeParameters", "Attitude and rate gains and the tilt limit of eq. (11).")
+  FieldBinder<StateEstimatorParameters>(module, "StateEstimatorParameters",
+                                        "The onboard Kalman filter: kind 'kalman' or 'none', its noise model.")
+      .property(
+          "kind",
+          [](const StateEstimatorParameters& p) { return p.kind == StateEstimatorKind::None ? "none" : "kalman"; },
+          [](StateEstimatorParameters& p, const std::string& kind) {
+            if (kind != "kalman" && kind != "none") {
+              throw py::value_error("estimator: " + kind + ": expected kalman or none");
+            }
+            p.kind = kind == "none" ? StateEstimatorKind::None : StateEstimatorKind::Kalman;
+          })
+      .field("position_stddev", &StateEstimatorParameters::position_stddev, "m")
+      .field("velocity_stddev", &StateEstimatorParameters::velocity_stddev, "m/s")
+      .field("acceleration_stddev", &StateEstimatorParameters::acceleration_stddev, "m/s^2")
+      .finish();
+  FieldBinder<CascadeParameters>(module, "CascadeParameters",
+                                 "Attitude and rate gains, the tilt limit of eq. (11) and the state estimator.")
       .field("attitude", &CascadeParameters::attitude)
       .field("rate", &CascadeParameters::rate)
       .field("max_tilt", &CascadeParameters::max_tilt, "rad")
+      .field("estimator", &CascadeParameters::estimator)
       .finish();
 }
 
@@ -320,6 +337,14 @@ void register_sensing_and_cascade(py::module_& module) {
             self.set_acceleration_command(vector3_from_python(acceleration, "acceleration"));
           },
           py::arg("acceleration"))
+      .def(
+          "update_state_estimate",
+          [](VehicleCascade& self, const SensorSample& sensors, double dt) {
+            return KinematicState(self.update_state_estimate(sensors, dt));
+          },
+          py::arg("sensors"), py::arg("dt"), "The onboard state estimate after this sample.")
+      .def_property_readonly("state_estimate",
+                             [](const VehicleCascade& self) { return KinematicState(self.state_estimate()); })
       .def("update_attitude", &VehicleCascade::update_attitude, py::arg("sensors"), py::arg("dt"))
       .def(
           "update_rate",

@@ -7,18 +7,33 @@ import numpy as np
 
 
 def paper_obstacle_term_flying_minus_y(position, velocity, obstacle_centre, obstacle_radius, parameters):
-    """-k3d u_o for one engaged obstacle, written in the paper's inertial x/y for flight along -Y."""
+    """-k3d u_o for one engaged obstacle, written in the paper's inertial x/y for flight along -Y,
+    under the reading of (9) that parameters.along_track_magnitude and along_track_sense name.
+
+    brake: (8)'s scalar factor read as the distance factor R_o - s (positive inside R_o) and p_o,x
+    by its sign as o_x - p_x. push: the literal signs, p_o = p_i - o_k on both axes and the factor
+    (s - R_o), negative inside R_o; the lateral term is the same, but with k_y^v < 0 the along-track
+    term then accelerates the vehicle along -Y, the way it flies. constant: f_y = sign(p_oy) k_y^v,
+    the paper's own simplification for its experiments."""
     p_x, p_y = position[0], position[1]
     o_x, o_y = obstacle_centre[0], obstacle_centre[1]
     reach = parameters.R_o + obstacle_radius
     surface_distance = math.hypot(o_x - p_x, o_y - p_y) - obstacle_radius
-    distance_factor = parameters.R_o - surface_distance
-    # (9), x: the sign of (o_x - p_x), strength k_x^v, shrinking with the lateral offset.
-    f_x = math.copysign(1.0, o_x - p_x) * parameters.k_x_v * max(0.0, reach - abs(p_x - o_x))
-    # (9), y: p_oy = p_y - o_y is the distance ahead when flying along -Y; k_y^v < 0 in the paper.
+    # p_oy = p_y - o_y is the distance ahead when flying along -Y; k_y^v < 0 in the paper.
     p_oy = p_y - o_y
-    f_y = parameters.k_y_v * max(0.0, reach - p_oy) if p_oy > 0.0 else 0.0
-    position_effect = distance_factor * np.array([f_x, f_y, 0.0])
+    if parameters.along_track_magnitude == "constant":
+        along_track_magnitude = 1.0
+    else:
+        along_track_magnitude = max(0.0, reach - p_oy)
+    if parameters.along_track_sense == "push":
+        factor = surface_distance - parameters.R_o
+        f_x = math.copysign(1.0, p_x - o_x) * parameters.k_x_v * max(0.0, reach - abs(p_x - o_x))
+    else:
+        factor = parameters.R_o - surface_distance
+        # (9), x: the sign of (o_x - p_x), strength k_x^v, shrinking with the lateral offset.
+        f_x = math.copysign(1.0, o_x - p_x) * parameters.k_x_v * max(0.0, reach - abs(p_x - o_x))
+    f_y = math.copysign(1.0, p_oy) * parameters.k_y_v * along_track_magnitude if p_oy > 0.0 else 0.0
+    position_effect = factor * np.array([f_x, f_y, 0.0])
     u_o = parameters.k1o * position_effect + parameters.k2o * np.array([velocity[0], velocity[1], 0.0])
     return -parameters.k3d * u_o
 
@@ -65,7 +80,10 @@ def reference_law_step(
 
     reference_speed = np.linalg.norm(reference_velocity[:2])
     speed = np.linalg.norm(v[:2])
-    if reference_speed >= parameters.flight_direction_min_speed and reference_speed > 0.0:
+    own_velocity_first = parameters.flight_direction_source == "own_velocity"
+    if own_velocity_first and speed >= parameters.flight_direction_min_speed and speed > 0.0:
+        direction = v[:2] / speed
+    elif reference_speed >= parameters.flight_direction_min_speed and reference_speed > 0.0:
         direction = reference_velocity[:2] / reference_speed
     elif speed >= parameters.flight_direction_min_speed and speed > 0.0:
         direction = v[:2] / speed
@@ -98,6 +116,8 @@ def reference_law_step(
         forward = to_obstacle @ direction
         side = np.where(lateral_offset > 0.0, 1.0, -1.0)
         blocking = np.abs(lateral_offset) < radii + parameters.pass_half_width
+        if parameters.blocking_side_rule == "own_side":
+            blocking[:] = False  # always sign(e_l), as (9) writes it
         for k in np.flatnonzero(acting & blocking):
             # Pass a blocking obstacle on the side with the wider gap to the obstacles abreast of it
             # within R_p.
@@ -119,9 +139,12 @@ def reference_law_step(
                 side[k] = -1.0 if slot < -1e-6 else 1.0
         reach = parameters.R_o + radii
         effect = (-side * parameters.k_x_v * np.maximum(0.0, reach - np.abs(lateral_offset)))[:, None] * lateral
-        effect += (
-            np.where(forward > 0.0, abs(parameters.k_y_v) * np.maximum(0.0, reach - forward), 0.0)[:, None] * direction
-        )
+        sense = -1.0 if parameters.along_track_sense == "push" else 1.0
+        if parameters.along_track_magnitude == "constant":
+            along_track = np.ones_like(forward)
+        else:
+            along_track = np.maximum(0.0, reach - forward)
+        effect += np.where(forward > 0.0, sense * abs(parameters.k_y_v) * along_track, 0.0)[:, None] * direction
         effect *= (parameters.R_o - surface)[:, None]
         u_o = parameters.k1o * effect[acting] + parameters.k2o * v[:2]
         steering[:2] = -parameters.k3d * u_o.sum(axis=0)

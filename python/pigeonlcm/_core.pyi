@@ -10,7 +10,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ArtificialPotentialField', 'ArtificialPotentialFieldParameters', 'AttitudeController', 'AttitudeControllerParameters', 'AttitudeSetpoint', 'CascadeParameters', 'FormationAvoidanceLaw', 'FormationController', 'FormationDescription', 'FormationReference', 'KinematicState', 'LawOutput', 'LawParameters', 'LockstepSimulator', 'MAX_TRACKED_OBSTACLES', 'MixerOutput', 'ModelPredictiveController', 'ModelPredictiveParameters', 'MotorMixer', 'NeighbourInput', 'NeighbourMessage', 'NetworkCounters', 'NetworkModel', 'NetworkParameters', 'ObstacleDescription', 'ObstacleField', 'ObstacleInput', 'ObstacleMotionKind', 'ObstacleShape', 'QuadrotorParameters', 'QuadrotorPlant', 'QuadrotorState', 'RateController', 'RateControllerParameters', 'SensorModel', 'SensorNoiseParameters', 'SensorSample', 'SimulationConfig', 'VehicleCascade', 'WindModel', 'WindParameters', 'attitude_from_acceleration', 'collision_repulsion', 'euler_angles_from_quaternion', 'obstacle_in_field_of_view', 'quaternion_from_euler_angles', 'validate_law_parameters', 'validate_model_predictive_parameters', 'validate_network', 'validate_obstacle', 'validate_potential_field_parameters', 'validate_quadrotor_parameters', 'validate_simulation_config']
+__all__: list[str] = ['ArtificialPotentialField', 'ArtificialPotentialFieldParameters', 'AttitudeController', 'AttitudeControllerParameters', 'AttitudeSetpoint', 'CascadeParameters', 'FormationAvoidanceLaw', 'FormationController', 'FormationDescription', 'FormationReference', 'KinematicState', 'LawOutput', 'LawParameters', 'LockstepSimulator', 'MAX_TRACKED_OBSTACLES', 'MixerOutput', 'ModelPredictiveController', 'ModelPredictiveParameters', 'MotorMixer', 'NeighbourInput', 'NeighbourMessage', 'NetworkCounters', 'NetworkModel', 'NetworkParameters', 'ObstacleDescription', 'ObstacleField', 'ObstacleInput', 'ObstacleMotionKind', 'ObstacleShape', 'QuadrotorParameters', 'QuadrotorPlant', 'QuadrotorState', 'RateController', 'RateControllerParameters', 'SensorModel', 'SensorNoiseParameters', 'SensorSample', 'SimulationConfig', 'StateEstimatorParameters', 'VehicleCascade', 'WindModel', 'WindParameters', 'attitude_from_acceleration', 'collision_repulsion', 'euler_angles_from_quaternion', 'obstacle_in_field_of_view', 'quaternion_from_euler_angles', 'validate_law_parameters', 'validate_model_predictive_parameters', 'validate_network', 'validate_obstacle', 'validate_potential_field_parameters', 'validate_quadrotor_parameters', 'validate_simulation_config']
 class KinematicState:
     @typing.overload
     def __init__(self) -> None:
@@ -34,6 +34,11 @@ class LawParameters:
     """
     Parameters of the law, named as in the paper; defaults are the paper's.
     """
+    along_track_magnitude: str
+    along_track_sense: str
+    blocking_side_rule: str
+    flight_direction_source: str
+    obstacle_memory: str
     def __init__(self) -> None:
         ...
     @property
@@ -583,11 +588,45 @@ class RateController:
         """
         Body torque (N m).
         """
+class StateEstimatorParameters:
+    """
+    The onboard Kalman filter: kind 'kalman' or 'none', its noise model.
+    """
+    kind: str
+    def __init__(self, **kwargs) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    @property
+    def acceleration_stddev(self) -> float:
+        """
+        m/s^2
+        """
+    @acceleration_stddev.setter
+    def acceleration_stddev(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def position_stddev(self) -> float:
+        """
+        m
+        """
+    @position_stddev.setter
+    def position_stddev(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def velocity_stddev(self) -> float:
+        """
+        m/s
+        """
+    @velocity_stddev.setter
+    def velocity_stddev(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
 class CascadeParameters:
     """
-    Attitude and rate gains and the tilt limit of eq. (11).
+    Attitude and rate gains, the tilt limit of eq. (11) and the state estimator.
     """
     attitude: AttitudeControllerParameters
+    estimator: StateEstimatorParameters
     rate: RateControllerParameters
     def __init__(self, **kwargs) -> None:
         ...
@@ -735,6 +774,10 @@ class VehicleCascade:
         """
         Four motor thrust commands (N).
         """
+    def update_state_estimate(self, sensors: SensorSample, dt: typing.SupportsFloat | typing.SupportsIndex) -> KinematicState:
+        """
+        The onboard state estimate after this sample.
+        """
     @property
     def attitude_setpoint(self) -> AttitudeSetpoint:
         ...
@@ -743,6 +786,9 @@ class VehicleCascade:
         ...
     @property
     def rate_setpoint(self) -> numpy.typing.NDArray[numpy.float64]:
+        ...
+    @property
+    def state_estimate(self) -> KinematicState:
         ...
 class ObstacleShape:
     """

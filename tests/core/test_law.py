@@ -187,6 +187,64 @@ def test_no_reaction_to_obstacles_outside_the_field_of_view():
     assert ahead.detected_obstacle_count == 1 and np.linalg.norm(ahead.obstacle_term) > 0.0
 
 
+def test_the_readings_of_nine_differ_only_in_the_along_track_term():
+    # Flying +x with an obstacle 1.2 m ahead and 0.8 m to the left: the lateral push (-y) is the same
+    # under every reading; the along-track term brakes (-x) or pushes on (+x), and the constant
+    # magnitude is |k_y_v| where the proportional one is |k_y_v| (rho - e_f).
+    own, reference = state([0, 0, 2], [1.0, 0, 0]), state([0, 0, 2], [1.0, 0, 0])
+    outputs = {}
+    for magnitude, sense in READINGS_OF_NINE:
+        parameters = _core.LawParameters()
+        parameters.k2o = 0.0  # the velocity damping of (7) is the same under every reading
+        parameters.along_track_magnitude, parameters.along_track_sense = magnitude, sense
+        outputs[magnitude, sense] = law_step(
+            own, reference, obstacles=[obstacle(0, [1.2, 0.8, 0])], parameters=parameters
+        )
+    lateral = {key: output.obstacle_term[1] for key, output in outputs.items()}
+    assert max(lateral.values()) < 0.0 and max(lateral.values()) - min(lateral.values()) < 1e-12
+    assert outputs["proportional", "brake"].obstacle_term[0] < 0.0 < outputs["proportional", "push"].obstacle_term[0]
+    assert outputs["constant", "brake"].obstacle_term[0] < 0.0 < outputs["constant", "push"].obstacle_term[0]
+    reach, ahead = _core.LawParameters().R_o + 0.25, 1.2
+    ratio = outputs["proportional", "brake"].obstacle_term[0] / outputs["constant", "brake"].obstacle_term[0]
+    assert ratio == pytest.approx(reach - ahead)
+    with pytest.raises(ValueError, match="along_track_sense: sideways: expected brake or push"):
+        _core.LawParameters().along_track_sense = "sideways"
+
+
+def test_sector_only_memory_drops_an_obstacle_that_leaves_the_sector():
+    parameters = _core.LawParameters()
+    parameters.obstacle_memory = "sector_only"
+    law = _core.FormationAvoidanceLaw(parameters)
+    reference = state([0, 0, 2], [1.0, 0, 0])
+    ahead = law.update(state([0, 0, 2], [1.0, 0, 0]), reference, [], [obstacle(0, [1.5, 0.6, 0])], 0.05)
+    assert ahead.detected_obstacle_count == 1
+    beside = law.update(state([1.5, 0, 2], [1.0, 0, 0]), reference, [], [obstacle(0, [1.5, 0.6, 0])], 0.05)
+    assert beside.detected_obstacle_count == 0 and np.all(beside.obstacle_term == 0.0)
+
+
+def test_own_velocity_flight_direction_follows_the_vehicle_not_the_formation():
+    own, reference = state([0, 0, 2], [0.0, 1.0, 0]), state([0, 0, 2], [1.0, 0, 0])
+    assert np.allclose(law_step(own, reference).flight_direction, [1.0, 0.0])
+    parameters = _core.LawParameters()
+    parameters.flight_direction_source = "own_velocity"
+    assert np.allclose(law_step(own, reference, parameters=parameters).flight_direction, [0.0, 1.0])
+    # Too slow to have a direction of its own: the formation's.
+    slow = state([0, 0, 2], [0.0, 0.1, 0])
+    assert np.allclose(law_step(slow, reference, parameters=parameters).flight_direction, [1.0, 0.0])
+
+
+def test_own_side_rule_keeps_to_the_side_even_when_that_gap_is_too_narrow():
+    # As test_c_a_blocked_vehicle_turns_away_from_a_gap_too_narrow_to_pass, under the own-side rule:
+    # sign(e_l) sends it left, into the 0.8 m gap.
+    velocity = np.array([1.0, 0.0, 0.0])
+    parameters = _core.LawParameters()
+    parameters.blocking_side_rule = "own_side"
+    obstacles = [obstacle(0, [1.5, 0.0, 0.0]), obstacle(1, [1.5, 1.3, 0.0])]
+    reference = state([0.0, 0.0, 2.0], velocity)
+    output = law_step(state([0.0, 0.05, 2.0], velocity), reference, obstacles=obstacles, parameters=parameters)
+    assert output.obstacle_term[1] > 0.0
+
+
 def test_an_engaged_obstacle_keeps_pushing_after_it_leaves_the_sector():
     law = _core.FormationAvoidanceLaw()
     reference = state([0, 0, 2], [1.0, 0, 0])
@@ -234,6 +292,11 @@ def test_a_steering_is_invariant_to_the_direction_of_flight(angle, lateral, ahea
     np.testing.assert_allclose(rotated.acceleration, turn @ base.acceleration, atol=1e-9)
 
 
+# The readings of (9): the along-track magnitude and its sense (docs/control-law.md).
+READINGS_OF_NINE = [(magnitude, sense) for magnitude in ("proportional", "constant") for sense in ("brake", "push")]
+
+
+@pytest.mark.parametrize("magnitude, sense", READINGS_OF_NINE)
 @settings(max_examples=150)
 @given(
     st.floats(-2.0, 2.0).filter(lambda x: abs(x) > 1e-3),
@@ -242,9 +305,10 @@ def test_a_steering_is_invariant_to_the_direction_of_flight(angle, lateral, ahea
     st.floats(0.05, 0.5),
     st.sampled_from([(0.15, -0.1), (0.15, -0.05), (1.2, -2.2), (0.65, -1.5)]),
 )
-def test_b_flying_along_minus_y_reduces_to_the_papers_terms(lateral, ahead, speed, radius, strengths):
+def test_b_flying_along_minus_y_reduces_to_the_papers_terms(magnitude, sense, lateral, ahead, speed, radius, strengths):
     parameters = _core.LawParameters()
     parameters.k_x_v, parameters.k_y_v = strengths
+    parameters.along_track_magnitude, parameters.along_track_sense = magnitude, sense
     position = np.array([5.0, 10.0, 2.0])
     velocity = np.array([0.0, -speed, 0.0])
     centre = position + np.array([lateral, -ahead, -2.0])
@@ -339,12 +403,26 @@ def test_d_vehicles_on_either_side_of_an_obstacle_are_pushed_apart():
 # --- the whole step against the plain-numpy reference ----------------------------------------
 
 
-@settings(max_examples=100, deadline=None)
+ALL_READINGS = [
+    {},
+    {"along_track_magnitude": "constant"},
+    {"along_track_sense": "push"},
+    {"along_track_magnitude": "constant", "along_track_sense": "push"},
+    {"obstacle_memory": "sector_only"},
+    {"flight_direction_source": "own_velocity"},
+    {"blocking_side_rule": "own_side"},
+]
+
+
+@pytest.mark.parametrize("reading", ALL_READINGS, ids=lambda reading: ",".join(reading.values()) or "default")
+@settings(max_examples=60, deadline=None)
 @given(st.data())
-def test_the_whole_step_equals_the_plain_numpy_reference(data):
+def test_the_whole_step_equals_the_plain_numpy_reference(reading, data):
     from law_reference import reference_law_step
 
     parameters = _core.LawParameters()
+    for name, value in reading.items():
+        setattr(parameters, name, value)
     small = st.floats(-6.0, 6.0, allow_nan=False)
     point = st.tuples(small, small, st.floats(1.0, 3.0)).map(np.array)
     velocity = st.tuples(st.floats(-2, 2), st.floats(-2, 2), st.floats(-0.5, 0.5)).map(np.array)

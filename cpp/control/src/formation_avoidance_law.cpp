@@ -97,11 +97,13 @@ Vector2 FormationAvoidanceLaw::flight_direction(const LawInputs& inputs) const n
   // steering frame with it; the vehicle's own velocity when the formation holds still.
   const Vector2 reference_velocity = horizontal(inputs.own_reference.velocity);
   const double reference_speed = reference_velocity.norm();
+  const Vector2 velocity = horizontal(inputs.own.velocity);
+  const double speed = velocity.norm();
+  const bool own_velocity_first = parameters_.flight_direction_source == FlightDirectionSource::OwnVelocity;
+  if (own_velocity_first && speed >= parameters_.flight_direction_min_speed && speed > 0.0) return velocity / speed;
   if (reference_speed >= parameters_.flight_direction_min_speed && reference_speed > 0.0) {
     return reference_velocity / reference_speed;
   }
-  const Vector2 velocity = horizontal(inputs.own.velocity);
-  const double speed = velocity.norm();
   if (speed >= parameters_.flight_direction_min_speed && speed > 0.0) return velocity / speed;
   return last_flight_direction_;
 }
@@ -142,8 +144,14 @@ double FormationAvoidanceLaw::passing_side(const LawInputs& inputs, int obstacle
   const double lateral_offset = lateral.dot(horizontal(inputs.own.position) - obstacle_xy);
   signed char& chosen = chosen_side_[static_cast<std::size_t>(obstacle.id)];
   if (chosen != 0) return chosen;
-  const bool blocking = std::fabs(lateral_offset) < obstacle.radius + parameters_.pass_half_width;
-  if (!blocking) return lateral_offset > 0.0 ? 1.0 : -1.0;
+  const bool blocking = parameters_.blocking_side_rule == BlockingSideRule::WiderGap &&
+                        std::fabs(lateral_offset) < obstacle.radius + parameters_.pass_half_width;
+  if (!blocking) {
+    if (std::fabs(lateral_offset) >= kTieBreakLateralOffset) return lateral_offset > 0.0 ? 1.0 : -1.0;
+    // Dead ahead under the own-side rule: the side of the formation slot, left when that is dead ahead too.
+    const double slot_offset = lateral.dot(horizontal(inputs.own_reference.position) - obstacle_xy);
+    return slot_offset < -kTieBreakLateralOffset ? -1.0 : 1.0;
+  }
   // Flying straight on would hit this obstacle: look at the gaps to the obstacles abreast of it
   // within R_p ("fly toward the maximum clearance between obstacles"; the other post of a gate is
   // abeam, outside the sector, by the time the choice is made), and keep the choice while the
@@ -189,7 +197,10 @@ Vector3 FormationAvoidanceLaw::obstacle_term(const LawInputs& inputs, const Vect
   // along -Y the lateral axis is +X and this reduces to the paper's (9) (docs/control-law.md).
   const Vector2 lateral(-direction.y(), direction.x());
   const Vector2 own_xy = horizontal(inputs.own.position);
-  const double forward_strength = std::fabs(parameters_.k_y_v);
+  // Positive: the effect points toward the obstacle ahead, so U brakes; negative: U pushes on.
+  const double forward_strength =
+      (parameters_.along_track_sense == AlongTrackSense::Brake ? 1.0 : -1.0) * std::fabs(parameters_.k_y_v);
+  const bool proportional = parameters_.along_track_magnitude == AlongTrackMagnitude::Proportional;
   int visible[kMaxTrackedObstacles];
   int visible_count = 0;
   for (int k = 0; k < inputs.obstacle_count && visible_count < kMaxTrackedObstacles; ++k) {
@@ -200,7 +211,7 @@ Vector3 FormationAvoidanceLaw::obstacle_term(const LawInputs& inputs, const Vect
     // sector, so the formation term cannot pull the vehicle back into an obstacle it flies beside.
     if (obstacle_in_field_of_view(own_xy, direction, obstacle_xy, obstacle.radius, parameters_)) {
       engaged_obstacles_.set(obstacle.id);
-    } else if (surface_distance >= parameters_.R_o) {
+    } else if (surface_distance >= parameters_.R_o || parameters_.obstacle_memory == ObstacleMemory::SectorOnly) {
       engaged_obstacles_.reset(obstacle.id);
       chosen_side_[static_cast<std::size_t>(obstacle.id)] = 0;
     }
@@ -223,7 +234,7 @@ Vector3 FormationAvoidanceLaw::obstacle_term(const LawInputs& inputs, const Vect
     Vector2 position_effect = -side * parameters_.k_x_v * std::fmax(0.0, reach - std::fabs(lateral_offset)) * lateral;
     const double forward_distance = direction.dot(to_obstacle);
     if (forward_distance > 0.0) {
-      position_effect += forward_strength * std::fmax(0.0, reach - forward_distance) * direction;
+      position_effect += forward_strength * (proportional ? std::fmax(0.0, reach - forward_distance) : 1.0) * direction;
     }
     steering_sum +=
         parameters_.k1o * distance_factor * position_effect + parameters_.k2o * horizontal(inputs.own.velocity);

@@ -53,4 +53,63 @@ std::string validate(const LawParameters& p) {
   return {};
 }
 
+const LawReading kLawReadings[kLawReadingCount] = {
+    {"along_track_magnitude", {"proportional", "constant"}},
+    {"along_track_sense", {"brake", "push"}},
+    {"obstacle_memory", {"engaged", "sector_only"}},
+    {"flight_direction_source", {"formation_reference", "own_velocity"}},
+    {"blocking_side_rule", {"wider_gap", "own_side"}},
+};
+
+namespace {
+
+// The index of the reading `field` in kLawReadings, or -1.
+int reading_index(const std::string& field) {
+  for (int index = 0; index < kLawReadingCount; ++index) {
+    if (field == kLawReadings[index].field) return index;
+  }
+  return -1;
+}
+
+int reading_choice(const LawParameters& p, int index) {
+  switch (index) {
+    case 0: return static_cast<int>(p.along_track_magnitude);
+    case 1: return static_cast<int>(p.along_track_sense);
+    case 2: return static_cast<int>(p.obstacle_memory);
+    case 3: return static_cast<int>(p.flight_direction_source);
+    default: return static_cast<int>(p.blocking_side_rule);
+  }
+}
+
+void set_reading_choice(LawParameters* p, int index, int choice) {
+  switch (index) {
+    case 0: p->along_track_magnitude = static_cast<AlongTrackMagnitude>(choice); break;
+    case 1: p->along_track_sense = static_cast<AlongTrackSense>(choice); break;
+    case 2: p->obstacle_memory = static_cast<ObstacleMemory>(choice); break;
+    case 3: p->flight_direction_source = static_cast<FlightDirectionSource>(choice); break;
+    default: p->blocking_side_rule = static_cast<BlockingSideRule>(choice); break;
+  }
+}
+
+}  // namespace
+
+const char* law_reading(const LawParameters& parameters, const std::string& field) {
+  const int index = reading_index(field);
+  if (index < 0) return nullptr;
+  return kLawReadings[index].names[reading_choice(parameters, index)];
+}
+
+std::string set_law_reading(LawParameters* parameters, const std::string& field, const std::string& name) {
+  const int index = reading_index(field);
+  if (index < 0) return field + ": " + name + ": expected a reading of the law";
+  const LawReading& reading = kLawReadings[index];
+  for (int choice = 0; choice < 2; ++choice) {
+    if (name == reading.names[choice]) {
+      set_reading_choice(parameters, index, choice);
+      return {};
+    }
+  }
+  return field + ": " + name + ": expected " + reading.names[0] + " or " + reading.names[1];
+}
+
 }  // namespace pigeon

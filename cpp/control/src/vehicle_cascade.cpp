@@ -33,7 +33,8 @@ VehicleCascade::VehicleCascade(const QuadrotorParameters& vehicle, const Cascade
       cascade_(validated(cascade)),
       attitude_controller_(cascade.attitude),
       rate_controller_(cascade.rate),
-      mixer_(vehicle) {
+      mixer_(vehicle),
+      estimator_(cascade.estimator, vehicle) {
   reset(0.0);
 }
 
@@ -45,6 +46,12 @@ void VehicleCascade::reset(double yaw_hold) {
   attitude_setpoint_ = attitude_from_acceleration(Vector3::Zero(), yaw_hold_, vehicle_.mass, cascade_.max_tilt);
   rate_setpoint_.setZero();
   mixer_output_ = mixer_.mix(attitude_setpoint_.collective_thrust, Vector3::Zero());
+}
+
+const KinematicState& VehicleCascade::update_state_estimate(const SensorSample& sensors, double dt) noexcept {
+  // The prediction uses the thrust the motors were last commanded, as a flight controller's
+  // estimator uses its accelerometer.
+  return estimator_.update(sensors, mixer_output_.motor_thrusts.sum(), dt);
 }
 
 void VehicleCascade::set_acceleration_command(const Vector3& acceleration) noexcept {

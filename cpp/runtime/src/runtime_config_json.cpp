@@ -128,6 +128,9 @@ const EnumName kMotions[] = {{"static", static_cast<int>(ObstacleMotionKind::Sta
                              {"constant_velocity", static_cast<int>(ObstacleMotionKind::ConstantVelocity)},
                              {"waypoints", static_cast<int>(ObstacleMotionKind::Waypoints)}};
 
+const EnumName kEstimatorKinds[] = {{"kalman", static_cast<int>(StateEstimatorKind::Kalman)},
+                                    {"none", static_cast<int>(StateEstimatorKind::None)}};
+
 template <std::size_t Count>
 int read_enum(const Json& value, const std::string& path, const EnumName (&names)[Count]) {
   std::string expected = "one of";
@@ -168,6 +171,15 @@ void read_law(ObjectReader& r, LawParameters& law) {
   r.number("v_max", &law.v_max);
   r.number("a_max", &law.a_max);
   r.number("flight_direction_min_speed", &law.flight_direction_min_speed);
+  for (const LawReading& reading : kLawReadings) {
+    r.read(reading.field, [&](const Json& value, const std::string& path) {
+      const std::string problem = value.is_string() ? set_law_reading(&law, reading.field, value.get<std::string>())
+                                                    : std::string("not a string");
+      if (!problem.empty()) {
+        fail(path, value, std::string("\"") + reading.names[0] + "\" or \"" + reading.names[1] + "\"");
+      }
+    });
+  }
 }
 
 void read_vehicle(ObjectReader& r, QuadrotorParameters& vehicle) {
@@ -195,6 +207,14 @@ void read_cascade(ObjectReader& r, CascadeParameters& cascade) {
     a.vector3("integral", &cascade.rate.integral);
     a.vector3("derivative", &cascade.rate.derivative);
     a.vector3("integrator_limit", &cascade.rate.integrator_limit);
+  });
+  r.object("estimator", [&](ObjectReader& e) {
+    e.read("kind", [&](const Json& value, const std::string& path) {
+      cascade.estimator.kind = static_cast<StateEstimatorKind>(read_enum(value, path, kEstimatorKinds));
+    });
+    e.number("position_stddev", &cascade.estimator.position_stddev);
+    e.number("velocity_stddev", &cascade.estimator.velocity_stddev);
+    e.number("acceleration_stddev", &cascade.estimator.acceleration_stddev);
   });
   r.number("max_tilt", &cascade.max_tilt);
 }
@@ -392,6 +412,7 @@ std::string simulation_config_to_json(const SimulationConfig& c) {
               {"k_y_v", l.k_y_v}, {"R_o", l.R_o},     {"pass_half_width", l.pass_half_width},
               {"k1d", l.k1d},     {"k2d", l.k2d},     {"k3d", l.k3d},
               {"v_max", l.v_max}, {"a_max", l.a_max}, {"flight_direction_min_speed", l.flight_direction_min_speed}};
+  for (const LawReading& reading : kLawReadings) j["law"][reading.field] = law_reading(l, reading.field);
   const QuadrotorParameters& v = c.vehicle;
   j["vehicle"] = {{"mass", v.mass},
                   {"wheelbase", v.wheelbase},
@@ -414,7 +435,12 @@ std::string simulation_config_to_json(const SimulationConfig& c) {
                     {"integral", vector_json(k.rate.integral)},
                     {"derivative", vector_json(k.rate.derivative)},
                     {"integrator_limit", vector_json(k.rate.integrator_limit)}}},
-                  {"max_tilt", k.max_tilt}};
+                  {"max_tilt", k.max_tilt},
+                  {"estimator",
+                   {{"kind", enum_name(static_cast<int>(k.estimator.kind), kEstimatorKinds)},
+                    {"position_stddev", k.estimator.position_stddev},
+                    {"velocity_stddev", k.estimator.velocity_stddev},
+                    {"acceleration_stddev", k.estimator.acceleration_stddev}}}};
   const SensorNoiseParameters& s = c.sensors;
   j["sensors"] = {{"enabled", s.enabled},
                   {"position_stddev", s.position_stddev},

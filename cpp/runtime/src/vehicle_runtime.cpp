@@ -145,6 +145,18 @@ struct VehicleRuntime::Implementation {
     return sensor_copy;
   }
 
+  // The onboard state estimate, brought up to the latest sample: each sample is taken in once, by
+  // whichever loop sees it first, dt after the previous one on the plant's flight clock.
+  const KinematicState& state_estimate(const SensorHandover& sensors) noexcept {
+    if (sensors.sequence >= 0 && sensors.sequence != estimated_sequence) {
+      const double dt = estimated_sequence >= 0 ? sensors.flight_time - estimated_flight_time : 0.0;
+      cascade.update_state_estimate(to_sample(sensors), dt > 0.0 ? dt : 1.0 / kRateLoopHz);
+      estimated_sequence = sensors.sequence;
+      estimated_flight_time = sensors.flight_time;
+    }
+    return cascade.state_estimate();
+  }
+
   // The flight clock: the plant's, carried by the last sample, advanced by the local clock since.
   double flight_clock(const SensorHandover& sensors, double now) noexcept {
     if (sensors.sequence < 0) return flight_time;
@@ -267,6 +279,8 @@ struct VehicleRuntime::Implementation {
   std::vector<ObstacleInput> obstacle_inputs;
   SensorHandover sensor_copy;
   ObstacleHandover obstacle_snapshot;
+  std::int64_t estimated_sequence = -1;  // the last sample the state estimate took in
+  double estimated_flight_time = 0.0;
 
   // Outgoing messages.
   std::string motors_channel_name, telemetry_channel_name, loop_timing_channel_name;
@@ -381,6 +395,7 @@ const OutgoingMessages& VehicleRuntime::law_step(const RuntimeTime& now) noexcep
   const bool fresh = s.mode_logic.sensors_fresh();
   const double clock = s.flight_clock(sensors, now.monotonic);
   const SensorSample sample = s.to_sample(sensors);
+  const KinematicState& estimate = s.state_estimate(sensors);
 
   const int neighbour_count =
       s.table.fill_law_inputs(clock, s.formation, s.neighbour_inputs.data(), s.neighbour_ages.data());
@@ -396,7 +411,7 @@ const OutgoingMessages& VehicleRuntime::law_step(const RuntimeTime& now) noexcep
   }
   if (s.mode_logic.flies_closed_loop()) {
     LawInputs inputs;
-    inputs.own = sample.kinematics;
+    inputs.own = estimate;
     inputs.own_reference = reference;
     inputs.reference_acceleration = setpoint.reference_acceleration;
     inputs.neighbours = s.neighbour_inputs.data();
@@ -415,8 +430,8 @@ const OutgoingMessages& VehicleRuntime::law_step(const RuntimeTime& now) noexcep
     n.sender_start_utime = s.start_utime;
     n.flight_time = sensors.flight_time;
     for (int axis = 0; axis < 3; ++axis) {
-      n.position[axis] = sensors.position[axis];
-      n.velocity[axis] = sensors.velocity[axis];
+      n.position[axis] = estimate.position[axis];  // what the vehicle believes, as a real one sends
+      n.velocity[axis] = estimate.velocity[axis];
       n.roll_pitch_yaw[axis] = sensors.roll_pitch_yaw[axis];
     }
     n.mode = static_cast<std::int8_t>(s.mode_logic.mode());
@@ -445,6 +460,7 @@ const OutgoingMessages& VehicleRuntime::rate_step(const RuntimeTime& now) noexce
   s.rate_out.clear();
   const SensorHandover& sensors = s.latest_sensors();
   s.flight_clock(sensors, now.monotonic);
+  s.state_estimate(sensors);
   VehicleModeInputs mode_inputs;
   mode_inputs.time = now.monotonic;
   mode_inputs.sensor_sequence = sensors.sequence;

@@ -34,9 +34,10 @@ const char* kFullConfig = R"({
     {"shape": "sphere", "centre": [0, 0, 2], "radius": 0.25, "motion": "waypoints",
      "waypoints": [[0, 0, 2], [4, 0, 2]], "waypoint_speed": 0.7, "waypoint_loop": true, "is_quadrotor": true}
   ],
-  "law": {"k1p": -2.0, "k_y_v": -0.05, "R_o": 2.5},
+  "law": {"k1p": -2.0, "k_y_v": -0.05, "R_o": 2.5, "along_track_sense": "push", "blocking_side_rule": "own_side"},
   "vehicle": {"mass": 1.6, "inertia": [0.02, 0.02, 0.03]},
-  "cascade": {"attitude": {"proportional": [7, 7, 3]}, "rate": {"derivative": [0.003, 0.003, 0]}, "max_tilt": 0.5},
+  "cascade": {"attitude": {"proportional": [7, 7, 3]}, "rate": {"derivative": [0.003, 0.003, 0]}, "max_tilt": 0.5,
+              "estimator": {"kind": "none", "position_stddev": 0.01}},
   "sensors": {"enabled": false, "position_stddev": 0.01},
   "wind": {"steady": [0.5, 0, 0], "gust_stddev": 0.3, "gust_time_constant": 1.5},
   "network": {"latency": 0.01, "loss_probability": 0.05, "range": null}
@@ -84,6 +85,10 @@ void full_config_parses_field_by_field() {
   CHECK_NEAR(c.cascade.attitude.proportional.x(), 7.0, 0.0);
   CHECK_NEAR(c.cascade.rate.derivative.x(), 0.003, 0.0);
   CHECK_NEAR(c.cascade.max_tilt, 0.5, 0.0);
+  CHECK(c.law.along_track_sense == AlongTrackSense::Push && c.law.blocking_side_rule == BlockingSideRule::OwnSide);
+  CHECK(c.law.along_track_magnitude == AlongTrackMagnitude::Proportional);  // absent: the default
+  CHECK(c.cascade.estimator.kind == StateEstimatorKind::None);
+  CHECK_NEAR(c.cascade.estimator.position_stddev, 0.01, 0.0);
   CHECK(!c.sensors.enabled);
   CHECK_NEAR(c.sensors.position_stddev, 0.01, 0.0);
   CHECK_NEAR(c.wind.steady.x(), 0.5, 0.0);
@@ -134,6 +139,9 @@ void errors_name_the_field() {
       {minimal + R"(, "edges": [[0]]})", "edges[0]: [0]: expected a pair"},
       {minimal + R"(, "edges": [[0, 5]]})", "edges[0]: [0, 5]: expected two different vehicle ids"},
       {minimal + R"(, "cascade": {"rate": {"gain": 1}}})", "cascade.rate.gain: unknown field"},
+      {minimal + R"(, "law": {"along_track_sense": "sideways"}})",
+       "law.along_track_sense: \"sideways\": expected \"brake\" or \"push\""},
+      {minimal + R"(, "cascade": {"estimator": {"kind": "ekf"}}})", "cascade.estimator.kind: \"ekf\": expected one of"},
       {minimal + R"(, "network": {"range": "far"}})", "network.range: \"far\": expected a number"},
       {minimal + R"(, "formation": {"offsets": [[0,0,0]], "center_start": [0,0,0]}})",
        "formation.center_start: unknown field"},

@@ -121,7 +121,7 @@ void LockstepSimulator::run_law(int index) noexcept {
     vehicle.neighbour_inputs.push_back(input);
   }
   LawInputs inputs;
-  inputs.own = vehicle.sample.kinematics;
+  inputs.own = vehicle.cascade.state_estimate();
   inputs.own_reference = formation_.reference(index, now);
   inputs.reference_acceleration = formation_.reference_acceleration(index, now);
   inputs.neighbours = vehicle.neighbour_inputs.data();
@@ -151,8 +151,10 @@ void LockstepSimulator::step() noexcept {
   const int count = config_.vehicle_count;
 
   if (step_count_ % rate_divisor == 0) {
-    for (Vehicle& vehicle : vehicles_)
+    for (Vehicle& vehicle : vehicles_) {
       vehicle.sample = vehicle.sensors.sample(vehicle.plant.state(), 1.0 / kRateLoopHz);
+      vehicle.cascade.update_state_estimate(vehicle.sample, 1.0 / kRateLoopHz);
+    }
   }
   if (step_count_ % law_divisor == 0) {
     for (int i = 0; i < count; ++i) true_positions_[i] = vehicles_[i].plant.state().position;
@@ -161,7 +163,7 @@ void LockstepSimulator::step() noexcept {
       message.sender = i;
       message.sequence = next_sequence_;
       message.send_time = now;
-      message.state = vehicles_[i].sample.kinematics;
+      message.state = vehicles_[i].cascade.state_estimate();  // what the vehicle believes, as it would send it
       network_.broadcast(message, true_positions_.data(), now);
     }
     ++next_sequence_;

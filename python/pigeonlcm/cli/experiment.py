@@ -73,10 +73,10 @@ def register(subparsers, name: str) -> None:
 
 
 def run_list(args: argparse.Namespace) -> int:
-    from pigeonlcm.experiments.registry import EXPERIMENTS
+    from pigeonlcm.experiments.registry import EXPERIMENTS, STUDIES
 
-    width = max(len(experiment.name) for experiment in EXPERIMENTS)
-    for experiment in EXPERIMENTS:
+    width = max(len(experiment.name) for experiment in EXPERIMENTS + STUDIES)
+    for experiment in EXPERIMENTS + STUDIES:
         print(f"{experiment.name.ljust(width)}  {experiment.figures_of_paper:<12} {experiment.title}")
         for variant in experiment.variants:
             print(
@@ -87,10 +87,10 @@ def run_list(args: argparse.Namespace) -> int:
 
 
 def _selected(names: Optional[List[str]]):
-    from pigeonlcm.experiments.registry import EXPERIMENTS, get_experiment
+    from pigeonlcm.experiments.registry import EXPERIMENTS, STUDIES, get_experiment
 
     if names is None:
-        return list(EXPERIMENTS)
+        return list(EXPERIMENTS + STUDIES)
     selected = []
     for name in names:
         try:
@@ -98,7 +98,7 @@ def _selected(names: Optional[List[str]]):
         except KeyError:
             from pigeonlcm.scenario.schema import closest_name
 
-            suggestion = closest_name(name, [experiment.name for experiment in EXPERIMENTS])
+            suggestion = closest_name(name, [experiment.name for experiment in EXPERIMENTS + STUDIES])
             hint = f"; did you mean {suggestion!r}?" if suggestion else ""
             raise UsageError(f"NAME: {name!r}: expected one of `pigeon-swarm experiment list`{hint}") from None
     return selected

@@ -324,12 +324,86 @@ EXPERIMENTS: Tuple[Experiment, ...] = (
 )
 
 
+# -------------------------------------------------------------------------------------------------
+# The readings study: the paper's published gains of every experiment under every reading of (6)-(9)
+# that the text allows (docs/control-law.md, "Readings of the text").
+
+READING = "reading"  # our law at the paper's gains under one reading of the text: reported
+
+# Every reading names all five choices, so that a row keeps its meaning when the default changes.
+_READING_DEFAULTS = {
+    "along_track_magnitude": "proportional",
+    "along_track_sense": "brake",
+    "obstacle_memory": "engaged",
+    "flight_direction_source": "formation_reference",
+    "blocking_side_rule": "wider_gap",
+}
+
+
+def _reading(**choices: str) -> Dict[str, str]:
+    return {**_READING_DEFAULTS, **choices}
+
+
+LAW_READINGS: Tuple[Tuple[str, Dict[str, str]], ...] = (
+    ("proportional, brake", _reading()),
+    ("constant, brake", _reading(along_track_magnitude="constant")),
+    ("proportional, push", _reading(along_track_sense="push")),
+    ("constant, push", _reading(along_track_magnitude="constant", along_track_sense="push")),
+    ("proportional, brake, sector only", _reading(obstacle_memory="sector_only")),
+    ("proportional, brake, own velocity", _reading(flight_direction_source="own_velocity")),
+    ("proportional, brake, own side", _reading(blocking_side_rule="own_side")),
+)
+
+# The paper's gains of every experiment: (short name, scenario, the paper's recovery bound, the
+# paper's smallest distances).
+READING_EXPERIMENTS: Tuple[Tuple[str, str, Optional[float], Mapping[str, float]], ...] = (
+    ("Figs. 7-8", "two-vehicle-static.yaml", None, {}),
+    ("Figs. 8-10", "four-square-static.yaml", None, {}),
+    (
+        "Fig. 11",
+        "ten-triangle-static.yaml",
+        None,
+        {"min_obstacle_clearance_m": 0.785, "min_inter_vehicle_distance_m": 0.690},
+    ),
+    ("Figs. 12-14", "three-triangle-moving-obstacle.yaml", 5.0, {}),
+    ("Figs. 15-17", "three-circle-moving-obstacle.yaml", 4.0, {}),
+    ("dense field (Figs. 18-19)", "dense-field-static.yaml", None, {}),
+)
+
+
+def _readings_study() -> Experiment:
+    variants = []
+    for reading, choices in LAW_READINGS:
+        for experiment, scenario, bound, _ in READING_EXPERIMENTS:
+            variants.append(
+                Variant(
+                    f"{reading} / {experiment}",
+                    scenario,
+                    role=READING,
+                    overrides={"gains": dict(choices)},
+                    recovery_bound_s=bound,
+                )
+            )
+    return Experiment(
+        name="readings",
+        figures_of_paper="Readings",
+        title="The paper's gains of every experiment under every reading of (6)-(9) the text allows",
+        paper_outcome="each experiment's outcome as above, with the paper's own gains",
+        variants=tuple(variants),
+        figures=(),
+    )
+
+
+# Studies flown by `experiment all` after the experiments, and reported after them.
+STUDIES: Tuple[Experiment, ...] = (_readings_study(),)
+
+
 def experiment_names() -> List[str]:
     return [experiment.name for experiment in EXPERIMENTS]
 
 
 def get_experiment(name: str) -> Experiment:
-    for experiment in EXPERIMENTS:
+    for experiment in EXPERIMENTS + STUDIES:
         if experiment.name == name:
             return experiment
     raise KeyError(name)

@@ -9,7 +9,8 @@ import os
 import shutil
 from typing import Any, Dict, List, Optional, Sequence
 
-from pigeonlcm.experiments.registry import BASELINE, CLAIM, get_experiment
+from pigeonlcm.experiments.readings_report import default_reading, studies_sections
+from pigeonlcm.experiments.registry import BASELINE, CLAIM, PAPER_GAINS, STUDIES, get_experiment
 from pigeonlcm.experiments.runner import ExperimentResult, VariantResult, check_claim
 
 
@@ -140,7 +141,7 @@ def claim_sentence(result: ExperimentResult) -> str:
 def _ours_sentence(result: ExperimentResult) -> str:
     parts = []
     for variant in result.variants:
-        if variant.variant.role != CLAIM or not variant.runs:
+        if variant.variant.role not in (CLAIM, PAPER_GAINS) or not variant.runs:
             continue
         summary = variant.summary
         collisions = summary["collisions"]
@@ -148,10 +149,11 @@ def _ours_sentence(result: ExperimentResult) -> str:
             f"{variant.variant.label}: {_rate(summary, 'collision_free_rate')} without collision "
             f"({collisions['vehicle_vehicle']} v-v, {collisions['vehicle_obstacle']} v-o)"
         )
-        if variant.variant.recovery_bound_s is not None or result.experiment.paper_values:
+        paper_values = result.experiment.paper_values
+        if "formation_recovery_time_s" in paper_values or paper_values:
             text += (
-                f", recovery {_mean_worst(summary, 'formation_recovery_time_s')} s"
-                if variant.variant.recovery_bound_s is not None
+                f", recovery {_time(summary, 'formation_recovery_time_s', 'not_recovered')} s"
+                if "formation_recovery_time_s" in paper_values
                 else ""
             )
             if "min_obstacle_clearance_m" in result.experiment.paper_values:
@@ -268,9 +270,16 @@ def write_report(
         "",
         "## Summary",
         "",
+        "With the paper's gains and, where they do not give the paper's outcome, with our tuned set beside "
+        "them (*mean / worst* over the seeds). How every reading of the text fares with the paper's gains: "
+        "[the readings study](#the-papers-gains-of-every-experiment-under-every-reading-of-6-9-the-text-allows).",
+        "",
         "| experiment | paper's result | ours | claim |",
         "|---|---|---|---|",
     ]
+    study_names = {study.name for study in STUDIES}
+    studies = [result for result in results if result.experiment.name in study_names]
+    results = [result for result in results if result.experiment.name not in study_names]
     for result in results:
         experiment = result.experiment
         lines.append(
@@ -326,6 +335,8 @@ def write_report(
                 shutil.copyfile(source, target)
             relative = os.path.relpath(target, report_directory).replace(os.sep, "/")
             lines += ["", f"![{figure.caption}]({relative})", "", f"*{figure.caption}.*"]
+    if studies:
+        lines += studies_sections(studies, default_reading())
     with open(path, "w", encoding="utf-8") as stream:
         stream.write("\n".join(lines) + "\n")
     return path

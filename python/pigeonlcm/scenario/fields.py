@@ -7,7 +7,7 @@ import math
 import re
 from typing import Any, Dict
 
-from pigeonlcm.scenario.schema import boolean, integer, number, vector
+from pigeonlcm.scenario.schema import boolean, choice, integer, number, vector
 
 DEFAULT_PHYSICS_RATE_HZ = 1000
 DEFAULT_RECORD_RATE_HZ = 50
@@ -42,6 +42,16 @@ LAW_PARAMETER_PARSERS = {
     "a_max": number("m/s^2", strictly_positive=True),
     "flight_direction_min_speed": number("m/s", minimum=0.0),
 }
+# The readings of the text where it allows more than one (docs/control-law.md, "Readings of the
+# text"): name -> its choices, the core's default first.
+LAW_READING_CHOICES = {
+    "along_track_magnitude": ("proportional", "constant"),
+    "along_track_sense": ("brake", "push"),
+    "obstacle_memory": ("engaged", "sector_only"),
+    "flight_direction_source": ("formation_reference", "own_velocity"),
+    "blocking_side_rule": ("wider_gap", "own_side"),
+}
+LAW_PARAMETER_PARSERS.update({name: choice(options) for name, options in LAW_READING_CHOICES.items()})
 LAW_PARAMETER_NAMES = tuple(LAW_PARAMETER_PARSERS)
 # K1 = I3 (x) [k1p, k1v], K2 = I3 (x) [k2p, k2v], as the paper writes them.
 GAIN_MATRIX_ALIASES = {"K1": ("k1p", "k1v"), "K2": ("k2p", "k2v")}
@@ -70,6 +80,16 @@ SENSOR_FIELDS = {
     "attitude_stddev": number("rad", minimum=0.0),
     "rate_stddev": number("rad/s", minimum=0.0),
     "rate_bias_random_walk": number("rad/s/sqrt(s)", minimum=0.0),
+    # The onboard state estimate the law flies on (docs/scenarios.md): the Kalman filter, or the raw
+    # measurement as before it existed.
+    "estimator": choice(("kalman", "none")),
+    # default: the noise figures above; rtk: an RTK fix's (Remark 3), which the fields above override.
+    "profile": choice(("default", "rtk")),
+}
+# The noise of each sensor profile, under the fields a scenario may override.
+SENSOR_PROFILES = {
+    "default": {},
+    "rtk": {"position_stddev": 0.01, "velocity_stddev": 0.02},
 }
 WIND_FIELDS = {
     "steady": vector((2, 3), "m/s"),

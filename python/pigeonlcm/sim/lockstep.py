@@ -15,6 +15,7 @@ import numpy as np
 
 from pigeonlcm.analysis.metrics import compute_metrics, formation_error
 from pigeonlcm.scenario import Scenario, ScenarioError
+from pigeonlcm.scenario.fields import SENSOR_PROFILES
 
 ProgressCallback = Callable[[float], Optional[bool]]
 ScenarioLike = Union[Scenario, Mapping[str, Any], str, "os.PathLike[str]"]
@@ -141,7 +142,7 @@ def _with_overrides(parameters, overrides: Mapping[str, Any], renames: Mapping[s
     for name, value in overrides.items():
         if isinstance(value, tuple):
             value = np.asarray(value, dtype=float)
-        elif not isinstance(value, bool):
+        elif not isinstance(value, (bool, str)):
             value = float(value)
         setattr(parameters, renames.get(name, name), value)
     return parameters
@@ -203,14 +204,16 @@ def to_simulation_config(scenario: Scenario, seed: Optional[int] = None):
     config.obstacles = obstacles
 
     # Start from the core's defaults (the paper's values) and set what the scenario overrides.
+    sensors = sensor_noise(scenario)
     for attribute, overrides, renames in (
         ("law", scenario.gains, {}),
         ("vehicle", scenario.vehicle, {}),
-        ("sensors", scenario.sensors, {"noise": "enabled"}),
+        ("sensors", sensors, {"noise": "enabled"}),
         ("wind", scenario.wind, {}),
     ):
         if overrides:
             setattr(config, attribute, _with_overrides(getattr(config, attribute), overrides, renames))
+    config.cascade = _with_estimator(config.cascade, scenario, config.sensors)
     _set_controller(core, config, scenario)
     network = core.NetworkParameters()
     network_spec = scenario.network
@@ -225,6 +228,27 @@ def to_simulation_config(scenario: Scenario, seed: Optional[int] = None):
         config.neighbour_timeout = float(network_spec.neighbour_timeout_s)
     config.network = network
     return config
+
+
+# The estimator's measurement noise is the sensors'; a noise-free sensor is modelled as this good.
+_SMALLEST_ESTIMATOR_STDDEV = 1e-4
+
+
+def sensor_noise(scenario: Scenario) -> Dict[str, Any]:
+    """The scenario's sensor noise fields: its profile's figures under the ones it sets itself."""
+    fields = {name: value for name, value in scenario.sensors.items() if name not in ("estimator", "profile")}
+    return {**SENSOR_PROFILES[scenario.sensors.get("profile", "default")], **fields}
+
+
+def _with_estimator(cascade, scenario: Scenario, sensors):
+    """cascade with the onboard estimator the scenario's `sensors.estimator` names, its measurement
+    noise that of the sensors."""
+    estimator = cascade.estimator
+    estimator.kind = scenario.sensors.get("estimator", "kalman")
+    estimator.position_stddev = max(float(sensors.position_stddev), _SMALLEST_ESTIMATOR_STDDEV)
+    estimator.velocity_stddev = max(float(sensors.velocity_stddev), _SMALLEST_ESTIMATOR_STDDEV)
+    cascade.estimator = estimator
+    return cascade
 
 
 def _set_controller(core, config, scenario: Scenario) -> None:

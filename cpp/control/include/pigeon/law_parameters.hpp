@@ -8,6 +8,23 @@
 
 namespace pigeon {
 
+// Readings of (6)-(9) where the text allows more than one; the first of each is the default
+// (docs/control-law.md, "Readings of the text").
+// Along-track magnitude of (9): |k_y_v| (rho - e_f)+ as (9) writes it, or the constant |k_y_v| to
+// which the paper's experiments simplify it.
+enum class AlongTrackMagnitude { Proportional, Constant };
+// Along-track sense: brake while the obstacle is ahead, or push along the flight direction (the
+// literal signs of (8) with k_y_v < 0 and flight along -Y).
+enum class AlongTrackSense { Brake, Push };
+// Which obstacles act: those seen by (6) and kept engaged while within R_o, or only those in the
+// sector now.
+enum class ObstacleMemory { Engaged, SectorOnly };
+// The flight direction of (6)-(9): the formation reference's velocity first, or the vehicle's own.
+enum class FlightDirectionSource { FormationReference, OwnVelocity };
+// The side a vehicle about to hit an obstacle passes on: the wider gap (kept while engaged), or
+// always the side it is on now, sign(e_l).
+enum class BlockingSideRule { WiderGap, OwnSide };
+
 struct LawParameters {
   // (4) formation tracking: K1 = I3 (x) [k1p, k1v], K2 = I3 (x) [k2p, k2v].
   double k1p = -2.5;  // 1/s^2
@@ -40,9 +57,27 @@ struct LawParameters {
   // The flight direction is the formation reference's horizontal velocity when it is at least this
   // fast, else the vehicle's own velocity when that is, else the last direction.
   double flight_direction_min_speed = 0.2;  // m/s
+  AlongTrackMagnitude along_track_magnitude = AlongTrackMagnitude::Proportional;
+  AlongTrackSense along_track_sense = AlongTrackSense::Brake;
+  ObstacleMemory obstacle_memory = ObstacleMemory::Engaged;
+  FlightDirectionSource flight_direction_source = FlightDirectionSource::FormationReference;
+  BlockingSideRule blocking_side_rule = BlockingSideRule::WiderGap;
 };
 
 // Empty when valid; otherwise "field: value: what was expected".
 std::string validate(const LawParameters& parameters);
+
+// The readings by their names in scenario and config files (along_track_magnitude: proportional |
+// constant, ...), in the order of the enums above; the first name of each is the default.
+struct LawReading {
+  const char* field;
+  const char* names[2];
+};
+constexpr int kLawReadingCount = 5;
+extern const LawReading kLawReadings[kLawReadingCount];
+// The name of the reading `field` in parameters; nullptr when field is not a reading.
+const char* law_reading(const LawParameters& parameters, const std::string& field);
+// Sets the reading `field` to the choice `name`: empty when done, else "field: name: expected ...".
+std::string set_law_reading(LawParameters* parameters, const std::string& field, const std::string& name);
 
 }  // namespace pigeon

@@ -9,6 +9,7 @@
 #include "pigeon/quadrotor_parameters.hpp"
 #include "pigeon/rate_controller.hpp"
 #include "pigeon/sensor_sample.hpp"
+#include "pigeon/state_estimator.hpp"
 
 namespace pigeon {
 
@@ -16,12 +17,19 @@ struct CascadeParameters {
   AttitudeControllerParameters attitude;
   RateControllerParameters rate;
   double max_tilt = 0.6;  // rad
+  StateEstimatorParameters estimator;
 };
 
 class VehicleCascade {
  public:
   VehicleCascade(const QuadrotorParameters& vehicle, const CascadeParameters& cascade = CascadeParameters());
   void reset(double yaw_hold);
+
+  // At the sensor rate: the onboard state estimate after this sample, dt after the previous one.
+  // The law and the neighbour broadcast read it instead of the raw sample.
+  const KinematicState& update_state_estimate(const SensorSample& sensors, double dt) noexcept;
+  const KinematicState& state_estimate() const { return estimator_.estimate(); }
+  const StateEstimator& state_estimator() const { return estimator_; }
 
   // At the law's rate (20 Hz): U from the law -> attitude and thrust setpoint, yaw held at yaw_hold.
   void set_acceleration_command(const Vector3& acceleration) noexcept;
@@ -40,6 +48,7 @@ class VehicleCascade {
   AttitudeController attitude_controller_;
   RateController rate_controller_;
   MotorMixer mixer_;
+  StateEstimator estimator_;
   double yaw_hold_ = 0.0;
   AttitudeSetpoint attitude_setpoint_;
   Vector3 rate_setpoint_ = Vector3::Zero();

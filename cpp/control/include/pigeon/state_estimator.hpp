@@ -1,0 +1,65 @@
+// The onboard state estimator: a linear Kalman filter of position and velocity, as a flight
+// controller's estimator (PX4's EKF2) hands the companion computer a filtered state instead of raw
+// RTK fixes. It predicts with the acceleration the vehicle is producing (thrust along the measured
+// attitude, minus gravity and drag) and corrects with each position and velocity measurement.
+// Shaped like the other components: parameters validated once, update() neither allocates nor
+// throws, non-finite samples rejected (counted, the estimate held).
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "pigeon/math_types.hpp"
+#include "pigeon/quadrotor_parameters.hpp"
+#include "pigeon/sensor_sample.hpp"
+
+namespace pigeon {
+
+enum class StateEstimatorKind {
+  Kalman,  // the filter
+  None,    // the raw measurement, unchanged (the numbers before the estimator existed)
+};
+
+struct StateEstimatorParameters {
+  StateEstimatorKind kind = StateEstimatorKind::Kalman;
+  double position_stddev = 0.02;     // m, of one position measurement
+  double velocity_stddev = 0.05;     // m/s, of one velocity measurement
+  double acceleration_stddev = 0.5;  // m/s^2, what the prediction misses (wind, motor lag), white
+};
+
+// Empty when valid; otherwise "field: value: what was expected".
+std::string validate(const StateEstimatorParameters& parameters);
+
+class StateEstimator {
+ public:
+  // Throws std::invalid_argument naming the field when the parameters are invalid.
+  StateEstimator(const StateEstimatorParameters& parameters, const QuadrotorParameters& vehicle);
+  // Forgets the estimate: the next accepted sample initialises it.
+  void reset() noexcept;
+
+  // One measurement, dt after the previous one, while the motors produced total_thrust (N).
+  // Returns the estimate (the measurement itself with kind None).
+  const KinematicState& update(const SensorSample& sample, double total_thrust, double dt) noexcept;
+
+  const KinematicState& estimate() const { return estimate_; }
+  bool initialised() const { return initialised_; }
+  // Position variance of the estimate on each axis (m^2): the filter's own error bound.
+  double position_variance() const { return covariance_(0, 0); }
+  double velocity_variance() const { return covariance_(1, 1); }
+  std::uint64_t rejected_sample_count() const { return rejected_sample_count_; }
+
+ private:
+  Vector3 produced_acceleration(const SensorSample& sample, const Vector3& velocity,
+                                double total_thrust) const noexcept;
+
+  StateEstimatorParameters parameters_;
+  QuadrotorParameters vehicle_;
+  KinematicState estimate_;
+  // The three axes share the model, the rates and the noise, so they share one 2x2 covariance of
+  // [position, velocity].
+  Eigen::Matrix2d covariance_ = Eigen::Matrix2d::Zero();
+  bool initialised_ = false;
+  std::uint64_t rejected_sample_count_ = 0;
+};
+
+}  // namespace pigeon
