@@ -556,3 +556,26 @@ def test_simulate_is_deterministic_and_can_be_stopped(small_scenario_dict):
     stopped = simulate(small_scenario_dict, progress=lambda t: seen.append(t) or t < 1.0, progress_interval=0.5)
     assert not stopped.completed and stopped.times[-1] < 2.0 and seen
     assert stopped.positions.shape == (len(stopped.times), 3, 3)
+
+
+def test_a_reading_of_the_law_is_a_named_choice_and_reaches_the_core(small_scenario_dict):
+    from pigeonlcm.sim.lockstep import to_simulation_config
+
+    small_scenario_dict["gains"] = {"along_track_sense": "brake", "obstacle_memory": "sector_only"}
+    config = to_simulation_config(Scenario.from_dict(small_scenario_dict))
+    assert (config.law.along_track_sense, config.law.obstacle_memory) == ("brake", "sector_only")
+    assert config.law.blocking_side_rule == "wider_gap"  # not set: the core's default
+    small_scenario_dict["gains"] = {"along_track_sense": "sideways"}
+    with pytest.raises(ScenarioError, match=r"gains\.along_track_sense.*one of brake, push"):
+        Scenario.from_dict(small_scenario_dict)
+
+
+def test_the_estimator_takes_the_sensors_noise(small_scenario_dict):
+    from pigeonlcm.sim.lockstep import to_simulation_config
+
+    small_scenario_dict["sensors"] = {"profile": "rtk", "velocity_stddev": 0.04}
+    estimator = to_simulation_config(Scenario.from_dict(small_scenario_dict)).cascade.estimator
+    assert (estimator.kind, estimator.position_stddev, estimator.velocity_stddev) == ("kalman", 0.01, 0.04)
+    small_scenario_dict["sensors"] = {"estimator": "none", "noise": False, "position_stddev": 0.0}
+    estimator = to_simulation_config(Scenario.from_dict(small_scenario_dict)).cascade.estimator
+    assert estimator.kind == "none" and estimator.position_stddev > 0.0

@@ -144,9 +144,11 @@ EXPERIMENTS: Tuple[Experiment, ...] = (
             Figure("distances", ("tuned",), "distances", "Inter-vehicle distances, tuned (the smallest in black)"),
         ),
         notes="The paper measures its distances in Gazebo and does not say between what; ours are from the "
-        "vehicle's centre to the pole's surface and between vehicle centres. Why the paper's gains fail under "
-        "our reading: |k_y_v| = 2.2 brakes the front rows in the field while the rows behind run into them, "
-        "and R_c = 1.8 m leaves a formation of 2 m spacing 0.2 m of slack (docs/experiments.md).",
+        "vehicle's centre to the pole's surface and between vehicle centres. The paper's gains collide here under "
+        "every reading flown (the readings study below): braking, |k_y_v| = 2.2 stops the front rows while the rows "
+        "behind run into them; pushing (the default), it drives vehicles on into the poles beside their path, so "
+        "most contacts are with the poles; and R_c = 1.8 m leaves a formation of 2 m spacing 0.2 m of slack "
+        "(docs/experiments.md).",
     ),
     Experiment(
         name="fig12-14-fixed-triangle",
@@ -155,8 +157,8 @@ EXPERIMENTS: Tuple[Experiment, ...] = (
         paper_outcome="no collision; formation recovered less than 5 s after the avoidance",
         paper_values={"formation_recovery_time_s": 5.0},
         variants=(
-            Variant("paper gains", "three-triangle-moving-obstacle.yaml", role=PAPER_GAINS),
-            Variant("tuned", "three-triangle-moving-obstacle.yaml", tuned=True, recovery_bound_s=5.0),
+            Variant("paper gains", "three-triangle-moving-obstacle.yaml", recovery_bound_s=5.0),
+            Variant("tuned", "three-triangle-moving-obstacle.yaml", role=CASE, tuned=True, recovery_bound_s=5.0),
             Variant(
                 "paper gains, aimed at the centroid",
                 "three-triangle-moving-obstacle.yaml",
@@ -172,11 +174,10 @@ EXPERIMENTS: Tuple[Experiment, ...] = (
             ),
         ),
         figures=_moving_obstacle_figures("Fig. 12", "Figs. 13, 14(a)", "Fig. 14(b)"),
-        notes="Why a tuned set although the paper's gains may pass every seed shown: they are not robust. The "
-        "lateral term of (9) pushes a vehicle away from the side the crossing obstacle is on now, which is the "
-        "side it is heading for, so with k_x_v = 0.65 a vehicle can race it and be caught: see the centroid "
-        "variants, and docs/experiments.md for more seeds. With a weak lateral push the along-track term "
-        "brakes and lets the obstacle pass.",
+        notes="The paper's gains are held to the claim under the default reading (the along-track term pushes "
+        "along the flight direction, docs/control-law.md). The tuned set is the one that gave the claim under "
+        "the braking reading (a weak lateral push, so that the along-track term brakes and lets the obstacle "
+        "pass), reported beside them.",
     ),
     Experiment(
         name="fig15-17-rotating-circle",
@@ -185,12 +186,12 @@ EXPERIMENTS: Tuple[Experiment, ...] = (
         paper_outcome="no collision; formation recovered less than 4 s after the avoidance",
         paper_values={"formation_recovery_time_s": 4.0},
         variants=(
-            Variant("paper gains", "three-circle-moving-obstacle.yaml", role=PAPER_GAINS),
-            Variant("tuned", "three-circle-moving-obstacle.yaml", tuned=True, recovery_bound_s=4.0),
+            Variant("paper gains", "three-circle-moving-obstacle.yaml", recovery_bound_s=4.0),
+            Variant("tuned", "three-circle-moving-obstacle.yaml", role=CASE, tuned=True, recovery_bound_s=4.0),
         ),
         figures=_moving_obstacle_figures("Fig. 15", "Figs. 16, 17(a)", "Fig. 17(b)"),
-        notes="Why a tuned set: as for Figs. 12-14, the obstacle flies toward the side the lateral push sends the "
-        "leading vehicle to (docs/experiments.md).",
+        notes="As for Figs. 12-14: the paper's gains are held to the claim under the default (pushing) reading; "
+        "the tuned set of the braking reading is reported beside them (docs/experiments.md).",
     ),
     Experiment(
         name="fig18-parameter-cases",
@@ -277,10 +278,10 @@ EXPERIMENTS: Tuple[Experiment, ...] = (
             Variant("paper's law, dense field", "dense-field-static.yaml"),
             Variant("APF, dense field", "dense-field-static.yaml", role=BASELINE, overrides=_controller("apf")),
             Variant("MPC, dense field", "dense-field-static.yaml", role=BASELINE, overrides=_controller("mpc")),
+            Variant("paper's law (paper gains), moving obstacle", "three-triangle-moving-obstacle.yaml"),
             Variant(
-                "paper's law (paper gains), moving obstacle", "three-triangle-moving-obstacle.yaml", role=PAPER_GAINS
+                "paper's law (tuned), moving obstacle", "three-triangle-moving-obstacle.yaml", role=CASE, tuned=True
             ),
-            Variant("paper's law (tuned), moving obstacle", "three-triangle-moving-obstacle.yaml", tuned=True),
             Variant(
                 "APF, moving obstacle",
                 "three-triangle-moving-obstacle.yaml",
@@ -330,7 +331,8 @@ EXPERIMENTS: Tuple[Experiment, ...] = (
 
 READING = "reading"  # our law at the paper's gains under one reading of the text: reported
 
-# Every reading names all five choices, so that a row keeps its meaning when the default changes.
+# Every reading names all five choices (from our first reading, the braking one), so that a row keeps
+# its meaning whatever the core's default.
 _READING_DEFAULTS = {
     "along_track_magnitude": "proportional",
     "along_track_sense": "brake",
@@ -352,6 +354,10 @@ LAW_READINGS: Tuple[Tuple[str, Dict[str, str]], ...] = (
     ("proportional, brake, sector only", _reading(obstacle_memory="sector_only")),
     ("proportional, brake, own velocity", _reading(flight_direction_source="own_velocity")),
     ("proportional, brake, own side", _reading(blocking_side_rule="own_side")),
+    # The other three choices again around the push sense, the best of the first seven.
+    ("proportional, push, sector only", _reading(along_track_sense="push", obstacle_memory="sector_only")),
+    ("proportional, push, own velocity", _reading(along_track_sense="push", flight_direction_source="own_velocity")),
+    ("proportional, push, own side", _reading(along_track_sense="push", blocking_side_rule="own_side")),
 )
 
 # The paper's gains of every experiment: (short name, scenario, the paper's recovery bound, the

@@ -43,7 +43,7 @@ LAW_PARAMETER_PARSERS = {
     "flight_direction_min_speed": number("m/s", minimum=0.0),
 }
 # The readings of the text where it allows more than one (docs/control-law.md, "Readings of the
-# text"): name -> its choices, the core's default first.
+# text"): name -> its choices (the core's defaults: law_parameters.hpp).
 LAW_READING_CHOICES = {
     "along_track_magnitude": ("proportional", "constant"),
     "along_track_sense": ("brake", "push"),

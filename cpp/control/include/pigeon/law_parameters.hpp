@@ -8,8 +8,9 @@
 
 namespace pigeon {
 
-// Readings of (6)-(9) where the text allows more than one; the first of each is the default
-// (docs/control-law.md, "Readings of the text").
+// Readings of (6)-(9) where the text allows more than one (docs/control-law.md, "Readings of the
+// text"); the defaults below are the reading under which the paper's gains reproduce the most of
+// its outcomes (docs/results.md), the braking sense our first reading.
 // Along-track magnitude of (9): |k_y_v| (rho - e_f)+ as (9) writes it, or the constant |k_y_v| to
 // which the paper's experiments simplify it.
 enum class AlongTrackMagnitude { Proportional, Constant };
@@ -58,7 +59,7 @@ struct LawParameters {
   // fast, else the vehicle's own velocity when that is, else the last direction.
   double flight_direction_min_speed = 0.2;  // m/s
   AlongTrackMagnitude along_track_magnitude = AlongTrackMagnitude::Proportional;
-  AlongTrackSense along_track_sense = AlongTrackSense::Brake;
+  AlongTrackSense along_track_sense = AlongTrackSense::Push;
   ObstacleMemory obstacle_memory = ObstacleMemory::Engaged;
   FlightDirectionSource flight_direction_source = FlightDirectionSource::FormationReference;
   BlockingSideRule blocking_side_rule = BlockingSideRule::WiderGap;
@@ -68,7 +69,7 @@ struct LawParameters {
 std::string validate(const LawParameters& parameters);
 
 // The readings by their names in scenario and config files (along_track_magnitude: proportional |
-// constant, ...), in the order of the enums above; the first name of each is the default.
+// constant, ...), in the order of the enums above.
 struct LawReading {
   const char* field;
   const char* names[2];
