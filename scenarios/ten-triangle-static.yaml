@@ -35,8 +35,9 @@ gains:                          # the paper's
   k_y_v: -2.2
   k2d: 2.0
   R_o: 2.0
-# Under our reading the paper's gains collide here (docs/results.md): |k_y_v| = 2.2 brakes the front
-# rows so hard that the rows behind run into them, and R_c = 1.8 m leaves a triangle of 2 m spacing
+# Under every reading flown the paper's gains collide here (docs/results.md): braking, |k_y_v| = 2.2
+# stops the front rows so hard that the rows behind run into them (pushing, it drives vehicles on
+# into the poles), and R_c = 1.8 m leaves a triangle of 2 m spacing
 # only 0.2 m before neighbours push each other toward the poles. Tuned: the paper's own advice for
 # static fields (k_x_v > |k_y_v|) and a collision radius that fits the spacing.
 gains_tuned: {k_x_v: 0.6, k_y_v: -0.2, R_c: 1.2}

@@ -24,6 +24,7 @@ gains:                          # the paper's
   k_x_v: 0.65
   k_y_v: -1.5
   R_o: 2.0
-# Under our reading the paper's gains let the obstacle hit the leading vehicle in most seeds
-# (docs/results.md). Tuned as for Figs. 12-14: a weaker lateral push, so that the vehicle brakes.
+# Under the braking reading of (9) (along_track_sense: brake) the paper's gains let the obstacle hit
+# the leading vehicle in most seeds; under the default push reading they pass (docs/results.md).
+# Tuned for the braking reading as for Figs. 12-14: a weaker lateral push, so that the vehicle brakes.
 gains_tuned: {k_x_v: 0.1}

@@ -22,8 +22,9 @@ gains:                          # the paper's
   k_x_v: 0.65
   k_y_v: -1.5
   R_o: 2.0
-# The paper's gains succeed in most seeds but not all (docs/results.md): the lateral push of (9)
-# sends a vehicle the way the crossing obstacle is going, so it races it. Tuned: a weaker lateral
-# push, so that the along-track term brakes and lets the obstacle pass (the paper's advice for moving
-# obstacles, |k_y_v| > k_x_v, taken further).
+# Under the braking reading of (9) (along_track_sense: brake) the paper's gains succeed in most seeds
+# but not all: the lateral push sends a vehicle the way the crossing obstacle is going, so it races
+# it; under the default push reading they pass (docs/results.md). Tuned for the braking reading: a
+# weaker lateral push, so that the along-track term brakes and lets the obstacle pass (the paper's
+# advice for moving obstacles, |k_y_v| > k_x_v, taken further).
 gains_tuned: {k_x_v: 0.1}

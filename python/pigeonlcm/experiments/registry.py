@@ -214,6 +214,7 @@ EXPERIMENTS: Tuple[Experiment, ...] = (
             Variant(
                 "static, k_x_v < |k_y_v| (0.2, -0.6)",
                 "dense-field-static.yaml",
+                role=CASE,
                 overrides=_gains(k_x_v=0.2, k_y_v=-0.6),
             ),
             Variant(
@@ -267,6 +268,12 @@ EXPERIMENTS: Tuple[Experiment, ...] = (
                 "Formation error and separations of the three static cases",
             ),
         ),
+        notes="The paper gives no values for its three cases; these are ours. Under the default reading (the "
+        "along-track term pushes along the flight direction) the static case k_x_v < |k_y_v| touches a pole in "
+        "every seed (one contact each, smallest clearance 0.20 m from the vehicle's centre against its 0.25 m "
+        "radius): |k_y_v| = 0.6 pushes the square on into the field, the paper's own remark that a larger "
+        "|k_y_v| hinders adjusting the formation taken to a contact. It is reported, not held to the claim; under "
+        "the braking reading (along_track_sense: brake) it passed every seed.",
     ),
     Experiment(
         name="fig19-21-comparison",
