@@ -245,8 +245,9 @@ def _with_estimator(cascade, scenario: Scenario, sensors):
     noise that of the sensors."""
     estimator = cascade.estimator
     estimator.kind = scenario.sensors.get("estimator", "kalman")
-    estimator.position_stddev = max(float(sensors.position_stddev), _SMALLEST_ESTIMATOR_STDDEV)
-    estimator.velocity_stddev = max(float(sensors.velocity_stddev), _SMALLEST_ESTIMATOR_STDDEV)
+    noise = bool(sensors.enabled)  # noise off: the samples are exact, whatever the stddevs say
+    estimator.position_stddev = max(float(sensors.position_stddev) * noise, _SMALLEST_ESTIMATOR_STDDEV)
+    estimator.velocity_stddev = max(float(sensors.velocity_stddev) * noise, _SMALLEST_ESTIMATOR_STDDEV)
     cascade.estimator = estimator
     return cascade
 
