@@ -219,6 +219,11 @@ def run_all(args: argparse.Namespace) -> int:
 
     experiments = _selected(None)
     _check_runtime(args.runtime)
+    if args.runtime != "lockstep":
+        # The readings study is hundreds of flights: lockstep only.
+        from pigeonlcm.experiments.registry import STUDIES
+
+        experiments = [experiment for experiment in experiments if experiment not in STUDIES]
     directory = args.out if args.out is not None else os.path.join("out", "experiments")
     check_output_directory(directory)
     if args.report is not None:
