@@ -41,13 +41,15 @@ def triangle_crossed_by_a_quadrotor(**gains) -> dict:
     of the obstacle itself fails in some seeds, docs/results.md) and k2d = 12 instead of 2. Chosen
     from lockstep seeds 1-40 so that each outcome is far from its bound: without the repulsion the
     dodge throws two vehicles to 0.27-0.39 m between centres (contact: 0.5 m); with it they keep
-    0.67-1.01 m apart, inside R_c, and 0.58-0.86 m off the obstacle."""
+    0.67-1.01 m apart, inside R_c, and 0.58-0.86 m off the obstacle. The braking reading of (9)
+    (along_track_sense: brake): under the default push reading the dodge no longer throws two
+    vehicles together (2.24 m apart without the repulsion), so only this encounter needs R_c."""
     scenario = yaml.safe_load(CROSSING.read_text())
     scenario["formation"]["center"].update(start=[0.0, 5.5, 2.0], start_time_s=3)
     scenario["formation"]["spacing_m"] = 2.2
     scenario["obstacles"][0].update(center=[6.0, -2.0, 2.0], start_time_s=3)
     scenario["duration_s"] = 13
-    scenario["gains"].update(k_x_v=0.5, k2d=12.0)
+    scenario["gains"].update(k_x_v=0.5, k2d=12.0, along_track_sense="brake")
     scenario["gains"].update(gains)
     scenario.pop("gains_tuned", None)
     return scenario
