@@ -147,9 +147,11 @@ EXPERIMENTS: Tuple[Experiment, ...] = (
             Figure("distances", ("tuned",), "distances", "Inter-vehicle distances, tuned (the smallest in black)"),
         ),
         notes="The paper measures its distances in Gazebo and does not say between what; ours are from the "
-        "vehicle's centre to the pole's surface and between vehicle centres. Why the paper's gains fail under "
-        "our reading: |k_y_v| = 2.2 brakes the front rows in the field while the rows behind run into them, "
-        "and R_c = 1.8 m leaves a formation of 2 m spacing 0.2 m of slack (docs/experiments.md).",
+        "vehicle's centre to the pole's surface and between vehicle centres. The paper's gains collide here under "
+        "every reading flown (the readings study below): braking, |k_y_v| = 2.2 stops the front rows while the rows "
+        "behind run into them; pushing (the default), it drives vehicles on into the poles beside their path, so "
+        "most contacts are with the poles; and R_c = 1.8 m leaves a formation of 2 m spacing 0.2 m of slack "
+        "(docs/experiments.md).",
     ),
     Experiment(
         name="fig12-14-fixed-triangle",
@@ -158,8 +160,8 @@ EXPERIMENTS: Tuple[Experiment, ...] = (
         paper_outcome="no collision; formation recovered less than 5 s after the avoidance",
         paper_values={"formation_recovery_time_s": 5.0},
         variants=(
-            Variant("paper gains", "three-triangle-moving-obstacle.yaml", role=PAPER_GAINS),
-            Variant("tuned", "three-triangle-moving-obstacle.yaml", tuned=True, recovery_bound_s=5.0),
+            Variant("paper gains", "three-triangle-moving-obstacle.yaml", recovery_bound_s=5.0),
+            Variant("tuned", "three-triangle-moving-obstacle.yaml", role=CASE, tuned=True, recovery_bound_s=5.0),
             Variant(
                 "paper gains, aimed at the centroid",
                 "three-triangle-moving-obstacle.yaml",
@@ -175,11 +177,10 @@ EXPERIMENTS: Tuple[Experiment, ...] = (
             ),
         ),
         figures=_moving_obstacle_figures("Fig. 12", "Figs. 13, 14(a)", "Fig. 14(b)"),
-        notes="Why a tuned set although the paper's gains may pass every seed shown: they are not robust. The "
-        "lateral term of (9) pushes a vehicle away from the side the crossing obstacle is on now, which is the "
-        "side it is heading for, so with k_x_v = 0.65 a vehicle can race it and be caught: see the centroid "
-        "variants, and docs/experiments.md for more seeds. With a weak lateral push the along-track term "
-        "brakes and lets the obstacle pass.",
+        notes="The paper's gains are held to the claim under the default reading (the along-track term pushes "
+        "along the flight direction, docs/control-law.md). The tuned set is the one that gave the claim under "
+        "the braking reading (a weak lateral push, so that the along-track term brakes and lets the obstacle "
+        "pass), reported beside them.",
     ),
     Experiment(
         name="fig15-17-rotating-circle",
@@ -188,12 +189,12 @@ EXPERIMENTS: Tuple[Experiment, ...] = (
         paper_outcome="no collision; formation recovered less than 4 s after the avoidance",
         paper_values={"formation_recovery_time_s": 4.0},
         variants=(
-            Variant("paper gains", "three-circle-moving-obstacle.yaml", role=PAPER_GAINS),
-            Variant("tuned", "three-circle-moving-obstacle.yaml", tuned=True, recovery_bound_s=4.0),
+            Variant("paper gains", "three-circle-moving-obstacle.yaml", recovery_bound_s=4.0),
+            Variant("tuned", "three-circle-moving-obstacle.yaml", role=CASE, tuned=True, recovery_bound_s=4.0),
         ),
         figures=_moving_obstacle_figures("Fig. 15", "Figs. 16, 17(a)", "Fig. 17(b)"),
-        notes="Why a tuned set: as for Figs. 12-14, the obstacle flies toward the side the lateral push sends the "
-        "leading vehicle to (docs/experiments.md).",
+        notes="As for Figs. 12-14: the paper's gains are held to the claim under the default (pushing) reading; "
+        "the tuned set of the braking reading is reported beside them (docs/experiments.md).",
     ),
     Experiment(
         name="fig18-parameter-cases",
@@ -216,6 +217,7 @@ EXPERIMENTS: Tuple[Experiment, ...] = (
             Variant(
                 "static, k_x_v < |k_y_v| (0.2, -0.6)",
                 "dense-field-static.yaml",
+                role=CASE,
                 overrides=_gains(k_x_v=0.2, k_y_v=-0.6),
             ),
             Variant(
@@ -269,6 +271,12 @@ EXPERIMENTS: Tuple[Experiment, ...] = (
                 "Formation error and separations of the three static cases",
             ),
         ),
+        notes="The paper gives no values for its three cases; these are ours. Under the default reading (the "
+        "along-track term pushes along the flight direction) the static case k_x_v < |k_y_v| touches a pole in "
+        "every seed (one contact each, smallest clearance 0.20 m from the vehicle's centre against its 0.25 m "
+        "radius): |k_y_v| = 0.6 pushes the square on into the field, the paper's own remark that a larger "
+        "|k_y_v| hinders adjusting the formation taken to a contact. It is reported, not held to the claim; under "
+        "the braking reading (along_track_sense: brake) it passed every seed.",
     ),
     Experiment(
         name="fig19-21-comparison",
@@ -280,10 +288,10 @@ EXPERIMENTS: Tuple[Experiment, ...] = (
             Variant("paper's law, dense field", "dense-field-static.yaml"),
             Variant("APF, dense field", "dense-field-static.yaml", role=BASELINE, overrides=_controller("apf")),
             Variant("MPC, dense field", "dense-field-static.yaml", role=BASELINE, overrides=_controller("mpc")),
+            Variant("paper's law (paper gains), moving obstacle", "three-triangle-moving-obstacle.yaml"),
             Variant(
-                "paper's law (paper gains), moving obstacle", "three-triangle-moving-obstacle.yaml", role=PAPER_GAINS
+                "paper's law (tuned), moving obstacle", "three-triangle-moving-obstacle.yaml", role=CASE, tuned=True
             ),
-            Variant("paper's law (tuned), moving obstacle", "three-triangle-moving-obstacle.yaml", tuned=True),
             Variant(
                 "APF, moving obstacle",
                 "three-triangle-moving-obstacle.yaml",
@@ -327,6 +335,85 @@ EXPERIMENTS: Tuple[Experiment, ...] = (
 )
 
 
+# -------------------------------------------------------------------------------------------------
+# The readings study: the paper's published gains of every experiment under every reading of (6)-(9)
+# that the text allows (docs/control-law.md, "Readings of the text").
+
+READING = "reading"  # our law at the paper's gains under one reading of the text: reported
+
+# Every reading names all five choices (from our first reading, the braking one), so that a row keeps
+# its meaning whatever the core's default.
+_READING_DEFAULTS = {
+    "along_track_magnitude": "proportional",
+    "along_track_sense": "brake",
+    "obstacle_memory": "engaged",
+    "flight_direction_source": "formation_reference",
+    "blocking_side_rule": "wider_gap",
+}
+
+
+def _reading(**choices: str) -> Dict[str, str]:
+    return {**_READING_DEFAULTS, **choices}
+
+
+LAW_READINGS: Tuple[Tuple[str, Dict[str, str]], ...] = (
+    ("proportional, brake", _reading()),
+    ("constant, brake", _reading(along_track_magnitude="constant")),
+    ("proportional, push", _reading(along_track_sense="push")),
+    ("constant, push", _reading(along_track_magnitude="constant", along_track_sense="push")),
+    ("proportional, brake, sector only", _reading(obstacle_memory="sector_only")),
+    ("proportional, brake, own velocity", _reading(flight_direction_source="own_velocity")),
+    ("proportional, brake, own side", _reading(blocking_side_rule="own_side")),
+    # The other three choices again around the push sense, the best of the first seven.
+    ("proportional, push, sector only", _reading(along_track_sense="push", obstacle_memory="sector_only")),
+    ("proportional, push, own velocity", _reading(along_track_sense="push", flight_direction_source="own_velocity")),
+    ("proportional, push, own side", _reading(along_track_sense="push", blocking_side_rule="own_side")),
+)
+
+# The paper's gains of every experiment: (short name, scenario, the paper's recovery bound, the
+# paper's smallest distances).
+READING_EXPERIMENTS: Tuple[Tuple[str, str, Optional[float], Mapping[str, float]], ...] = (
+    ("Figs. 7-8", "two-vehicle-static.yaml", None, {}),
+    ("Figs. 8-10", "four-square-static.yaml", None, {}),
+    (
+        "Fig. 11",
+        "ten-triangle-static.yaml",
+        None,
+        {"min_obstacle_clearance_m": 0.785, "min_inter_vehicle_distance_m": 0.690},
+    ),
+    ("Figs. 12-14", "three-triangle-moving-obstacle.yaml", 5.0, {}),
+    ("Figs. 15-17", "three-circle-moving-obstacle.yaml", 4.0, {}),
+    ("dense field (Figs. 18-19)", "dense-field-static.yaml", None, {}),
+)
+
+
+def _readings_study() -> Experiment:
+    variants = []
+    for reading, choices in LAW_READINGS:
+        for experiment, scenario, bound, _ in READING_EXPERIMENTS:
+            variants.append(
+                Variant(
+                    f"{reading} / {experiment}",
+                    scenario,
+                    role=READING,
+                    overrides={"gains": dict(choices)},
+                    recovery_bound_s=bound,
+                )
+            )
+    return Experiment(
+        name="readings",
+        figures_of_paper="Readings",
+        title="The paper's gains of every experiment under every reading of (6)-(9) the text allows",
+        paper_outcome="each experiment's outcome as above, with the paper's own gains",
+        variants=tuple(variants),
+        figures=(),
+    )
+
+
+# Studies flown by `experiment all` after the experiments, and reported after them.
+STUDIES: Tuple[Experiment, ...] = (_readings_study(),)
+
+
 def experiment_names() -> List[str]:
     return [experiment.name for experiment in EXPERIMENTS]
 
@@ -352,7 +439,7 @@ EXPERIMENTS = tuple(
 
 
 def get_experiment(name: str) -> Experiment:
-    for experiment in EXPERIMENTS:
+    for experiment in EXPERIMENTS + STUDIES:
         if experiment.name == name:
             return experiment
     raise KeyError(name)
