@@ -24,6 +24,9 @@ SimulationConfig swap_places(double latency, double neighbour_timeout) {
   config.duration = 8.0;
   config.neighbour_timeout = neighbour_timeout;
   config.network.latency = latency;
+  // On the raw samples, as the figures below were measured (and their counterpart without
+  // extrapolation): the estimator smooths the pass and moves all of them by ~0.05 m.
+  config.cascade.estimator.kind = StateEstimatorKind::None;
   return config;
 }
 
