@@ -29,18 +29,23 @@ def test_experiment_run_with_the_launch_runtime_flies_the_vehicle_processes(name
         + ["--seeds", "1", "--quiet", "--check", "--out", str(out)],
         capture_output=True,
         text=True,
-        timeout=300,
+        timeout=420,
         env=dict(os.environ, PYTHONPATH=runtime_python_path()),
     )
     assert completed.returncode == 0, completed.stdout + completed.stderr
     assert "paper gains [claim]: success 1.00" in completed.stdout, completed.stdout
+    assert "paper gains + safety filter [safety filter]: success 1.00" in completed.stdout, completed.stdout
     # the launcher's progress lines ("t  12.0/50 s | ...") went to its log file, not the terminal
     assert not re.search(r"^t +[\d.]+/", completed.stderr, re.M), completed.stderr
     report = json.loads((out / "metrics.json").read_text())
     assert report["runtime"] == "launch"
-    (variant,) = report["variants"]
+    variants = {variant["label"]: variant for variant in report["variants"]}
+    assert sorted(variants) == ["paper gains", "paper gains + safety filter"]
+    variant = variants["paper gains"]
     (launched,) = variant["runs"]
     assert variant["claim_met"] is True
+    (filtered,) = variants["paper gains + safety filter"]["runs"]
+    assert filtered["collisions"] == {"vehicle_vehicle": 0, "vehicle_obstacle": 0}
 
     flight = out / "launch" / EXPERIMENT / "paper-gains" / "seed-1"
     summary = json.loads((flight / "summary.json").read_text())

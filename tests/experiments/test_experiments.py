@@ -227,9 +227,11 @@ def test_launch_runtime_skips_the_baselines(monkeypatch, tmp_path):
     skipped = [variant for variant in result.variants if variant.skipped]
     # The four baselines and their safety-filter variants (which run a baseline too).
     assert {variant.variant.role for variant in skipped} == {BASELINE, SAFETY} and len(skipped) == 8
-    # The paper's law's three variants, each also with the safety filter: six flights.
-    assert len(launched) == 6 and all(seed == 1 for _, seed, _ in launched)
-    assert [name for name, _, _ in launched].count("three-triangle-moving-obstacle-tuned") == 2
+    # The paper's law's three variants, and the safety filter under the two held to the paper (the
+    # claim and the paper's gains; the tuned set against the moving obstacle is reported only since
+    # the default reading pushes along the track, docs/control-law.md): five flights.
+    assert len(launched) == 5 and all(seed == 1 for _, seed, _ in launched)
+    assert [name for name, _, _ in launched].count("three-triangle-moving-obstacle-tuned") == 1
     assert all(check_claim(variant)[0] for variant in result.variants if variant.variant.role == CLAIM)
     # The comparison metrics are computed from the flight's trajectories.
     flown = [variant for variant in result.variants if not variant.skipped]
