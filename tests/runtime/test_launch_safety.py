@@ -1,8 +1,9 @@
 """The safety filter in the distributed runtime (`pigeon-swarm launch --safety barrier`), judged from
 the plant's ground truth (the launch's trajectories.npz): two vehicles flown head-on at v_max with
 the law's repulsion off (k2d = 0), which collide without the filter and keep the separation with
-it, and the default four-vehicle launch with the filter, which keeps the separation and the
-clearance."""
+it; sixteen vehicles swapping to the far side of a circle through its centre with k2d = 0, which
+collide without the filter and pass with it; and the default four-vehicle launch with the filter,
+which keeps the separation and the clearance."""
 
 from __future__ import annotations
 
@@ -10,6 +11,7 @@ import numpy as np
 import pytest
 import yaml
 
+from antipodal_swap import SWAP_COUNT, antipodal_swap_scenario, swap_starts
 from launcher_run import REALTIME, LauncherRun, summary_of
 from pigeonlcm.analysis.metrics import DEFAULT_VEHICLE_RADIUS, minimum_pair_distances
 from pigeonlcm.runtime.netns import NetworkNamespace
@@ -27,6 +29,10 @@ HEAD_ON_PAIR = {
     "formation": {"offsets": [[-5.0, 0.0, 0.0], [5.0, 0.0, 0.0]], "center": {"start": [0.0, 0.0, 2.0]}},
     "gains": {"k2d": 0.0},
 }
+
+
+ANTIPODAL_SWAP = antipodal_swap_scenario()
+SWAP_STARTS = swap_starts()
 
 
 @pytest.fixture
@@ -48,10 +54,14 @@ def launch(namespace, directory, arguments, expect_success: bool) -> dict:
     return dict(np.load(out / "trajectories.npz"))
 
 
-def pair_scenario(tmp_path) -> str:
-    path = tmp_path / "head-on-pair.yaml"
-    path.write_text(yaml.safe_dump(HEAD_ON_PAIR, sort_keys=False))
+def scenario_file(tmp_path, scenario: dict) -> str:
+    path = tmp_path / f"{scenario['name']}.yaml"
+    path.write_text(yaml.safe_dump(scenario, sort_keys=False))
     return str(path)
+
+
+def pair_scenario(tmp_path) -> str:
+    return scenario_file(tmp_path, HEAD_ON_PAIR)
 
 
 @needs_runtime
@@ -74,3 +84,23 @@ def test_the_four_vehicle_launch_with_the_filter_keeps_separation_and_clearance(
     assert truth["positions"].shape[1] == 4
     assert minimum_pair_distances(truth["positions"]).min() >= SEPARATION - TOLERANCE
     assert truth["obstacle_clearances"].min() >= CLEARANCE - TOLERANCE
+
+
+@needs_runtime
+def test_sixteen_vehicles_swapping_through_the_centre_collide_without_the_filter(namespace, tmp_path):
+    arguments = ["--scenario", scenario_file(tmp_path, ANTIPODAL_SWAP)]
+    truth = launch(namespace, tmp_path / "none", arguments, expect_success=False)
+    assert truth["positions"].shape[1] == SWAP_COUNT
+    assert minimum_pair_distances(truth["positions"]).min() < CONTACT_DISTANCE
+
+
+@needs_runtime
+def test_sixteen_vehicles_swapping_through_the_centre_pass_with_the_filter(namespace, tmp_path):
+    arguments = ["--scenario", scenario_file(tmp_path, ANTIPODAL_SWAP), "--safety", "barrier"]
+    truth = launch(namespace, tmp_path / "barrier", arguments, expect_success=True)
+    positions = truth["positions"]
+    assert positions.shape[1] == SWAP_COUNT
+    assert minimum_pair_distances(positions).min() >= SEPARATION - TOLERANCE
+    # Every vehicle got through the crowd at the centre to the far side, none waits in it.
+    far_side = -np.asarray(SWAP_STARTS)[:, :2]
+    assert np.linalg.norm(positions[-1, :, :2] - far_side, axis=-1).max() < 1.0

@@ -9,6 +9,7 @@ import math
 import numpy as np
 import pytest
 
+from antipodal_swap import antipodal_swap_scenario, swap_starts
 from pigeonlcm import simulate
 from pigeonlcm.experiments.forest import FOREST_FORMATIONS, forest_specs, run_forests, summarise_forests
 
@@ -72,11 +73,6 @@ def wall_of_poles(safety, heading_rad):
             "obstacles": poles,
             "gains": {"k3d": 0.0},
             "safety": {"filter": safety},
-            # On the raw samples: flown on the Kalman estimate (the default since the estimator
-            # came), braking at the wall ends up to 0.04 m inside the clearance's 0.05 m tolerance
-            # in some seeds (0.311 m at 127 degrees, seed 3), since the filter's margin does not yet
-            # count the estimate's lag. A known gap of the filter (docs/safety-filter.md).
-            "sensors": {"estimator": "none"},
         }
     )
     travelled = result.positions[:, :, 0] * along[0] + result.positions[:, :, 1] * along[1]
@@ -104,6 +100,23 @@ def test_nothing_near_leaves_the_flight_unchanged():
     assert filtered.metrics["safety_active_share"] == 0.0
     assert np.array_equal(filtered.positions, unfiltered.positions)
     assert np.array_equal(filtered.commanded_accelerations, unfiltered.commanded_accelerations)
+
+
+def antipodal_swap(safety, seed):
+    """Sixteen vehicles swapping across a circle of radius 6 m through its centre, k2d = 0."""
+    scenario = {**antipodal_swap_scenario(), "seed": seed, "safety": {"filter": safety}}
+    return simulate(scenario), np.asarray(swap_starts())
+
+
+@pytest.mark.parametrize("seed", [1, 2])
+def test_sixteen_vehicles_swapping_through_the_centre_pass_without_touching(seed):
+    unfiltered, _ = antipodal_swap("none", seed)
+    assert unfiltered.metrics["collisions"]["vehicle_vehicle"] >= 10  # the law alone, k2d = 0, piles up
+    filtered, starts = antipodal_swap("barrier", seed)
+    assert filtered.metrics["min_inter_vehicle_distance_m"] >= SEPARATION - TOLERANCE
+    assert filtered.positions[:, :, 2].min() > 1.5  # no vertical escape toward the ground
+    # Everyone got through the crowd to the far side: no deadlock at the centre.
+    assert np.linalg.norm(filtered.positions[-1, :, :2] + starts[:, :2], axis=-1).max() < 0.5
 
 
 def check_forest_rows(rows):

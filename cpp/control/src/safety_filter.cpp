@@ -58,15 +58,35 @@ class NearestRows {
   int count_ = 0;
 };
 
-// The braking-distance barrier h = sqrt(2 a_b d) + d' and the bound on the normal component of
-// the relative acceleration that dh/dt >= -gamma h asks for (d'' >= n.(u - u_other) on a convex
-// distance, so the curvature term is dropped on the safe side). The root is held at the speed
-// that braking takes off in one law period, so at the margin (and past it, where sensor noise puts
-// a vehicle) the row asks for a stop within a period instead of an unbounded acceleration.
+// The braking-distance barrier h = s(d) + d', s(d) = sqrt(2 a_b d), and the bound on the normal
+// component of the relative acceleration that dh/dt >= -gamma h asks for (d'' >= n.(u - u_other) on
+// a convex distance, so the curvature term is dropped on the safe side). Below d0, where the root
+// reaches the speed braking takes off in one law period, s continues along its tangent (slope 1/T):
+// at the margin the row asks for a stop within a period instead of an unbounded acceleration, and
+// inside it (where sensor noise or a disturbance puts a vehicle) h < 0 asks for a way back out.
 double barrier_bound(double distance, double rate, double braking, double gamma, double period) {
-  const double root = std::fmax(std::sqrt(2.0 * braking * std::fmax(distance, 0.0)), braking * period);
-  const double h = root + rate;
-  return -gamma * h - braking * rate / root;
+  const double held_root = braking * period;
+  const double tangent_from = 0.5 * braking * period * period;
+  const bool on_the_root = distance >= tangent_from;
+  const double s = on_the_root ? std::sqrt(2.0 * braking * distance) : held_root + (distance - tangent_from) / period;
+  const double slope = on_the_root ? braking / s : 1.0 / period;
+  const double h = s + rate;
+  return -gamma * h - slope * rate;
+}
+
+// A blocked vehicle's U points within this angle of straight into the row's face.
+constexpr double kBlockedWithin = 20.0 * 3.14159265358979323846 / 180.0;  // rad
+
+bool points_straight_into(const Vector3& desired, const Vector3& normal) {
+  const Vector2 horizontal = desired.head<2>();
+  const Vector2 face = normal.head<2>();
+  const double lengths = horizontal.norm() * face.norm();
+  return lengths > 1e-9 && -horizontal.dot(face) >= std::cos(kBlockedWithin) * lengths;
+}
+
+Vector3 turned_to_the_right(const Vector3& desired) {
+  const double c = std::cos(kBlockedWithin), s = std::sin(kBlockedWithin);
+  return Vector3(c * desired.x() + s * desired.y(), -s * desired.x() + c * desired.y(), desired.z());
 }
 
 }  // namespace
@@ -112,6 +132,13 @@ SafetyFilter& SafetyFilter::operator=(SafetyFilter&&) noexcept = default;
 void SafetyFilter::reset() noexcept {
   statistics_ = SafetyStatistics();
   was_relaxed_ = false;
+  plant_acceleration_ = Vector3::Zero();
+}
+
+void SafetyFilter::follow_with_the_plant(const Vector3& command) noexcept {
+  const double lag = parameters_.tracking_lag;
+  const double decay = lag > 0.0 ? std::exp(-parameters_.law_period / lag) : 0.0;
+  plant_acceleration_ = command + (plant_acceleration_ - command) * decay;
 }
 
 double SafetyFilter::look_ahead() const { return parameters_.law_period + parameters_.tracking_lag; }
@@ -136,14 +163,23 @@ SafetyOutput SafetyFilter::filter(const SafetyInputs& inputs) noexcept {
       (inputs.obstacle_count > 0 && inputs.obstacles == nullptr)) {
     output.input_rejected = true;
     output.acceleration = desired.allFinite() ? desired : Vector3::Zero();
+    follow_with_the_plant(output.acceleration);
     return output;
   }
   output.acceleration = desired;
 
   const SafetyParameters& p = parameters_;
   const double look = look_ahead();
-  const Vector3 own_position = inputs.own.position + inputs.own.velocity * look;
-  const Vector3& own_velocity = inputs.own.velocity;
+  // The plant is still producing the acceleration of the commands before this one (a first-order
+  // lag of tracking_lag behind them); its free response over the look-ahead moves the vehicle on.
+  const double lag = p.tracking_lag;
+  const double decay = lag > 0.0 ? std::exp(-look / lag) : 0.0;
+  const double velocity_gain = lag * (1.0 - decay);
+  const double position_gain = lag * (look - velocity_gain);
+  const Vector3& acceleration_in_effect = plant_acceleration_;
+  const Vector3 own_position =
+      inputs.own.position + inputs.own.velocity * look + position_gain * acceleration_in_effect;
+  const Vector3 own_velocity = inputs.own.velocity + velocity_gain * acceleration_in_effect;
   Solver& solver = *solver_;
 
   // Pairs: each vehicle takes half of the relative bound, the braking of both counted.
@@ -155,7 +191,11 @@ SafetyOutput SafetyFilter::filter(const SafetyInputs& inputs) noexcept {
     const double age = std::clamp(neighbour.age, 0.0, kMaxNeighbourAge);
     const Vector3 now_position = neighbour.position + neighbour.velocity * age;
     if ((inputs.own.position - now_position).norm() > p.range) continue;
-    const Vector3 offset = own_position - (now_position + neighbour.velocity * look);
+    // Horizontal: the formation flies at one altitude, and the horizontal distance is never more
+    // than the distance, so keeping it keeps the separation without ever pushing a vehicle up or
+    // down (in a crowd, vertical escapes drove vehicles into the ground).
+    Vector3 offset = own_position - (now_position + neighbour.velocity * look);
+    offset.z() = 0.0;
     const double distance = offset.norm();
     BarrierRow row;
     row.normal = distance > 1e-9 ? Vector3(offset / distance) : Vector3::UnitX();
@@ -190,11 +230,15 @@ SafetyOutput SafetyFilter::filter(const SafetyInputs& inputs) noexcept {
   auto row_is_used = [&](int k) {
     return k < kMaxSafetyNeighbours ? k < neighbour_count : k - kMaxSafetyNeighbours < obstacle_count;
   };
+  bool desired_is_blocked = false;
   for (int k = 0; k < kBarrierRows; ++k) {
-    if (row_is_used(k) && solver.barrier[k].normal.dot(desired) < solver.barrier[k].bound) desired_is_safe = false;
+    if (!row_is_used(k) || solver.barrier[k].normal.dot(desired) >= solver.barrier[k].bound) continue;
+    desired_is_safe = false;
+    if (points_straight_into(desired, solver.barrier[k].normal)) desired_is_blocked = true;
   }
   if (desired_is_safe) {
     was_relaxed_ = false;
+    follow_with_the_plant(desired);
     return output;
   }
 
@@ -209,7 +253,7 @@ SafetyOutput SafetyFilter::filter(const SafetyInputs& inputs) noexcept {
   // The box |u.e| <= a_max in a frame turned with U's heading, so turning the scene about the
   // vertical turns the solution with it.
   Vector2 heading = desired.head<2>();
-  if (heading.norm() < 1e-9) heading = own_velocity.head<2>();
+  if (heading.norm() < 1e-9) heading = inputs.own.velocity.head<2>();
   heading = heading.norm() < 1e-9 ? Vector2(1.0, 0.0) : Vector2(heading.normalized());
   const Vector3 axes[3] = {Vector3(heading.x(), heading.y(), 0.0), Vector3(-heading.y(), heading.x(), 0.0),
                            Vector3::UnitZ()};
@@ -224,7 +268,11 @@ SafetyOutput SafetyFilter::filter(const SafetyInputs& inputs) noexcept {
 
   // eiquadprog minimises x'Hx + 2 g'x: |u - U|^2 + s^2 + penalty s.
   solver.hessian.setIdentity();
-  solver.gradient << -desired, 0.5 * p.slack_penalty;
+  // Straight into a face, the closest safe acceleration has no sideways part and the vehicle would
+  // wait there for ever (a deadlock of barrier filters): it is steered as if U were turned a little
+  // to the right, the same rule for every vehicle, so two blocked head-on pass each other.
+  const Vector3 target = desired_is_blocked ? turned_to_the_right(desired) : desired;
+  solver.gradient << -target, 0.5 * p.slack_penalty;
   const auto status =
       solver.program.solve_quadprog(solver.hessian, solver.gradient, solver.equality_matrix, solver.equality_vector,
                                     solver.rows, solver.offsets, solver.solution);
@@ -232,7 +280,7 @@ SafetyOutput SafetyFilter::filter(const SafetyInputs& inputs) noexcept {
   double slack = solver.solution(3);
   if (status != eiquadprog::solvers::RT_EIQUADPROG_OPTIMAL || !solver.solution.allFinite()) {
     // Not expected (the slack makes every problem feasible); brake as hard as the box allows.
-    const Vector3 velocity = own_velocity;
+    const Vector3& velocity = inputs.own.velocity;
     filtered = velocity.norm() > 1e-9 ? Vector3(-velocity.normalized() * p.max_acceleration) : Vector3::Zero();
     slack = std::numeric_limits<double>::infinity();
   } else {
@@ -253,6 +301,7 @@ SafetyOutput SafetyFilter::filter(const SafetyInputs& inputs) noexcept {
     if (!was_relaxed_) ++statistics_.relaxed_episodes;
   }
   was_relaxed_ = output.relaxed;
+  follow_with_the_plant(filtered);
   return output;
 }
 

@@ -1,7 +1,9 @@
 // The safety filter on its own: U passes unchanged when nothing is near, the output keeps the box,
 // turning the scene about the vertical turns the answer with it, a cornered vehicle relaxes and is
-// counted, nothing allocates, and a pair of double integrators flying head-on or crossing at v_max
-// with the lag and message age of the real loop never comes closer than the separation.
+// counted, a vehicle inside the margin is sent back out, one still accelerating is braked sooner,
+// one blocked by a face slides to its right, nothing allocates, and a pair of double integrators
+// flying head-on or crossing at v_max with the lag and message age of the real loop never comes
+// closer than the separation (and, head-on exactly, passes instead of waiting face to face).
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -162,6 +164,71 @@ void test_a_cornered_vehicle_relaxes_and_is_counted() {
   CHECK(filter.statistics().relaxed_episodes == 2);
 }
 
+// A face across the x axis at x = face_x, seen from a vehicle at the origin.
+SafetyObstacle face_ahead(double face_x) {
+  SafetyObstacle face;
+  face.nearest_point = Vector3(face_x, 0.0, 0.0);
+  face.normal = Vector3(-1.0, 0.0, 0.0);
+  return face;
+}
+
+void test_a_vehicle_inside_the_margin_is_sent_back_out() {
+  SafetyFilter filter;
+  const SafetyObstacle face = face_ahead(0.2);  // half the clearance away, at rest, asking for nothing
+  SafetyInputs inputs;
+  inputs.obstacles = &face;
+  inputs.obstacle_count = 1;
+  const SafetyOutput output = filter.filter(inputs);
+  CHECK(output.acted);
+  CHECK(output.acceleration.x() < -0.5);  // away from the face, not merely held
+}
+
+void test_a_vehicle_still_accelerating_is_braked_sooner() {
+  // The same state and U at each distance; one filter's last commands accelerated the vehicle at
+  // a_max toward the face (the plant still produces most of that), the other's asked for nothing.
+  int sooner = 0, later = 0;
+  for (double distance = 0.6; distance < 6.0; distance += 0.05) {
+    SafetyFilter fresh, accelerating;
+    SafetyInputs far_away;
+    far_away.desired_acceleration = Vector3(5.0, 0.0, 0.0);
+    for (int k = 0; k < 10; ++k) accelerating.filter(far_away);
+    const SafetyObstacle face = face_ahead(distance);
+    SafetyInputs inputs;
+    inputs.own.velocity = Vector3(1.0, 0.0, 0.0);
+    inputs.desired_acceleration = Vector3(5.0, 0.0, 0.0);
+    inputs.obstacles = &face;
+    inputs.obstacle_count = 1;
+    const bool fresh_acted = fresh.filter(inputs).acted;
+    const bool accelerating_acted = accelerating.filter(inputs).acted;
+    if (accelerating_acted && !fresh_acted) ++sooner;
+    if (fresh_acted && !accelerating_acted) ++later;
+  }
+  CHECK(sooner > 0);
+  CHECK(later == 0);
+}
+
+void test_a_vehicle_blocked_by_a_face_slides_to_its_right() {
+  SafetyFilter filter;
+  const SafetyObstacle face = face_ahead(0.55);
+  SafetyInputs inputs;
+  inputs.desired_acceleration = Vector3(5.0, 0.0, 0.0);  // straight into the face
+  inputs.obstacles = &face;
+  inputs.obstacle_count = 1;
+  const SafetyOutput output = filter.filter(inputs);
+  CHECK(output.acted);
+  CHECK(output.acceleration.y() < -0.5);  // right of the +x heading
+  // Turned about the vertical, the rule turns with it.
+  const double angle = 2.0;
+  SafetyObstacle turned_face = face;
+  turned_face.nearest_point = turned(face.nearest_point, angle);
+  turned_face.normal = turned(face.normal, angle);
+  SafetyFilter turned_filter;
+  SafetyInputs turned_inputs = inputs;
+  turned_inputs.desired_acceleration = turned(inputs.desired_acceleration, angle);
+  turned_inputs.obstacles = &turned_face;
+  CHECK((turned_filter.filter(turned_inputs).acceleration - turned(output.acceleration, angle)).norm() < 1e-7);
+}
+
 void test_the_filter_does_not_allocate() {
   SafetyFilter filter;
   pigeon_test::SafetyFilterWorkload workload;
@@ -202,7 +269,12 @@ void test_invalid_parameters_and_input_are_rejected() {
 // Two double integrators, each with the filter at 20 Hz on top of a controller that flies it at
 // v_max straight at a goal past the other; the acceleration follows the command with a first-order
 // lag, and each hears the other's state one law period old.
-double closest_approach(const Vector3& start_a, const Vector3& goal_a, const Vector3& start_b, const Vector3& goal_b) {
+struct PairFlight {
+  double closest = 1e9;             // m, centre to centre
+  double farthest_from_goal = 0.0;  // m, at the end
+};
+
+PairFlight fly_pair(const Vector3& start_a, const Vector3& goal_a, const Vector3& start_b, const Vector3& goal_b) {
   SafetyParameters parameters;
   SafetyFilter filters[2] = {SafetyFilter(parameters), SafetyFilter(parameters)};
   Vector3 position[2] = {start_a, start_b};
@@ -214,7 +286,7 @@ double closest_approach(const Vector3& start_a, const Vector3& goal_a, const Vec
   Vector3 heard_velocity[2] = {velocity[0], velocity[1]};
   const double dt = 0.001;
   const double lag = 0.1;
-  double closest = 1e9;
+  PairFlight flight;
   for (int step = 0; step < 8000; ++step) {
     if (step % 50 == 0) {
       for (int i = 0; i < 2; ++i) {
@@ -246,21 +318,24 @@ double closest_approach(const Vector3& start_a, const Vector3& goal_a, const Vec
       velocity[i] += acceleration[i] * dt;
       position[i] += velocity[i] * dt;
     }
-    closest = std::fmin(closest, (position[0] - position[1]).norm());
+    flight.closest = std::fmin(flight.closest, (position[0] - position[1]).norm());
   }
-  return closest;
+  flight.farthest_from_goal = std::fmax((position[0] - goal[0]).norm(), (position[1] - goal[1]).norm());
+  return flight;
 }
 
 void test_head_on_and_crossing_pairs_keep_the_separation() {
-  const double head_on = closest_approach(Vector3(-5, 0, 0), Vector3(5, 0, 0), Vector3(5, 0, 0), Vector3(-5, 0, 0));
-  // A hair off the line, so the pair has a side to pass on; exactly on it they stop face to face.
+  // Exactly on the line, blocked face to face, both keep right and pass.
+  const PairFlight head_on_flight = fly_pair(Vector3(-5, 0, 0), Vector3(5, 0, 0), Vector3(5, 0, 0), Vector3(-5, 0, 0));
+  const double head_on = head_on_flight.closest;
   const double offset =
-      closest_approach(Vector3(-5, 0.01, 0), Vector3(5, 0.01, 0), Vector3(5, 0, 0), Vector3(-5, 0, 0));
-  const double crossing = closest_approach(Vector3(-5, 0, 0), Vector3(5, 0, 0), Vector3(0, -5, 0), Vector3(0, 5, 0));
+      fly_pair(Vector3(-5, 0.01, 0), Vector3(5, 0.01, 0), Vector3(5, 0, 0), Vector3(-5, 0, 0)).closest;
+  const double crossing = fly_pair(Vector3(-5, 0, 0), Vector3(5, 0, 0), Vector3(0, -5, 0), Vector3(0, 5, 0)).closest;
   std::printf("double-integrator pairs at v_max: closest head-on %.3f m, offset %.3f m, crossing %.3f m\n", head_on,
               offset, crossing);
   const double separation = SafetyParameters().separation;
   CHECK(head_on >= separation);
+  CHECK(head_on_flight.farthest_from_goal < 0.5);  // they passed, not waited face to face
   CHECK(offset >= separation);
   CHECK(crossing >= separation);
 }
@@ -272,6 +347,9 @@ int main() {
   test_a_close_approach_is_corrected_within_the_box();
   test_turning_the_scene_about_the_vertical_turns_the_answer();
   test_a_cornered_vehicle_relaxes_and_is_counted();
+  test_a_vehicle_inside_the_margin_is_sent_back_out();
+  test_a_vehicle_still_accelerating_is_braked_sooner();
+  test_a_vehicle_blocked_by_a_face_slides_to_its_right();
   test_the_filter_does_not_allocate();
   test_invalid_parameters_and_input_are_rejected();
   test_head_on_and_crossing_pairs_keep_the_separation();

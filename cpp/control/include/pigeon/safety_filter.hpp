@@ -113,6 +113,9 @@ class SafetyFilter {
   std::unique_ptr<Solver> solver_;
   SafetyStatistics statistics_;
   bool was_relaxed_ = false;
+  // What the plant produces at the next step, modelled as a first-order lag behind the outputs.
+  void follow_with_the_plant(const Vector3& command) noexcept;
+  Vector3 plant_acceleration_ = Vector3::Zero();
 };
 
 }  // namespace pigeon
