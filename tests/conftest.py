@@ -96,6 +96,22 @@ def scenarios_directory() -> pathlib.Path:
 
 
 @pytest.fixture
+def standin_bin(tmp_path):
+    """A directory with stand-ins for the three executables (tests/launch_standins.py)."""
+    import sys
+
+    from pigeonlcm.runtime.processes import EXECUTABLES
+
+    directory = tmp_path / "bin"
+    directory.mkdir()
+    for role, name in EXECUTABLES.items():
+        script = directory / name
+        script.write_text(f'#!/bin/sh\nexec {sys.executable} {TESTS / "launch_standins.py"} {role} "$@"\n')
+        script.chmod(0o755)
+    return directory
+
+
+@pytest.fixture
 def namespace():
     """A private network namespace with multicast on its loopback, removed afterwards (needs root)."""
     from pigeonlcm.runtime.netns import NetworkNamespace

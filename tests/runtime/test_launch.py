@@ -16,14 +16,13 @@ import os
 import pathlib
 import re
 import signal
-import sys
 import time
 from typing import List
 
 import numpy as np
 import pytest
 
-from conftest import REPOSITORY, TESTS
+from conftest import REPOSITORY
 from launcher_run import LauncherRun, process_id_in, summary_of
 from pigeonlcm import cli
 from pigeonlcm.cli.launch import default_scenario_path, load_launch_scenario
@@ -424,18 +423,6 @@ def test_summary_of_a_nominal_flight_is_a_success(tmp_path):
 
 # -------------------------------------------------------------------------------------------------
 # Running the launcher inside a namespace
-
-
-@pytest.fixture
-def standin_bin(tmp_path):
-    """A directory with stand-ins for the three executables (tests/launch_standins.py)."""
-    directory = tmp_path / "bin"
-    directory.mkdir()
-    for role, name in EXECUTABLES.items():
-        script = directory / name
-        script.write_text(f'#!/bin/sh\nexec {sys.executable} {TESTS / "launch_standins.py"} {role} "$@"\n')
-        script.chmod(0o755)
-    return directory
 
 
 # The stand-ins speak no authentication (tests/launch_standins.py): the plant's STOP is unsigned.

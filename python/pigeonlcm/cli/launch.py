@@ -1,5 +1,5 @@
 """`pigeon-swarm launch --vehicles N [--scenario FILE] [--duration S] [--lcm-url URL] [--monitor-url URL]
-[--out DIR] [--realtime]`: flies a scenario with the distributed real-time runtime (one plant process, one
+[--hosts K] [--out DIR] [--realtime]`: flies a scenario with the distributed real-time runtime (one plant process, one
 process per vehicle, a logger; runtime/launcher.py), then prints the metrics and the loop health and
 writes summary.json, metrics.json, trajectories.npz, the plots and the LCM log into --out (default
 ./out/launch-SCENARIO_NAME). Without --scenario it flies the paper's four-vehicle square through
@@ -18,6 +18,7 @@ from pigeonlcm.cli.arguments import (
     add_safety_argument,
     check_output_directory,
     checked_key_directory,
+    positive_integer,
     positive_seconds,
     seed_argument,
     vehicle_count,
@@ -35,6 +36,7 @@ def default_scenario_path() -> str:
 
 def register(subparsers, name: str) -> None:
     from pigeonlcm.runtime.bus import DEFAULT_LCM_URL, DEFAULT_MONITOR_URL, DEFAULT_VEHICLE_URL_TEMPLATE
+    from pigeonlcm.runtime.host_network import SUBNET
 
     parser = subparsers.add_parser(
         name,
@@ -64,23 +66,33 @@ def register(subparsers, name: str) -> None:
     )
     parser.add_argument(
         "--lcm-url",
-        default=DEFAULT_LCM_URL,
+        default=None,
         metavar="URL",
-        help=f"shared LCM URL, the vehicles' WLAN: neighbour state, obstacles, commands (default {DEFAULT_LCM_URL})",
+        help="shared LCM URL, the vehicles' WLAN: neighbour state, obstacles, commands "
+        f"(default {DEFAULT_LCM_URL}; with --hosts ttl=1)",
     )
     parser.add_argument(
         "--monitor-url",
-        default=DEFAULT_MONITOR_URL,
+        default=None,
         metavar="URL",
         help="LCM URL of what no vehicle reads: ground truth, telemetry, loop timing, heartbeats "
-        f"(default {DEFAULT_MONITOR_URL})",
+        f"(default {DEFAULT_MONITOR_URL}; with --hosts ttl=1)",
     )
     parser.add_argument(
         "--vehicle-url-template",
-        default=DEFAULT_VEHICLE_URL_TEMPLATE,
+        default=None,
         metavar="T",
         help="per-vehicle LCM URL for sensors and motors; {port} is 7700 + id "
-        f"(default {DEFAULT_VEHICLE_URL_TEMPLATE})",
+        f"(default {DEFAULT_VEHICLE_URL_TEMPLATE}; with --hosts ttl=1)",
+    )
+    parser.add_argument(
+        "--hosts",
+        type=positive_integer,
+        default=None,
+        metavar="K",
+        help="fly on K hosts: K network namespaces joined by a bridge over veth pairs, on "
+        f"{SUBNET} (needs root); the plant and the logger on host 0, vehicle v on host v mod K, "
+        "every URL with ttl=1 (docs/launch.md)",
     )
     parser.add_argument("--out", metavar="DIR", default=None, help="output directory (default ./out/launch-NAME)")
     parser.add_argument(
@@ -162,6 +174,17 @@ def write_flight_mcap(directory: str) -> None:
     export_mcap_file(log_path, os.path.join(directory, MCAP_FILE_NAME), default_registry(), None, "pigeon-swarm launch")
 
 
+def launch_urls(args: argparse.Namespace) -> "tuple[str, str, str]":
+    """The shared, monitor and vehicle URLs: as given, else the defaults (ttl=1 with --hosts)."""
+    from pigeonlcm.runtime.bus import DEFAULT_LCM_URL, DEFAULT_MONITOR_URL, DEFAULT_VEHICLE_URL_TEMPLATE
+
+    defaults = (DEFAULT_LCM_URL, DEFAULT_MONITOR_URL, DEFAULT_VEHICLE_URL_TEMPLATE)
+    if args.hosts is not None:
+        defaults = tuple(url.replace("ttl=0", "ttl=1") for url in defaults)
+    given = (args.lcm_url, args.monitor_url, args.vehicle_url_template)
+    return tuple(url if url is not None else default for url, default in zip(given, defaults))
+
+
 def run(args: argparse.Namespace) -> int:
     from pigeonlcm.runtime.flight_summary import print_summary
     from pigeonlcm.runtime.launch_options import LaunchOptions
@@ -177,10 +200,19 @@ def run(args: argparse.Namespace) -> int:
         from pigeonlcm.cli.mcap_output import check_mcap_output
 
         check_mcap_output(os.path.join(directory, MCAP_FILE_NAME))
+    if args.hosts is not None:
+        from pigeonlcm.runtime.host_network import check_host_count
+
+        try:
+            check_host_count(args.hosts, scenario.vehicle_count)
+        except ValueError as error:
+            raise UsageError(str(error)) from None
+    lcm_url, monitor_url, vehicle_url_template = launch_urls(args)
     options = LaunchOptions(
-        lcm_url=args.lcm_url,
-        monitor_url=args.monitor_url,
-        vehicle_url_template=args.vehicle_url_template,
+        lcm_url=lcm_url,
+        monitor_url=monitor_url,
+        vehicle_url_template=vehicle_url_template,
+        hosts=args.hosts,
         realtime=args.realtime,
         seed=args.seed,
         plots=not args.no_plots,

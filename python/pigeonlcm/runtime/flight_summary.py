@@ -83,12 +83,14 @@ def telemetry_statistics(messages: List[Any], vehicle: int) -> Dict[str, Any]:
     counters (accepted and rejected messages, sensor health)."""
     names = mode_names()
     ages = []
+    heard: set = set()
     modes: Dict[str, int] = defaultdict(int)
     failsafe_times: List[float] = []
     in_failsafe = False
     for message in messages:
         count = int(message.vehicle_count)
         age = np.asarray(message.neighbour_age, dtype=float)[:count]
+        heard.update(int(other) for other in np.flatnonzero(age >= 0.0))
         age = np.delete(age, vehicle) if 0 <= vehicle < count else age
         ages.append(age[age >= 0.0])
         mode = int(message.mode)
@@ -100,6 +102,10 @@ def telemetry_statistics(messages: List[Any], vehicle: int) -> Dict[str, Any]:
     return {
         "telemetry_samples": len(messages),
         "neighbour_age_ms": percentiles(np.concatenate(ages) if ages else np.zeros(0), 1000.0),
+        # the roster's other vehicles whose state it never accepted (by every telemetry's ages)
+        "never_heard": [other for other in range(int(last.vehicle_count)) if other != vehicle and other not in heard]
+        if last is not None
+        else None,
         "modes": dict(modes),
         # Entries into the failsafe (hold or descend) seen at the law's 20 Hz ticks, the first one's
         # flight time, and the mode of the last telemetry (None without any).
@@ -126,12 +132,14 @@ def summarise_flight(
     vehicle_urls_logged: bool = True,
     authentication: Optional[Dict[str, Any]] = None,
     keys: Any = None,
+    hosts: Optional[Dict[str, Any]] = None,
 ) -> Dict[str, Any]:
     """Reads the log; writes summary.json, metrics.json, trajectories.npz and the plots into
     directory; returns the summary. processes: what the launcher knows of its children (name, role,
     vehicle, exit status, died_during_flight); vehicles whose process died during the flight are
     left out of `surviving_metrics`. authentication: FlightKeys.describe() of the flight; keys: its
-    AuthenticationKeys, with which only authentic messages count on the authenticated channels."""
+    AuthenticationKeys, with which only authentic messages count on the authenticated channels.
+    hosts: HostNetwork.describe() of a flight on several hosts (None on one)."""
     from pigeonlcm.analysis.plots import save_plots
     from pigeonlcm.sim.lockstep import law_parameter
 
@@ -179,6 +187,7 @@ def summarise_flight(
         ],
         "processes": processes,
         "machine_stalls": read_machine_stalls(directory),
+        "hosts": hosts,
     }
     truth = flight.last_truth
     for vehicle in range(scenario.vehicle_count):
@@ -197,6 +206,7 @@ def summarise_flight(
             }
         summary["vehicles"][str(vehicle)] = entry
     summary.update(flight_health(summary["vehicles"], flight, failed, silent))
+    summary["hearing"] = hearing(summary["vehicles"], hosts)
     if len(flight.times):
         result = flight_result(flight, scenario, seed)
         if not summary["success_conditions"]["every_vehicle_nominal"]:
@@ -268,6 +278,23 @@ def flight_health(
         "not_nominal": not_nominal,
         "success_conditions": {"every_vehicle_nominal": not not_nominal},
     }
+
+
+def hearing(vehicles: Dict[str, Dict[str, Any]], hosts: Optional[Dict[str, Any]] = None) -> Dict[str, Any]:
+    """Who heard whom, by the vehicles' own telemetry: `every_vehicle_heard_every_other`,
+    `never_heard` (vehicle -> the others it never accepted a state of; a vehicle without telemetry
+    heard nobody) and, on several hosts, `pairs_across_hosts` (ordered pairs of vehicles on
+    different hosts) and `heard_across_hosts` (of them, those where the first heard the second)."""
+    never = {key: entry["never_heard"] for key, entry in vehicles.items() if entry.get("never_heard") != []}
+    never = {key: value if value is not None else "no telemetry" for key, value in never.items()}
+    result: Dict[str, Any] = {"every_vehicle_heard_every_other": not never, "never_heard": never}
+    if hosts is not None:
+        host_of = {vehicle: entry["host"] for entry in hosts["hosts"] for vehicle in entry["vehicles"]}
+        pairs = [(i, j) for i in host_of for j in host_of if host_of[i] != host_of[j]]
+        deaf = {(int(key), j) for key, value in never.items() for j in (value if isinstance(value, list) else host_of)}
+        result["pairs_across_hosts"] = len(pairs)
+        result["heard_across_hosts"] = sum(1 for pair in pairs if pair not in deaf)
+    return result
 
 
 def write_json(path: str, data: Any) -> None:

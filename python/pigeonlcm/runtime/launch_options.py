@@ -26,6 +26,7 @@ class LaunchOptions:
     log_vehicle_urls: bool = True  # also log SENSORS_<I> and MOTORS_<I> (2 x 250 Hz per vehicle)
     authenticate: bool = True  # False: --no-auth (docs/security.md)
     key_directory: Optional[str] = None  # keys of `pigeon-swarm keygen`; None: a fresh set per flight
+    hosts: Optional[int] = None  # K: fly on K network namespaces joined by a bridge (host_network.py)
     vehicle_arguments: List[str] = field(default_factory=list)
     plant_arguments: List[str] = field(default_factory=list)
 

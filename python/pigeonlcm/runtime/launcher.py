@@ -9,6 +9,9 @@ A child that dies during the flight is reported at once with its exit status, on
 sends no heartbeat for HEARTBEAT_TIMEOUT_S (stopped, hung) as well; the other vehicles keep flying (the plant sends the dead vehicle's motors to a safe descent) and the launcher exits
 non-zero. If the plant dies nothing can fly on, so the run ends there.
 
+With --hosts K the children run in K network namespaces joined by a bridge, and the launcher's own
+LCM on host 0 with the plant and the logger (host_network.py); the summary then says where each ran.
+
 The launcher reads LCM in Python; no vehicle loop does. Contract of the processes and the messages:
 docs/launch.md."""
 
@@ -22,11 +25,7 @@ import time
 from collections import defaultdict
 from typing import Any, Dict, List, Optional, TextIO
 
-from pigeonlcm.runtime.bus import (
-    LiveState,
-    SharedBus,
-    vehicle_url,
-)
+from pigeonlcm.runtime.bus import LiveState, SharedBus
 from pigeonlcm.runtime.config import CONFIG_FILE_NAME, write_runtime_config, write_scenario_file
 from pigeonlcm.runtime.flight_keys import UNAUTHENTICATED_WARNING, FlightKeys
 from pigeonlcm.runtime.flight_log import (
@@ -38,18 +37,17 @@ from pigeonlcm.runtime.flight_log import (
     mode_names,
 )
 from pigeonlcm.runtime.flight_summary import summarise_flight
+from pigeonlcm.runtime.host_network import HostNetwork, describe_placement, flying_on_hosts, planned_host_network
+from pigeonlcm.runtime.launch_children import plan_children
 from pigeonlcm.runtime.launch_options import LaunchOptions, LaunchResult
-from pigeonlcm.runtime.machine_stalls import STALL_THRESHOLD_MS, WITNESS_FILE_NAME
 from pigeonlcm.runtime.processes import (
     EXIT_FAILURE,
     EXIT_INTERRUPTED,
     EXIT_OK,
     OBSERVER_ROLES,
-    WITNESS_EXECUTABLE,
     Child,
     LaunchError,
     describe_exit,
-    find_executables,
 )
 from pigeonlcm.scenario import Scenario
 
@@ -161,72 +159,6 @@ class Launcher:
         self._signal_received = number
 
     # -- children ----------------------------------------------------------------------------
-    def _plan(self, config_path: str, log_path: str) -> None:
-        options = self.options
-        executables = find_executables(options.bin_directories)
-        logs = os.path.join(self.directory, "processes")
-        shared = options.lcm_url
-        template = options.vehicle_url_template
-        count = self.scenario.vehicle_count
-        common = [
-            "--config",
-            config_path,
-            "--lcm-url",
-            shared,
-            "--monitor-url",
-            options.monitor_url,
-            "--vehicle-url-template",
-            template,
-            *self._keys.process_arguments(),
-        ]
-        realtime = ["--realtime"] if options.realtime else []
-        urls = [shared] + ([options.monitor_url] if options.monitor_url != shared else [])
-        if options.log_vehicle_urls:
-            urls += [vehicle_url(template, vehicle) for vehicle in range(count)]
-        logger = [executables["logger"], "--output", log_path]
-        for url in urls:
-            logger += ["--url", url]
-        self.children.append(Child("logger", "logger", logger, os.path.join(logs, "logger.log")))
-        witness = os.path.join(os.path.dirname(executables["plant"]), WITNESS_EXECUTABLE)
-        if options.realtime and os.access(witness, os.X_OK):
-            self.children.append(
-                Child(
-                    "stall witness",
-                    "witness",
-                    [
-                        witness,
-                        "--output",
-                        os.path.join(self.directory, WITNESS_FILE_NAME),
-                        "--sched-deadline",
-                        "--sched-fifo",
-                        "99",
-                        "--mlockall",
-                        "--threshold-ms",
-                        str(STALL_THRESHOLD_MS),
-                    ],
-                    os.path.join(logs, "stall-witness.log"),
-                )
-            )
-        self.children.append(
-            Child(
-                "plant",
-                "plant",
-                [executables["plant"], *common, *realtime, *options.plant_arguments],
-                os.path.join(logs, "plant.log"),
-            )
-        )
-        vehicle_executable = executables["vehicle"]
-        for vehicle in range(count):
-            self.children.append(
-                Child(
-                    f"vehicle {vehicle}",
-                    "vehicle",
-                    [vehicle_executable, "--id", str(vehicle), *common, *realtime, *options.vehicle_arguments],
-                    os.path.join(logs, f"vehicle-{vehicle}.log"),
-                    vehicle=vehicle,
-                )
-            )
-
     def _check_children(self) -> bool:
         """Reports children that died since the last check; False when the plant is gone."""
         plant_alive = True
@@ -329,14 +261,21 @@ class Launcher:
     def run(self) -> LaunchResult:
         config_path = os.path.join(self.directory, CONFIG_FILE_NAME)
         log_path = os.path.join(self.directory, LOG_FILE_NAME)
+        network = planned_host_network(self.options, self.scenario.vehicle_count)  # checks --hosts and the URLs
         self._keys = FlightKeys(self.options.key_directory, self.options.authenticate)
         try:
-            return self._run(config_path, log_path)
+            # finds the executables before anything is made or written
+            self.children = plan_children(
+                self.scenario.vehicle_count, self.directory, self.options, self._keys, config_path, log_path, network
+            )
+            with flying_on_hosts(network):
+                return self._run(config_path, log_path, network)
         finally:
             self._keys.cleanup()
 
-    def _run(self, config_path: str, log_path: str) -> LaunchResult:
-        self._plan(config_path, log_path)  # finds the executables before anything is written
+    def _run(self, config_path: str, log_path: str, network: Optional[HostNetwork]) -> LaunchResult:
+        if network is not None:
+            self.say(f"{network.host_count} hosts: {describe_placement(network, self.scenario.vehicle_count)}")
         try:
             self._bus = SharedBus(
                 self.options.lcm_url, self.scenario.vehicle_count, self.options.monitor_url, self._keys.station_keys
@@ -377,10 +316,11 @@ class Launcher:
                     signal.signal(number, handler)
         self._report_stop_statuses()
         self.say(f"ended: {end_reason}")
+        hosts = network.describe(self.scenario.vehicle_count, network.interface_counters()) if network else None
 
         summary = None
         if self.options.summary:
-            summary = self._summarise(log_path, end_reason, completed)
+            summary = self._summarise(log_path, end_reason, completed, hosts)
         self._report_vehicle_health(summary)
         if self._signal_received is not None:
             code = EXIT_INTERRUPTED if self._signal_received == signal.SIGINT else 128 + self._signal_received
@@ -451,7 +391,9 @@ class Launcher:
                 self._progress(state)
                 next_progress += options.progress_interval
 
-    def _summarise(self, log_path: str, end_reason: str, completed: bool) -> Optional[Dict[str, Any]]:
+    def _summarise(
+        self, log_path: str, end_reason: str, completed: bool, hosts: Optional[Dict[str, Any]]
+    ) -> Optional[Dict[str, Any]]:
         if self.interactive and self._progress_line_length:
             self.stream.write("\n")
             self._progress_line_length = 0
@@ -472,6 +414,7 @@ class Launcher:
                 vehicle_urls_logged=self.options.log_vehicle_urls,
                 authentication=self._keys.describe(),
                 keys=self._keys.station_keys,
+                hosts=hosts,
             )
         except Exception as error:  # noqa: BLE001 - the run happened; say why its summary did not
             self.failures.append(f"summary: {type(error).__name__}: {error}")

@@ -55,7 +55,8 @@ def namespace_unavailable_reason() -> Optional[str]:
     return None
 
 
-def _run_ip(arguments: Sequence[str]) -> None:
+def run_ip(arguments: Sequence[str]) -> str:
+    """Runs `ip ARGUMENTS`; returns what it printed, raises NamespaceError when it fails."""
     executable = ip_executable()
     if executable is None:
         raise NamespaceError("iproute2's `ip` is not installed")
@@ -64,28 +65,32 @@ def _run_ip(arguments: Sequence[str]) -> None:
     if completed.returncode != 0:
         output = (completed.stderr or completed.stdout).strip()
         raise NamespaceError(f"`{' '.join(command)}` exited with {completed.returncode}: {output}")
+    return completed.stdout
 
 
 class NetworkNamespace:
-    """One network namespace with multicast on its loopback. A context manager: created on entry,
-    deleted on exit (also when the block raises)."""
+    """One network namespace with multicast on its loopback (loopback_multicast=False: `lo` only up,
+    for a namespace whose multicast goes out through another interface, host_network.py). A context
+    manager: created on entry, deleted on exit (also when the block raises)."""
 
-    def __init__(self, name: Optional[str] = None) -> None:
+    def __init__(self, name: Optional[str] = None, loopback_multicast: bool = True) -> None:
         if name is None:
             name = NAME_PREFIX + uuid.uuid4().hex[: MAX_NAME_LENGTH - len(NAME_PREFIX)]
         if not name or len(name) > MAX_NAME_LENGTH or not all(c.isalnum() or c in "-_." for c in name):
             raise ValueError(f"name: {name!r}: expected at most {MAX_NAME_LENGTH} letters, digits, '-', '_' or '.'")
         self.name = name
+        self.loopback_multicast = loopback_multicast
         self.created = False
 
     def create(self) -> "NetworkNamespace":
-        _run_ip(["netns", "add", self.name])
+        run_ip(["netns", "add", self.name])
         self.created = True
         try:
-            _run_ip(["-n", self.name, "link", "set", "lo", "up"])
-            _run_ip(["-n", self.name, "link", "set", "lo", "multicast", "on"])
-            _run_ip(["-n", self.name, "route", "add", MULTICAST_ROUTE, "dev", "lo"])
-        except NamespaceError:
+            run_ip(["-n", self.name, "link", "set", "lo", "up"])
+            if self.loopback_multicast:
+                run_ip(["-n", self.name, "link", "set", "lo", "multicast", "on"])
+                run_ip(["-n", self.name, "route", "add", MULTICAST_ROUTE, "dev", "lo"])
+        except BaseException:  # also Ctrl-C: nothing half-made stays behind
             self.delete()
             raise
         return self
@@ -128,7 +133,7 @@ class NetworkNamespace:
         for pid in remaining:
             _signal(pid, signal.SIGKILL)
         try:
-            _run_ip(["netns", "delete", self.name])
+            run_ip(["netns", "delete", self.name])
         except NamespaceError:
             if os.path.exists(os.path.join("/run/netns", self.name)):
                 raise

@@ -110,6 +110,7 @@ class Child:
     argv: List[str]
     output_path: str
     vehicle: Optional[int] = None
+    host: Optional[int] = None  # with --hosts: the host namespace it runs in (host_network.py)
     process: Optional[subprocess.Popen] = None
     returncode: Optional[int] = None
     died_during_flight: bool = False
@@ -173,6 +174,7 @@ class Child:
             "name": self.name,
             "role": self.role,
             "vehicle": self.vehicle,
+            "host": self.host,
             "pid": self.pid,
             "exit_status": self.returncode,
             "exit": describe_exit(self.returncode) if self.returncode is not None else "running",
