@@ -22,11 +22,13 @@ from launcher_run import REALTIME, LauncherRun, summary_of
 from pigeonlcm import cli
 from pigeonlcm.analysis.metrics import pairwise_distances
 from pigeonlcm.runtime import host_network
+from pigeonlcm.runtime.flight_summary import hearing
 from pigeonlcm.runtime.host_network import (
     BRIDGE,
     HOST_INTERFACE,
     HostNetwork,
     check_host_count,
+    flying_on_hosts,
     host_address,
     host_of_vehicle,
     url_ttl,
@@ -75,6 +77,24 @@ def test_placement_addresses_and_ttl():
     check_host_count(8, 8)
     names = [namespace.name for namespace in [HostNetwork(64).bridge, *HostNetwork(64).hosts]]
     assert all(len(name) <= 15 and name.startswith("pigeon-") for name in names)
+
+
+def test_hearing_names_who_never_heard_whom_and_counts_the_pairs_across_hosts():
+    hosts = {"hosts": [{"host": 0, "vehicles": [0, 2]}, {"host": 1, "vehicles": [1, 3]}]}
+    everyone = {str(vehicle): {"never_heard": []} for vehicle in range(4)}
+    assert hearing(everyone, hosts) == {
+        "every_vehicle_heard_every_other": True,
+        "never_heard": {},
+        "pairs_across_hosts": 8,
+        "heard_across_hosts": 8,
+    }
+    # vehicle 1 (host 1) never heard 0 and 2 (host 0), vehicle 3 sent no telemetry at all
+    deaf = {**everyone, "1": {"never_heard": [0, 2]}, "3": {"never_heard": None}}
+    result = hearing(deaf, hosts)
+    assert result["every_vehicle_heard_every_other"] is False
+    assert result["never_heard"] == {"1": [0, 2], "3": "no telemetry"}
+    assert result["heard_across_hosts"] == 8 - 2 - 2
+    assert "pairs_across_hosts" not in hearing(everyone)  # one host
 
 
 @pytest.mark.parametrize(
@@ -207,6 +227,27 @@ def test_a_network_that_cannot_be_completed_leaves_nothing_made():
         assert _exists(network.hosts[2].name)  # not ours: left alone
 
 
+def _network_namespace_inode(path: str) -> int:
+    return os.stat(path).st_ino
+
+
+@needs_namespace
+def test_the_launcher_flies_on_host_0_and_sigterm_exits_through_the_deletion():
+    network = HostNetwork(2)
+    own = _network_namespace_inode("/proc/thread-self/ns/net")
+    previous = signal.getsignal(signal.SIGTERM)
+    with pytest.raises(SystemExit) as exit_:
+        with flying_on_hosts(network):
+            host_0 = _network_namespace_inode(os.path.join("/run/netns", network.hosts[0].name))
+            assert _network_namespace_inode("/proc/thread-self/ns/net") == host_0 != own
+            os.kill(os.getpid(), signal.SIGTERM)  # as while the summary is written, outside the flight's handler
+            time.sleep(10.0)
+    assert exit_.value.code == 128 + signal.SIGTERM
+    assert _network_namespace_inode("/proc/thread-self/ns/net") == own
+    assert not any(_exists(namespace.name) for namespace in [network.bridge, *network.hosts])
+    assert signal.getsignal(signal.SIGTERM) == (previous if previous is not None else signal.SIG_DFL)
+
+
 # -------------------------------------------------------------------------------------------------
 # The launcher on two hosts, with stand-ins for the executables (tests/launch_standins.py)
 
@@ -250,12 +291,15 @@ def test_standins_on_two_hosts_fly_where_they_were_placed_and_leave_nothing(name
 
 @needs_namespace
 @needs_messages
-def test_sigterm_on_two_hosts_stops_everyone_and_deletes_the_hosts(namespace, standin_bin, tmp_path):
+@pytest.mark.parametrize("number, status", [(signal.SIGTERM, 143), (signal.SIGINT, 130)])
+def test_sigterm_or_ctrl_c_on_two_hosts_stops_everyone_and_deletes_the_hosts(
+    namespace, standin_bin, tmp_path, number, status
+):
     run, out = _standins_on_two_hosts(namespace, standin_bin, tmp_path, "60")
     run.wait_for("every process is up: start", timeout=40)
     time.sleep(1.5)
-    run.process.send_signal(signal.SIGTERM)
-    assert run.finish(timeout=60) == 128 + signal.SIGTERM
+    run.process.send_signal(number)
+    assert run.finish(timeout=60) == status
     summary = summary_of(out)
     assert not summary["completed"] and all(p["exit_status"] == 0 for p in summary["processes"])
     _nothing_left(summary, namespace)
