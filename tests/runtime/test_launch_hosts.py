@@ -107,6 +107,7 @@ def test_hearing_names_who_never_heard_whom_and_counts_the_pairs_across_hosts():
             r"--hosts: 5: expected 1 to 4 \(at most one host per vehicle; 4 vehicles\)",
         ),
     ],
+    ids=["zero", "not-a-number", "more-hosts-than-vehicles"],
 )
 def test_a_bad_host_count_is_a_usage_error_naming_it(arguments, message, capsys, tmp_path):
     try:
