@@ -24,10 +24,11 @@ void measure(const char* name, const NetworkParameters& parameters, int vehicles
     NeighbourMessage message;
     message.send_time = now;
     message.sequence = static_cast<std::uint64_t>(round);
+    network.update_positions(positions.data());  // once per round, as the lockstep simulator does
     for (int sender = 0; sender < vehicles; ++sender) {
       message.sender = sender;
       message.state.position = positions[sender];
-      network.broadcast(message, positions.data(), now);
+      network.broadcast(message, now);
     }
     network.deliver(now, [&delivered](int, const NeighbourMessage&) { ++delivered; });
   };

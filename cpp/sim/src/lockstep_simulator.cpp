@@ -8,6 +8,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "pigeon/range_index.hpp"
+
 namespace pigeon {
 namespace {
 
@@ -30,8 +32,12 @@ const SimulationConfig& validated(const SimulationConfig& config) {
 
 }  // namespace
 
+// What a vehicle last heard from one sender. A vehicle keeps these sorted by sender, one per
+// sender it ever heard, so the law's sums run in sender order and its memory grows with what it
+// hears, not with the swarm.
 struct HeardNeighbour {
-  bool heard = false;
+  int sender = 0;
+  bool is_consensus_neighbour = false;
   std::uint64_t sequence = 0;
   double send_time = 0.0;
   KinematicState state;
@@ -49,12 +55,36 @@ struct LockstepSimulator::Vehicle {
         model_predictive(config.controller == FormationController::ModelPredictive
                              ? std::make_unique<ModelPredictiveController>(config.model_predictive)
                              : nullptr),
-        safety(config.safety_filter == SafetyFilterKind::Barrier ? config.safety : SafetyParameters()),
-        heard(static_cast<std::size_t>(config.vehicle_count)),
-        is_consensus_neighbour(static_cast<std::size_t>(config.vehicle_count), 0) {
-    neighbour_inputs.reserve(static_cast<std::size_t>(config.vehicle_count));
-    safety_neighbours.reserve(static_cast<std::size_t>(config.vehicle_count));
+        safety(config.safety_filter == SafetyFilterKind::Barrier ? config.safety : SafetyParameters()) {
     safety_obstacles.reserve(config.obstacles.size());
+  }
+  // Room for senders_expected neighbours without allocating (the heard list and what the law and
+  // the filter are given from it grow together).
+  void reserve_neighbours(std::size_t senders_expected) {
+    heard.reserve(senders_expected);
+    neighbour_inputs.reserve(senders_expected);
+    safety_neighbours.reserve(senders_expected);
+  }
+  void hear(const NeighbourMessage& message) {
+    const auto later_sender =
+        std::lower_bound(heard.begin(), heard.end(), message.sender,
+                         [](const HeardNeighbour& neighbour, int sender) { return neighbour.sender < sender; });
+    HeardNeighbour* neighbour = nullptr;
+    if (later_sender != heard.end() && later_sender->sender == message.sender) {
+      neighbour = &*later_sender;
+      if (message.sequence <= neighbour->sequence) return;  // late or duplicated
+    } else {
+      // A sender heard for the first time: allocates only beyond the room reserved so far.
+      const std::size_t position = static_cast<std::size_t>(later_sender - heard.begin());
+      if (heard.size() == heard.capacity()) reserve_neighbours(2 * heard.capacity() + 8);
+      neighbour = &*heard.insert(heard.begin() + static_cast<std::ptrdiff_t>(position), HeardNeighbour());
+      neighbour->sender = message.sender;
+      neighbour->is_consensus_neighbour =
+          std::binary_search(consensus_senders.begin(), consensus_senders.end(), message.sender);
+    }
+    neighbour->sequence = message.sequence;
+    neighbour->send_time = message.send_time;
+    neighbour->state = message.state;
   }
   QuadrotorPlant plant;
   VehicleCascade cascade;
@@ -67,8 +97,8 @@ struct LockstepSimulator::Vehicle {
   LawOutput law_output;
   SafetyOutput safety_output;
   Vector4 motor_commands = Vector4::Zero();  // N, held between 250 Hz rate-loop ticks
-  std::vector<HeardNeighbour> heard;
-  std::vector<unsigned char> is_consensus_neighbour;
+  std::vector<HeardNeighbour> heard;         // sorted by sender
+  std::vector<int> consensus_senders;        // sorted: the j with w_ij = 1
   std::vector<NeighbourInput> neighbour_inputs;
   std::vector<SafetyNeighbour> safety_neighbours;
   std::vector<SafetyObstacle> safety_obstacles;
@@ -94,13 +124,35 @@ LockstepSimulator::LockstepSimulator(const SimulationConfig& config)
     if (initial_direction.norm() < 1e-9) initial_direction = Vector2(1.0, 0.0);
     vehicle.law.reset(initial_direction);
   }
-  for (const auto& edge : config.edges) {
-    vehicles_[edge.second].is_consensus_neighbour[edge.first] = 1;
+  for (const auto& edge : config.edges) vehicles_[edge.second].consensus_senders.push_back(edge.first);
+  for (Vehicle& vehicle : vehicles_) {
+    std::sort(vehicle.consensus_senders.begin(), vehicle.consensus_senders.end());
+    vehicle.consensus_senders.erase(std::unique(vehicle.consensus_senders.begin(), vehicle.consensus_senders.end()),
+                                    vehicle.consensus_senders.end());
   }
+  reserve_neighbours_from_initial_range();
   obstacles_.update(0.0);
 }
 
 LockstepSimulator::~LockstepSimulator() = default;
+
+// Every vehicle gets room for twice the vehicles in range at the start (plus 16), so that a swarm
+// whose neighbourhoods do not grow never allocates; with an unlimited range, for all of them.
+void LockstepSimulator::reserve_neighbours_from_initial_range() {
+  const int count = config_.vehicle_count;
+  const std::size_t others = static_cast<std::size_t>(count - 1);
+  if (!std::isfinite(config_.network.range)) {
+    for (Vehicle& vehicle : vehicles_) vehicle.reserve_neighbours(others);
+    return;
+  }
+  RangeIndex initial_range(count, config_.network.range);
+  initial_range.index(config_.initial_positions.data());
+  for (int i = 0; i < count; ++i) {
+    std::size_t in_range = 0;
+    initial_range.for_each_within(i, [&in_range](int) { ++in_range; });
+    vehicles_[i].reserve_neighbours(std::min(others, 2 * in_range + 16));
+  }
+}
 
 const QuadrotorState& LockstepSimulator::vehicle_state(int vehicle) const {
   return vehicles_.at(static_cast<std::size_t>(vehicle)).plant.state();
@@ -120,9 +172,7 @@ void LockstepSimulator::run_safety_filter(int index, double now) noexcept {
   Vehicle& vehicle = vehicles_[index];
   const Vector3& own_position = vehicle.sample.kinematics.position;
   vehicle.safety_neighbours.clear();  // capacity reserved: no allocation
-  for (int j = 0; j < config_.vehicle_count; ++j) {
-    const HeardNeighbour& heard = vehicle.heard[j];
-    if (j == index || !heard.heard) continue;
+  for (const HeardNeighbour& heard : vehicle.heard) {
     SafetyNeighbour neighbour;
     neighbour.position = heard.state.position;
     neighbour.velocity = heard.state.velocity;
@@ -154,18 +204,16 @@ void LockstepSimulator::run_law(int index) noexcept {
   Vehicle& vehicle = vehicles_[index];
   const double now = time();
   vehicle.neighbour_inputs.clear();  // capacity reserved: no allocation
-  for (int j = 0; j < config_.vehicle_count; ++j) {
-    const HeardNeighbour& heard = vehicle.heard[j];
-    if (j == index || !heard.heard) continue;
+  for (const HeardNeighbour& heard : vehicle.heard) {
     const double age = now - heard.send_time;
     NeighbourInput input;
     input.is_fresh = age <= config_.neighbour_timeout;
-    input.is_consensus_neighbour = vehicle.is_consensus_neighbour[j] != 0;
+    input.is_consensus_neighbour = heard.is_consensus_neighbour;
     input.state = heard.state;
     if (!input.is_fresh) {
       input.state.position += heard.state.velocity * std::fmin(age, kMaxExtrapolation);
     }
-    input.formation_reference = formation_.reference(j, heard.send_time);
+    input.formation_reference = formation_.reference(heard.sender, heard.send_time);
     vehicle.neighbour_inputs.push_back(input);
   }
   LawInputs inputs;
@@ -207,23 +255,17 @@ void LockstepSimulator::step() noexcept {
   }
   if (step_count_ % law_divisor == 0) {
     for (int i = 0; i < count; ++i) true_positions_[i] = vehicles_[i].plant.state().position;
+    network_.update_positions(true_positions_.data());
     for (int i = 0; i < count; ++i) {
       NeighbourMessage message;
       message.sender = i;
       message.sequence = next_sequence_;
       message.send_time = now;
       message.state = vehicles_[i].cascade.state_estimate();  // what the vehicle believes, as it would send it
-      network_.broadcast(message, true_positions_.data(), now);
+      network_.broadcast(message, now);
     }
     ++next_sequence_;
-    network_.deliver(now, [this](int receiver, const NeighbourMessage& message) {
-      HeardNeighbour& heard = vehicles_[receiver].heard[message.sender];
-      if (heard.heard && message.sequence <= heard.sequence) return;  // late or duplicated
-      heard.heard = true;
-      heard.sequence = message.sequence;
-      heard.send_time = message.send_time;
-      heard.state = message.state;
-    });
+    network_.deliver(now, [this](int receiver, const NeighbourMessage& message) { vehicles_[receiver].hear(message); });
     obstacles_.update(now);
     obstacles_.fill_law_inputs(obstacle_inputs_.data());
     for (int i = 0; i < count; ++i) run_law(i);

@@ -68,6 +68,14 @@ std::string format_number(double value) {
   return stream.str();
 }
 
+// RangeIndex wants a positive finite range; with an infinite one (or an invalid one, which the
+// constructor rejects next) it is never queried.
+double indexed_range(const NetworkParameters& parameters) noexcept {
+  return parameters.range > 0.0 && std::isfinite(parameters.range) ? parameters.range : 1.0;
+}
+
+constexpr std::size_t kInitialSendersPerReceiver = 64;
+
 bool earlier(double time_a, std::uint32_t order_a, double time_b, std::uint32_t order_b) noexcept {
   if (time_a != time_b) return time_a < time_b;
   return static_cast<std::int32_t>(order_a - order_b) < 0;
@@ -112,7 +120,8 @@ NetworkModel::NetworkModel(const NetworkParameters& parameters, int vehicle_coun
       vehicle_count_(vehicle_count),
       seed_key_(mix(seed)),
       max_in_flight_per_link_(max_in_flight_per_link),
-      queue_capacity_(0) {
+      largest_queue_capacity_(0),
+      range_index_(std::max(1, vehicle_count), indexed_range(parameters)) {
   const std::string problem = validate(parameters);
   if (!problem.empty()) throw std::invalid_argument(problem);
   if (vehicle_count < 1) {
@@ -123,15 +132,18 @@ NetworkModel::NetworkModel(const NetworkParameters& parameters, int vehicle_coun
                                 ": expected an integer in [1, 65535]");
   }
   const auto vehicles = static_cast<std::size_t>(vehicle_count);
-  queue_capacity_ = (vehicles - 1) * static_cast<std::size_t>(max_in_flight_per_link);
-  if (queue_capacity_ >= 0xffffffffu || vehicles * queue_capacity_ > (std::size_t{1} << 31)) {
+  largest_queue_capacity_ = (vehicles - 1) * static_cast<std::size_t>(max_in_flight_per_link);
+  if (largest_queue_capacity_ >= 0xffffffffu || vehicles * vehicles > (std::size_t{1} << 34)) {
     throw std::invalid_argument("vehicle_count: " + std::to_string(vehicle_count) +
-                                ": expected vehicle_count^2 * max_in_flight_per_link below 2^31 (" +
+                                ": expected vehicle_count^2 below 2^34 and (vehicle_count - 1) * "
+                                "max_in_flight_per_link below 2^32 (" +
                                 std::to_string(max_in_flight_per_link) + " per link)");
   }
-  pending_.resize(vehicles * queue_capacity_);
-  merge_scratch_.resize(queue_capacity_);
+  const std::size_t initial_capacity = std::max<std::size_t>(
+      1, std::min(vehicles - 1, kInitialSendersPerReceiver) * static_cast<std::size_t>(max_in_flight_per_link));
   queues_.assign(vehicles, Queue());
+  for (Queue& queue : queues_) queue.entries.resize(initial_capacity);
+  merge_scratch_.resize(initial_capacity);
   link_in_flight_.assign(vehicles * vehicles, 0);
   link_is_bad_.assign(vehicles * vehicles, 0);
   broadcast_count_.assign(vehicles, 0);
@@ -161,14 +173,31 @@ double NetworkModel::delay_normal(std::size_t link, std::uint64_t draw_index) co
   return standard_normal(random_bits(seed_key_, kDelayStream, link, draw_index));
 }
 
+// Doubles a full queue (up to the largest it can need), unrolled from its head: allocates, but only
+// the first time a receiver has this many messages in flight.
+void NetworkModel::grow_queue(Queue& queue) noexcept {
+  const std::size_t capacity = queue.entries.size();
+  const std::size_t grown = std::min(largest_queue_capacity_, 2 * capacity);
+  std::vector<Pending> entries(grown);
+  for (std::size_t k = 0; k < capacity; ++k) {
+    const std::size_t index = queue.head + k;
+    entries[k] = queue.entries[index >= capacity ? index - capacity : index];
+  }
+  queue.entries.swap(entries);
+  queue.head = 0;
+  if (merge_scratch_.size() < grown) merge_scratch_.resize(grown);
+}
+
 void NetworkModel::enqueue(int receiver, double delivery_time, std::uint32_t body) noexcept {
   Queue& queue = queues_[receiver];
-  Pending* entries = ring(receiver);
   const std::size_t held = queue.sorted + queue.arrivals;
+  if (held == queue.entries.size()) grow_queue(queue);  // never beyond the link bounds' total
+  Pending* entries = queue.entries.data();
+  const std::size_t capacity = queue.entries.size();
   std::size_t slot = queue.head + held;
-  if (slot >= queue_capacity_) slot -= queue_capacity_;
+  if (slot >= capacity) slot -= capacity;
   if (held != 0) {
-    const std::size_t previous = slot == 0 ? queue_capacity_ - 1 : slot - 1;
+    const std::size_t previous = slot == 0 ? capacity - 1 : slot - 1;
     if (delivery_time < entries[previous].delivery_time) queue.arrivals_in_order = false;
   }
   if (queue.arrivals == 0 || delivery_time < queue.earliest_arrival) queue.earliest_arrival = delivery_time;
@@ -179,10 +208,11 @@ void NetworkModel::enqueue(int receiver, double delivery_time, std::uint32_t bod
 // Sorts the arrivals (in the scratch buffer) and merges them, from the back, behind the sorted part.
 void NetworkModel::merge_arrivals(int receiver) noexcept {
   Queue& queue = queues_[receiver];
-  Pending* entries = ring(receiver);
-  const auto physical = [this, &queue](std::size_t logical) {
+  Pending* entries = queue.entries.data();
+  const std::size_t capacity = queue.entries.size();
+  const auto physical = [&queue, capacity](std::size_t logical) {
     const std::size_t index = queue.head + logical;
-    return index >= queue_capacity_ ? index - queue_capacity_ : index;
+    return index >= capacity ? index - capacity : index;
   };
   if (!queue.arrivals_in_order) {
     Pending* scratch = merge_scratch_.data();
@@ -208,50 +238,68 @@ void NetworkModel::merge_arrivals(int receiver) noexcept {
   queue.arrivals_in_order = true;
 }
 
-void NetworkModel::broadcast(const NeighbourMessage& message, const Vector3* sender_positions, double now) noexcept {
+// One link of a broadcast found in range: loss, then the link's bound and the body pool, then the
+// queue. *body is the message's body, taken from the pool at the first link that carries it.
+void NetworkModel::offer(const NeighbourMessage& message, int receiver, std::uint64_t draw_index, double now,
+                         std::uint32_t* body) noexcept {
+  const std::size_t link = static_cast<std::size_t>(message.sender) * static_cast<std::size_t>(vehicle_count_) +
+                           static_cast<std::size_t>(receiver);
+  if (link_drops(link, draw_index)) {
+    ++counters_.lost;
+    return;
+  }
+  if (link_in_flight_[link] >= max_in_flight_per_link_) {
+    ++counters_.overflowed;
+    return;
+  }
+  if (*body == kNoBody) {
+    if (free_body_count_ == 0) {
+      ++counters_.overflowed;
+      return;
+    }
+    *body = free_bodies_[--free_body_count_];
+    bodies_[*body].message = message;
+    bodies_[*body].references = 0;
+  }
+  double delay = parameters_.latency;
+  if (parameters_.jitter > 0.0) delay = std::max(0.0, delay + parameters_.jitter * delay_normal(link, draw_index));
+  ++bodies_[*body].references;
+  ++link_in_flight_[link];
+  enqueue(receiver, now + delay, *body);
+}
+
+void NetworkModel::update_positions(const Vector3* true_positions) noexcept {
+  if (std::isfinite(parameters_.range)) range_index_.index(true_positions);
+}
+
+// Every draw of a link depends only on the link and the sender's broadcast count, and a receiver
+// gets at most one entry per broadcast, so the order in which the receivers are offered the
+// message changes nothing: the range index may visit them in any order.
+void NetworkModel::broadcast(const NeighbourMessage& message, double now) noexcept {
   const int sender = message.sender;
   if (sender < 0 || sender >= vehicle_count_ || !std::isfinite(now)) return;
   const std::uint64_t draw_index = broadcast_count_[static_cast<std::size_t>(sender)]++;
-  const bool limited_range = std::isfinite(parameters_.range);
-  const double range_squared = parameters_.range * parameters_.range;
-  const bool jittered = parameters_.jitter > 0.0;
-  const std::size_t first_link = static_cast<std::size_t>(sender) * static_cast<std::size_t>(vehicle_count_);
+  const std::uint64_t others = static_cast<std::uint64_t>(vehicle_count_ - 1);
+  counters_.sent += others;
   std::uint32_t body = kNoBody;
-  for (int receiver = 0; receiver < vehicle_count_; ++receiver) {
-    if (receiver == sender) continue;
-    ++counters_.sent;
-    if (limited_range) {
-      const bool in_range = sender_positions != nullptr &&
-                            (sender_positions[receiver] - sender_positions[sender]).squaredNorm() <= range_squared;
-      if (!in_range) {
-        ++counters_.out_of_range;
-        continue;
-      }
+  if (!std::isfinite(parameters_.range)) {
+    for (int receiver = 0; receiver < vehicle_count_; ++receiver) {
+      if (receiver != sender) offer(message, receiver, draw_index, now, &body);
     }
-    const std::size_t link = first_link + static_cast<std::size_t>(receiver);
-    if (link_drops(link, draw_index)) {
-      ++counters_.lost;
-      continue;
-    }
-    if (link_in_flight_[link] >= max_in_flight_per_link_) {
-      ++counters_.overflowed;
-      continue;
-    }
-    if (body == kNoBody) {
-      if (free_body_count_ == 0) {
-        ++counters_.overflowed;
-        continue;
-      }
-      body = free_bodies_[--free_body_count_];
-      bodies_[body].message = message;
-      bodies_[body].references = 0;
-    }
-    double delay = parameters_.latency;
-    if (jittered) delay = std::max(0.0, delay + parameters_.jitter * delay_normal(link, draw_index));
-    ++bodies_[body].references;
-    ++link_in_flight_[link];
-    enqueue(receiver, now + delay, body);
+    return;
   }
+  std::uint64_t in_range = 0;
+  range_index_.for_each_within(sender, [&](int receiver) {
+    ++in_range;
+    offer(message, receiver, draw_index, now, &body);
+  });
+  counters_.out_of_range += others - in_range;
+}
+
+void NetworkModel::broadcast(const NeighbourMessage& message, const Vector3* sender_positions, double now) noexcept {
+  update_positions(sender_positions);
+  broadcast(message, now);
+  update_positions(nullptr);  // the caller's array need not outlive the call
 }
 
 }  // namespace pigeon

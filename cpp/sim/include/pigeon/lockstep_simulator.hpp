@@ -74,6 +74,7 @@ class LockstepSimulator {
   void run_law(int vehicle) noexcept;
   void run_safety_filter(int vehicle, double now) noexcept;
   void record(SimulationRecord* record) const;
+  void reserve_neighbours_from_initial_range();
 
   SimulationConfig config_;
   FormationReference formation_;

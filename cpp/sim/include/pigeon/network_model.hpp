@@ -1,6 +1,7 @@
 // In-memory model of the vehicles' WLAN for the lockstep simulator: per-link latency, jitter,
 // i.i.d. and burst (Gilbert-Elliott) loss, and a range limit. Seeded and deterministic; storage is
-// preallocated at construction, so broadcast() and deliver() do not allocate.
+// preallocated at construction, so broadcast() and deliver() do not allocate, except when a
+// receiver holds more messages in flight than its queue has ever held (see the constructor).
 #pragma once
 
 #include <cstdint>
@@ -9,6 +10,7 @@
 #include <vector>
 
 #include "pigeon/math_types.hpp"
+#include "pigeon/range_index.hpp"
 
 namespace pigeon {
 
@@ -47,10 +49,13 @@ int in_flight_bound(const NetworkParameters& parameters, double broadcast_rate_h
 class NetworkModel {
  public:
   // max_in_flight_per_link bounds how many messages one link holds at once.
-  // Preallocates vehicle_count * (vehicle_count - 1) * max_in_flight_per_link slots of 16 bytes
-  // (1000 vehicles, 8 per link: 128 MB) plus 2 * (max_in_flight_per_link + 1) message bodies per
-  // vehicle. Throws std::invalid_argument for invalid parameters, vehicle_count < 1 or
-  // max_in_flight_per_link outside [1, 65535].
+  // Preallocates per receiver a queue of min(vehicle_count - 1, 64) * max_in_flight_per_link slots
+  // of 16 bytes, doubled (up to (vehicle_count - 1) * max_in_flight_per_link) the first time more
+  // than that are in flight to it: a range-limited swarm keeps queues proportional to the senders
+  // in range, a complete one reaches N^2 slots (1000 vehicles, 8 per link: 128 MB). Plus 3 bytes of
+  // link state per ordered pair (touched only for links in range), 2 * (max_in_flight_per_link + 1)
+  // message bodies per vehicle and the range index. Throws std::invalid_argument for invalid
+  // parameters, vehicle_count < 1 or max_in_flight_per_link outside [1, 65535].
   NetworkModel(const NetworkParameters& parameters, int vehicle_count, std::uint64_t seed,
                int max_in_flight_per_link = 8);
 
@@ -68,6 +73,13 @@ class NetworkModel {
   // order in which different senders broadcast within a step. A link's burst state advances once
   // per in-range message on it.
   void broadcast(const NeighbourMessage& message, const Vector3* sender_positions, double now) noexcept;
+
+  // The same for many broadcasts over the same positions: index them once (the array must stay
+  // valid and unchanged until the next update_positions), then broadcast without them. The range
+  // test then costs what the receivers near the sender cost, not vehicle_count; the counters count
+  // the same (sent: vehicle_count - 1 per broadcast, out_of_range: those not near).
+  void update_positions(const Vector3* true_positions) noexcept;
+  void broadcast(const NeighbourMessage& message, double now) noexcept;
 
   // Calls on_delivery(receiver, message) for every message due at or before now, receiver by
   // receiver in increasing index, each receiver's in order of delivery time (equal times in the
@@ -90,7 +102,7 @@ class NetworkModel {
     NeighbourMessage message;
     std::uint32_t references = 0;  // links still holding it
   };
-  // A receiver's ring of queue_capacity_ slots from head: `sorted` entries in delivery order, then
+  // A receiver's ring of entries.size() slots from head: `sorted` entries in delivery order, then
   // `arrivals` appended by broadcast() since, sorted and merged in only when one of them could be due
   // (or at once when they arrived in order, the case without jitter).
   struct Queue {
@@ -100,12 +112,13 @@ class NetworkModel {
     std::uint32_t next_order = 0;
     double earliest_arrival = 0.0;
     bool arrivals_in_order = true;
+    std::vector<Pending> entries;
   };
 
-  Pending* ring(int receiver) noexcept {
-    return pending_.data() + static_cast<std::size_t>(receiver) * queue_capacity_;
-  }
   void merge_arrivals(int receiver) noexcept;
+  void grow_queue(Queue& queue) noexcept;
+  void offer(const NeighbourMessage& message, int receiver, std::uint64_t draw_index, double now,
+             std::uint32_t* body) noexcept;
   void enqueue(int receiver, double delivery_time, std::uint32_t body) noexcept;
   bool link_drops(std::size_t link, std::uint64_t draw_index) noexcept;
   double delay_normal(std::size_t link, std::uint64_t draw_index) const noexcept;
@@ -114,10 +127,10 @@ class NetworkModel {
   int vehicle_count_;
   std::uint64_t seed_key_;
   int max_in_flight_per_link_;
-  std::size_t queue_capacity_;          // per receiver: (vehicle_count - 1) * per-link bound
-  std::vector<Pending> pending_;        // vehicle_count * queue_capacity_
-  std::vector<Pending> merge_scratch_;  // queue_capacity_
+  std::size_t largest_queue_capacity_;  // per receiver: (vehicle_count - 1) * per-link bound
+  std::vector<Pending> merge_scratch_;  // as large as the largest queue
   std::vector<Queue> queues_;
+  RangeIndex range_index_;                      // used only when the range is finite
   std::vector<std::uint16_t> link_in_flight_;   // [sender * vehicle_count + receiver]
   std::vector<unsigned char> link_is_bad_;      // Gilbert-Elliott state, same indexing
   std::vector<std::uint64_t> broadcast_count_;  // per sender
@@ -132,11 +145,12 @@ void NetworkModel::deliver(double now, Callback&& on_delivery) noexcept {
   for (int receiver = 0; receiver < vehicle_count_; ++receiver) {
     Queue& queue = queues_[receiver];
     if (queue.arrivals != 0 && (queue.arrivals_in_order || queue.earliest_arrival <= now)) merge_arrivals(receiver);
-    const Pending* entries = ring(receiver);
+    const Pending* entries = queue.entries.data();
+    const std::size_t capacity = queue.entries.size();
     while (queue.sorted != 0) {
       const Pending due = entries[queue.head];
       if (!(due.delivery_time <= now)) break;
-      if (++queue.head == queue_capacity_) queue.head = 0;
+      if (++queue.head == capacity) queue.head = 0;
       --queue.sorted;
       Body& body = bodies_[due.body];
       --link_in_flight_[static_cast<std::size_t>(body.message.sender) * vehicle_count_ + receiver];
