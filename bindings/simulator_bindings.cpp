@@ -26,6 +26,7 @@ py::dict record_to_dict(const SimulationRecord& record) {
   const auto obstacles = static_cast<py::ssize_t>(record.obstacle_count);
   py::dict result;
   result["times"] = shaped(record.times, {samples});
+  result["recorded_vehicles"] = shaped(record.recorded_vehicles, {vehicles});
   result["positions"] = shaped(record.positions, {samples, vehicles, 3});
   result["velocities"] = shaped(record.velocities, {samples, vehicles, 3});
   result["roll_pitch_yaw"] = shaped(record.roll_pitch_yaw, {samples, vehicles, 3});
@@ -223,6 +224,7 @@ void register_simulator(py::module_& module) {
       .def_readwrite("duration", &SimulationConfig::duration)
       .def_readwrite("physics_rate_hz", &SimulationConfig::physics_rate_hz)
       .def_readwrite("record_rate_hz", &SimulationConfig::record_rate_hz)
+      .def_readwrite("threads", &SimulationConfig::threads)
       .def_readwrite("seed", &SimulationConfig::seed)
       .def_readwrite("neighbour_timeout", &SimulationConfig::neighbour_timeout)
       .def_readwrite("formation", &SimulationConfig::formation)
@@ -239,6 +241,7 @@ void register_simulator(py::module_& module) {
       .def_readwrite("network", &SimulationConfig::network);
   def_sequence_property(config, "initial_yaws", &SimulationConfig::initial_yaws);
   def_sequence_property(config, "edges", &SimulationConfig::edges);
+  def_sequence_property(config, "recorded_vehicles", &SimulationConfig::recorded_vehicles);
   def_sequence_property(config, "obstacles", &SimulationConfig::obstacles);
   module.def(
       "validate_simulation_config", [](const SimulationConfig& c) { return validate(c); },

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "pigeon/range_index.hpp"
+#include "pigeon/step_thread_pool.hpp"
 
 namespace pigeon {
 namespace {
@@ -131,6 +132,8 @@ LockstepSimulator::LockstepSimulator(const SimulationConfig& config)
                                     vehicle.consensus_senders.end());
   }
   reserve_neighbours_from_initial_range();
+  const int threads = std::min(config.threads, config.vehicle_count);
+  if (threads > 1) pool_ = std::make_unique<StepThreadPool>(threads);
   obstacles_.update(0.0);
 }
 
@@ -239,48 +242,72 @@ void LockstepSimulator::run_law(int index) noexcept {
   vehicle.cascade.set_acceleration_command(vehicle.law_output.acceleration);
 }
 
+template <typename Work>
+void LockstepSimulator::for_each_vehicle(Work& work) noexcept {
+  if (pool_) {
+    pool_->run(config_.vehicle_count, work);
+  } else {
+    work(0, config_.vehicle_count);
+  }
+}
+
+// Per vehicle, the loops due in a step touch only that vehicle (its sensors, cascade, law, plant),
+// so they run on the pool's threads in any split; what couples the vehicles (the network, the
+// obstacles' motion, the wind) runs on the caller's thread in between, in vehicle order.
 void LockstepSimulator::step() noexcept {
   const int rate = config_.physics_rate_hz;
-  const std::uint64_t rate_divisor = static_cast<std::uint64_t>(rate / kRateLoopHz);
-  const std::uint64_t attitude_divisor = static_cast<std::uint64_t>(rate / kAttitudeLoopHz);
-  const std::uint64_t law_divisor = static_cast<std::uint64_t>(rate / kLawLoopHz);
+  const bool rate_due = step_count_ % static_cast<std::uint64_t>(rate / kRateLoopHz) == 0;
+  const bool attitude_due = step_count_ % static_cast<std::uint64_t>(rate / kAttitudeLoopHz) == 0;
+  const bool law_due = step_count_ % static_cast<std::uint64_t>(rate / kLawLoopHz) == 0;
   const double now = time();
   const int count = config_.vehicle_count;
+  const double dt = 1.0 / rate;
+  const Vector3 wind = wind_.step(dt);  // its draws depend on nothing the vehicles do
 
-  if (step_count_ % rate_divisor == 0) {
-    for (Vehicle& vehicle : vehicles_) {
+  auto sense = [this](int begin, int end) {
+    for (int i = begin; i < end; ++i) {
+      Vehicle& vehicle = vehicles_[i];
       vehicle.sample = vehicle.sensors.sample(vehicle.plant.state(), 1.0 / kRateLoopHz);
       vehicle.cascade.update_state_estimate(vehicle.sample, 1.0 / kRateLoopHz);
     }
-  }
-  if (step_count_ % law_divisor == 0) {
-    for (int i = 0; i < count; ++i) true_positions_[i] = vehicles_[i].plant.state().position;
-    network_.update_positions(true_positions_.data());
-    for (int i = 0; i < count; ++i) {
-      NeighbourMessage message;
-      message.sender = i;
-      message.sequence = next_sequence_;
-      message.send_time = now;
-      message.state = vehicles_[i].cascade.state_estimate();  // what the vehicle believes, as it would send it
-      network_.broadcast(message, now);
+  };
+  auto actuate = [this, rate_due, attitude_due, &wind, dt](int begin, int end) {
+    for (int i = begin; i < end; ++i) {
+      Vehicle& vehicle = vehicles_[i];
+      if (attitude_due) vehicle.cascade.update_attitude(vehicle.sample, 1.0 / kAttitudeLoopHz);
+      if (rate_due) vehicle.motor_commands = vehicle.cascade.update_rate(vehicle.sample, 1.0 / kRateLoopHz);
+      vehicle.plant.step(vehicle.motor_commands, wind, dt);
     }
-    ++next_sequence_;
-    network_.deliver(now, [this](int receiver, const NeighbourMessage& message) { vehicles_[receiver].hear(message); });
-    obstacles_.update(now);
-    obstacles_.fill_law_inputs(obstacle_inputs_.data());
-    for (int i = 0; i < count; ++i) run_law(i);
+  };
+  if (!law_due) {
+    auto sense_and_actuate = [&](int begin, int end) {
+      if (rate_due) sense(begin, end);
+      actuate(begin, end);
+    };
+    for_each_vehicle(sense_and_actuate);
+    ++step_count_;
+    return;
   }
-  if (step_count_ % attitude_divisor == 0) {
-    for (Vehicle& vehicle : vehicles_) vehicle.cascade.update_attitude(vehicle.sample, 1.0 / kAttitudeLoopHz);
+  if (rate_due) for_each_vehicle(sense);
+  for (int i = 0; i < count; ++i) true_positions_[i] = vehicles_[i].plant.state().position;
+  network_.update_positions(true_positions_.data());
+  for (int i = 0; i < count; ++i) {
+    NeighbourMessage message;
+    message.sender = i;
+    message.sequence = next_sequence_;
+    message.send_time = now;
+    message.state = vehicles_[i].cascade.state_estimate();  // what the vehicle believes, as it would send it
+    network_.broadcast(message, now);
   }
-  const double dt = 1.0 / rate;
-  const Vector3 wind = wind_.step(dt);
-  for (Vehicle& vehicle : vehicles_) {
-    if (step_count_ % rate_divisor == 0) {
-      vehicle.motor_commands = vehicle.cascade.update_rate(vehicle.sample, 1.0 / kRateLoopHz);
-    }
-    vehicle.plant.step(vehicle.motor_commands, wind, dt);
-  }
+  ++next_sequence_;
+  network_.deliver(now, [this](int receiver, const NeighbourMessage& message) { vehicles_[receiver].hear(message); });
+  obstacles_.update(now);
+  obstacles_.fill_law_inputs(obstacle_inputs_.data());
+  auto law = [this](int begin, int end) {
+    for (int i = begin; i < end; ++i) run_law(i);
+  };
+  for_each_vehicle(law);
+  for_each_vehicle(actuate);
   ++step_count_;
 }
 
@@ -288,7 +315,7 @@ void LockstepSimulator::record(SimulationRecord* record) const {
   const double now = time();
   record->times.push_back(now);
   const int obstacle_count = obstacles_.count();
-  for (int i = 0; i < config_.vehicle_count; ++i) {
+  for (const int i : record->recorded_vehicles) {
     const Vehicle& vehicle = vehicles_[i];
     const QuadrotorState& state = vehicle.plant.state();
     const Vector3 attitude = euler_angles_from_quaternion(state.attitude);
@@ -318,13 +345,18 @@ void LockstepSimulator::record(SimulationRecord* record) const {
 SimulationRecord LockstepSimulator::run(const std::function<bool(double)>& progress, double progress_interval) {
   const auto wall_start = std::chrono::steady_clock::now();
   SimulationRecord result;
-  result.vehicle_count = config_.vehicle_count;
+  result.recorded_vehicles = config_.recorded_vehicles;
+  if (result.recorded_vehicles.empty()) {
+    result.recorded_vehicles.resize(static_cast<std::size_t>(config_.vehicle_count));
+    for (int i = 0; i < config_.vehicle_count; ++i) result.recorded_vehicles[i] = i;
+  }
+  result.vehicle_count = static_cast<int>(result.recorded_vehicles.size());
   result.obstacle_count = obstacles_.count();
   const std::uint64_t total_steps =
       static_cast<std::uint64_t>(std::llround(config_.duration * config_.physics_rate_hz));
   const std::uint64_t record_divisor = static_cast<std::uint64_t>(config_.physics_rate_hz / config_.record_rate_hz);
   const std::size_t samples = static_cast<std::size_t>(total_steps / record_divisor + 2);
-  const std::size_t vehicles = static_cast<std::size_t>(config_.vehicle_count);
+  const std::size_t vehicles = result.recorded_vehicles.size();
   result.times.reserve(samples);
   for (auto* series : {&result.positions, &result.velocities, &result.roll_pitch_yaw, &result.reference_positions,
                        &result.commanded_accelerations}) {

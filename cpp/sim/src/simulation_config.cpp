@@ -51,6 +51,18 @@ std::string validate(const SimulationConfig& config) {
             << config.physics_rate_hz << ")";
     return message.str();
   }
+  if (config.threads < 1 || config.threads > 64) {
+    message << "threads: " << config.threads << ": expected 1 to 64";
+    return message.str();
+  }
+  for (std::size_t k = 0; k < config.recorded_vehicles.size(); ++k) {
+    const int vehicle = config.recorded_vehicles[k];
+    if (vehicle < 0 || vehicle >= config.vehicle_count || (k > 0 && vehicle <= config.recorded_vehicles[k - 1])) {
+      message << "recorded_vehicles: " << vehicle << " at position " << k
+              << ": expected increasing vehicle indices in [0, " << config.vehicle_count << ")";
+      return message.str();
+    }
+  }
   if (!(std::isfinite(config.neighbour_timeout) && config.neighbour_timeout > 0.0)) {
     message << "neighbour_timeout: " << config.neighbour_timeout << ": expected a positive number of seconds";
     return message.str();

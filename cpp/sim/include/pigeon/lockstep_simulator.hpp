@@ -23,9 +23,13 @@
 
 namespace pigeon {
 
-// What one recorded sample holds, row-major per vehicle / obstacle.
+class StepThreadPool;
+
+// What one recorded sample holds, row-major per vehicle / obstacle; N is the number of vehicles
+// recorded (config.recorded_vehicles, or every vehicle).
 struct SimulationRecord {
-  int vehicle_count = 0;
+  int vehicle_count = 0;               // N, the vehicles recorded
+  std::vector<int> recorded_vehicles;  // N: their indices in the swarm, increasing
   int obstacle_count = 0;
   std::vector<double> times;                    // T
   std::vector<double> positions;                // T x N x 3, ground truth
@@ -75,6 +79,8 @@ class LockstepSimulator {
   void run_safety_filter(int vehicle, double now) noexcept;
   void record(SimulationRecord* record) const;
   void reserve_neighbours_from_initial_range();
+  template <typename Work>
+  void for_each_vehicle(Work& work) noexcept;
 
   SimulationConfig config_;
   FormationReference formation_;
@@ -86,6 +92,7 @@ class LockstepSimulator {
   std::vector<Vector3> true_positions_;
   std::uint64_t step_count_ = 0;
   std::uint64_t next_sequence_ = 0;
+  std::unique_ptr<StepThreadPool> pool_;  // only with config.threads > 1
 };
 
 }  // namespace pigeon

@@ -32,6 +32,11 @@ struct SimulationConfig {
   double duration = 60.0;                  // s
   int physics_rate_hz = 1000;              // a multiple of 500
   int record_rate_hz = 50;                 // divides physics_rate_hz
+  // Which vehicles run() records, in increasing order; empty: every vehicle.
+  std::vector<int> recorded_vehicles;
+  // Threads of the lockstep step (1 to 64; more than vehicle_count run as vehicle_count): the
+  // result is the same for any number.
+  int threads = 1;
   std::uint64_t seed = 1;
   // A neighbour silent for longer leaves the consensus sum; it is still avoided at its position
   // extrapolated from the last message.
