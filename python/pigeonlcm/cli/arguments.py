@@ -30,6 +30,19 @@ def seed_argument(text: str) -> int:
     return value
 
 
+def threads_argument(text: str):
+    """argparse type of a --threads option: 1 to 64, or auto."""
+    if text == "auto":
+        return "auto"
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r}: expected an integer in [1, 64] or auto") from None
+    if not 1 <= value <= 64:
+        raise argparse.ArgumentTypeError(f"{text!r}: expected an integer in [1, 64] or auto")
+    return value
+
+
 def check_output_directory(directory: str) -> None:
     """UsageError when directory exists and is not a directory (call before any work)."""
     if os.path.exists(directory) and not os.path.isdir(directory):

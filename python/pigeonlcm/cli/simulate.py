@@ -19,6 +19,7 @@ from pigeonlcm.cli.arguments import (
     check_output_directory,
     seed_argument,
     staged_output_directory,
+    threads_argument,
 )
 from pigeonlcm.cli.progress import ProgressBar
 from pigeonlcm.scenario import Scenario, ScenarioError
@@ -42,6 +43,12 @@ def register(subparsers, name: str) -> None:
         "--mcap",
         action="store_true",
         help="also write run.mcap (the 3-D scene, transforms and metrics for Foxglove/Lichtblick, docs/viewers.md)",
+    )
+    parser.add_argument(
+        "--threads",
+        type=threads_argument,
+        default=None,
+        help="threads of the lockstep step: 1 to 64 or auto (overrides the scenario's threads; same result)",
     )
     add_safety_argument(parser)
     parser.set_defaults(func=run)
@@ -106,7 +113,7 @@ def run(args: argparse.Namespace) -> int:
     check_output_directory(directory)
     bar = None if args.quiet else ProgressBar(scenario.duration_s, label=scenario.name)
     try:
-        result = simulate(scenario, seed=args.seed, progress=bar, safety=args.safety)
+        result = simulate(scenario, seed=args.seed, progress=bar, safety=args.safety, threads=args.threads)
     except ScenarioError as error:
         raise UsageError(f"{args.scenario}: {error}") from None
     if bar is not None:

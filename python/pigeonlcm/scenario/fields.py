@@ -128,6 +128,8 @@ TOP_LEVEL_FIELDS = (
     "duration_s",
     "physics_rate_hz",
     "record_rate_hz",
+    "record_vehicles",
+    "threads",
     "seed",
     "vehicles",
     "formation",

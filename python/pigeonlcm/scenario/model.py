@@ -55,6 +55,8 @@ class Scenario:
     safety: SafetySpec = field(default_factory=SafetySpec)
     physics_rate_hz: int = DEFAULT_PHYSICS_RATE_HZ
     record_rate_hz: int = DEFAULT_RECORD_RATE_HZ
+    record_vehicles: Optional[Tuple[int, ...]] = None  # None: every vehicle is recorded
+    threads: Union[int, str] = 1  # the lockstep step's threads, or "auto"; never changes the result
     seed: int = DEFAULT_SEED
     description: str = ""
 

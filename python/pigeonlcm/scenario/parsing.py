@@ -32,6 +32,7 @@ from pigeonlcm.scenario.fields import (
     positive_number,
     probability,
 )
+from pigeonlcm.scenario.run_options import parse_record_vehicles, parse_threads, run_options_to_dict
 from pigeonlcm.scenario.safety import parse_safety, safety_to_dict
 from pigeonlcm.scenario.schema import (
     MISSING,
@@ -97,6 +98,7 @@ def scenario_fields(data: Any, default_name: str) -> Dict[str, Any]:
     if physics_rate % record_rate != 0:
         raise ScenarioError("record_rate_hz", record_rate, f"a divisor of physics_rate_hz ({physics_rate})")
     seed = top.take("seed", integer(minimum=0, maximum=2**63 - 1), DEFAULT_SEED)
+    threads = top.take("threads", parse_threads, 1)
 
     vehicles = MappingReader(
         top.take("vehicles", _identity("a mapping with count and initial_positions")),
@@ -104,6 +106,9 @@ def scenario_fields(data: Any, default_name: str) -> Dict[str, Any]:
         ("count", "initial_positions", "initial_yaws_rad"),
     )
     count = vehicles.take("count", integer(minimum=1))
+    record_vehicles = parse_record_vehicles(
+        top.take("record_vehicles", _identity("a list of vehicle indices"), None), count
+    )
     initial_positions = vehicles.take(
         "initial_positions", matrix_rows(3, count, "one [x, y, z] per vehicle, vehicles.count", "m"), None
     )
@@ -152,6 +157,8 @@ def scenario_fields(data: Any, default_name: str) -> Dict[str, Any]:
         safety=safety,
         physics_rate_hz=physics_rate,
         record_rate_hz=record_rate,
+        record_vehicles=record_vehicles,
+        threads=threads,
         seed=seed,
     )
 
@@ -445,6 +452,8 @@ def scenario_to_dict(scenario: Any) -> Dict[str, Any]:
         "wind": _plain(dict(scenario.wind)),
         "network": _plain(dataclasses.asdict(scenario.network)),
     }
+    # How the run is made, written only when not the default (scenarios written before stay the same).
+    result.update(run_options_to_dict(scenario.record_vehicles, scenario.threads))
     if scenario.gains_tuned is not None:
         result["gains_tuned"] = _plain(dict(scenario.gains_tuned))
     safety = safety_to_dict(scenario.safety)

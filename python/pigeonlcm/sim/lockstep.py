@@ -17,6 +17,7 @@ import numpy as np
 from pigeonlcm.analysis.metrics import compute_metrics, formation_error, safety_metrics
 from pigeonlcm.scenario import Scenario, ScenarioError
 from pigeonlcm.scenario.fields import SENSOR_PROFILES
+from pigeonlcm.scenario.run_options import Threads, parse_threads, resolve_threads
 
 ProgressCallback = Callable[[float], Optional[bool]]
 ScenarioLike = Union[Scenario, Mapping[str, Any], str, "os.PathLike[str]"]
@@ -69,6 +70,9 @@ class SimulationResult:
     safety_corrections: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
     safety_relaxed: np.ndarray = field(default_factory=lambda: np.zeros((0, 0), dtype=np.int64))
     safety_totals: Dict[str, float] = field(default_factory=dict)
+    # Which vehicles the arrays hold (the scenario's record_vehicles); empty when the result comes
+    # from elsewhere without it, then every vehicle in order.
+    recorded_vehicles: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
     network: Dict[str, int] = field(default_factory=dict)
     rejected_law_inputs: int = 0
     wall_time_seconds: float = 0.0
@@ -176,6 +180,8 @@ def to_simulation_config(scenario: Scenario, seed: Optional[int] = None):
     config.duration = float(scenario.duration_s)
     config.physics_rate_hz = scenario.physics_rate_hz
     config.record_rate_hz = scenario.record_rate_hz
+    config.recorded_vehicles = list(scenario.record_vehicles or [])
+    config.threads = resolve_threads(scenario.threads)
     config.seed = seed
 
     formation = core.FormationDescription()
@@ -362,16 +368,22 @@ def simulate(
     progress: Optional[ProgressCallback] = None,
     progress_interval: float = 0.5,
     safety: Optional[str] = None,
+    threads: Optional[Threads] = None,
 ) -> SimulationResult:
     """Runs scenario (a Scenario, a mapping as in YAML, or a YAML path) in the lockstep simulator.
 
     seed overrides the scenario's seed (it also draws the seeded initial spread). progress(t) is
     called about every progress_interval simulated seconds; returning False stops the run early
     (the result then has completed=False). safety ("none" or "barrier") overrides the scenario's
-    safety.filter. Invalid scenarios raise ScenarioError, a ValueError naming the field."""
+    safety.filter; threads (1 to 64 or "auto") the scenario's threads, which never change the result.
+    With the scenario's record_vehicles set, the arrays and the metrics cover those vehicles only
+    (result.recorded_vehicles says which). Invalid scenarios raise ScenarioError, a ValueError
+    naming the field."""
     checked = as_scenario(scenario)
     if safety is not None:
         checked = dataclasses.replace(checked, safety=checked.safety.with_filter(safety))
+    if threads is not None:
+        checked = dataclasses.replace(checked, threads=parse_threads(threads))
     run_seed = checked.seed if seed is None else _check_seed(seed)
     config = to_simulation_config(checked, run_seed)
     validate_config(config)
@@ -392,7 +404,8 @@ def simulate(
         return keep_going
 
     record = simulator.run(on_progress if progress is not None else None, float(progress_interval))
-    vehicle_count, obstacle_count = checked.vehicle_count, len(checked.obstacles)
+    recorded_vehicles = np.asarray(record["recorded_vehicles"], dtype=np.int64)
+    vehicle_count, obstacle_count = len(recorded_vehicles), len(checked.obstacles)
     arrays: Dict[str, Any] = {name: np.asarray(record[name]) for name in RECORD_ARRAYS}
     sample_count = len(arrays["times"])
     arrays["obstacle_centres"] = arrays["obstacle_centres"].reshape(sample_count, obstacle_count, 3)
@@ -401,6 +414,7 @@ def simulate(
         scenario=checked,
         seed=run_seed,
         **arrays,
+        recorded_vehicles=recorded_vehicles,
         safety_totals={key: value for key, value in dict(record.get("safety_totals", {})).items()},
         network={key: int(value) for key, value in dict(record.get("network", {})).items()},
         rejected_law_inputs=int(record.get("rejected_law_inputs", 0)),
