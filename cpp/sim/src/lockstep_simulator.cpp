@@ -14,6 +14,9 @@
 namespace pigeon {
 namespace {
 
+// The lockstep step uses at most vehicle_count / this many threads.
+constexpr int kVehiclesPerThreadAtLeast = 8;
+
 // Extrapolating a silent neighbour further than this is guesswork, not avoidance.
 constexpr double kMaxExtrapolation = 1.0;  // s
 
@@ -132,7 +135,9 @@ LockstepSimulator::LockstepSimulator(const SimulationConfig& config)
                                     vehicle.consensus_senders.end());
   }
   reserve_neighbours_from_initial_range();
-  const int threads = std::min(config.threads, config.vehicle_count);
+  // Below a few vehicles per thread, handing the parts over costs more than the parts (the result
+  // is the same either way).
+  const int threads = std::min(config.threads, std::max(1, config.vehicle_count / kVehiclesPerThreadAtLeast));
   if (threads > 1) pool_ = std::make_unique<StepThreadPool>(threads);
   obstacles_.update(0.0);
 }

@@ -34,8 +34,8 @@ struct SimulationConfig {
   int record_rate_hz = 50;                 // divides physics_rate_hz
   // Which vehicles run() records, in increasing order; empty: every vehicle.
   std::vector<int> recorded_vehicles;
-  // Threads of the lockstep step (1 to 64; more than vehicle_count run as vehicle_count): the
-  // result is the same for any number.
+  // Threads of the lockstep step (1 to 64; at most one per 8 vehicles is used): the result is the
+  // same for any number.
   int threads = 1;
   std::uint64_t seed = 1;
   // A neighbour silent for longer leaves the consensus sum; it is still avoided at its position
