@@ -8,8 +8,14 @@
 #include <limits>
 #include <stdexcept>
 
+#include "pigeon/range_index.hpp"
+#include "pigeon/step_thread_pool.hpp"
+
 namespace pigeon {
 namespace {
+
+// The lockstep step uses at most vehicle_count / this many threads.
+constexpr int kVehiclesPerThreadAtLeast = 8;
 
 // Extrapolating a silent neighbour further than this is guesswork, not avoidance.
 constexpr double kMaxExtrapolation = 1.0;  // s
@@ -30,8 +36,12 @@ const SimulationConfig& validated(const SimulationConfig& config) {
 
 }  // namespace
 
+// What a vehicle last heard from one sender. A vehicle keeps these sorted by sender, one per
+// sender it ever heard, so the law's sums run in sender order and its memory grows with what it
+// hears, not with the swarm.
 struct HeardNeighbour {
-  bool heard = false;
+  int sender = 0;
+  bool is_consensus_neighbour = false;
   std::uint64_t sequence = 0;
   double send_time = 0.0;
   KinematicState state;
@@ -49,12 +59,36 @@ struct LockstepSimulator::Vehicle {
         model_predictive(config.controller == FormationController::ModelPredictive
                              ? std::make_unique<ModelPredictiveController>(config.model_predictive)
                              : nullptr),
-        safety(config.safety_filter == SafetyFilterKind::Barrier ? config.safety : SafetyParameters()),
-        heard(static_cast<std::size_t>(config.vehicle_count)),
-        is_consensus_neighbour(static_cast<std::size_t>(config.vehicle_count), 0) {
-    neighbour_inputs.reserve(static_cast<std::size_t>(config.vehicle_count));
-    safety_neighbours.reserve(static_cast<std::size_t>(config.vehicle_count));
+        safety(config.safety_filter == SafetyFilterKind::Barrier ? config.safety : SafetyParameters()) {
     safety_obstacles.reserve(config.obstacles.size());
+  }
+  // Room for senders_expected neighbours without allocating (the heard list and what the law and
+  // the filter are given from it grow together).
+  void reserve_neighbours(std::size_t senders_expected) {
+    heard.reserve(senders_expected);
+    neighbour_inputs.reserve(senders_expected);
+    safety_neighbours.reserve(senders_expected);
+  }
+  void hear(const NeighbourMessage& message) {
+    const auto later_sender =
+        std::lower_bound(heard.begin(), heard.end(), message.sender,
+                         [](const HeardNeighbour& neighbour, int sender) { return neighbour.sender < sender; });
+    HeardNeighbour* neighbour = nullptr;
+    if (later_sender != heard.end() && later_sender->sender == message.sender) {
+      neighbour = &*later_sender;
+      if (message.sequence <= neighbour->sequence) return;  // late or duplicated
+    } else {
+      // A sender heard for the first time: allocates only beyond the room reserved so far.
+      const std::size_t position = static_cast<std::size_t>(later_sender - heard.begin());
+      if (heard.size() == heard.capacity()) reserve_neighbours(2 * heard.capacity() + 8);
+      neighbour = &*heard.insert(heard.begin() + static_cast<std::ptrdiff_t>(position), HeardNeighbour());
+      neighbour->sender = message.sender;
+      neighbour->is_consensus_neighbour =
+          std::binary_search(consensus_senders.begin(), consensus_senders.end(), message.sender);
+    }
+    neighbour->sequence = message.sequence;
+    neighbour->send_time = message.send_time;
+    neighbour->state = message.state;
   }
   QuadrotorPlant plant;
   VehicleCascade cascade;
@@ -67,8 +101,8 @@ struct LockstepSimulator::Vehicle {
   LawOutput law_output;
   SafetyOutput safety_output;
   Vector4 motor_commands = Vector4::Zero();  // N, held between 250 Hz rate-loop ticks
-  std::vector<HeardNeighbour> heard;
-  std::vector<unsigned char> is_consensus_neighbour;
+  std::vector<HeardNeighbour> heard;         // sorted by sender
+  std::vector<int> consensus_senders;        // sorted: the j with w_ij = 1
   std::vector<NeighbourInput> neighbour_inputs;
   std::vector<SafetyNeighbour> safety_neighbours;
   std::vector<SafetyObstacle> safety_obstacles;
@@ -94,13 +128,39 @@ LockstepSimulator::LockstepSimulator(const SimulationConfig& config)
     if (initial_direction.norm() < 1e-9) initial_direction = Vector2(1.0, 0.0);
     vehicle.law.reset(initial_direction);
   }
-  for (const auto& edge : config.edges) {
-    vehicles_[edge.second].is_consensus_neighbour[edge.first] = 1;
+  for (const auto& edge : config.edges) vehicles_[edge.second].consensus_senders.push_back(edge.first);
+  for (Vehicle& vehicle : vehicles_) {
+    std::sort(vehicle.consensus_senders.begin(), vehicle.consensus_senders.end());
+    vehicle.consensus_senders.erase(std::unique(vehicle.consensus_senders.begin(), vehicle.consensus_senders.end()),
+                                    vehicle.consensus_senders.end());
   }
+  reserve_neighbours_from_initial_range();
+  // Below a few vehicles per thread, handing the parts over costs more than the parts (the result
+  // is the same either way).
+  const int threads = std::min(config.threads, std::max(1, config.vehicle_count / kVehiclesPerThreadAtLeast));
+  if (threads > 1) pool_ = std::make_unique<StepThreadPool>(threads);
   obstacles_.update(0.0);
 }
 
 LockstepSimulator::~LockstepSimulator() = default;
+
+// Every vehicle gets room for twice the vehicles in range at the start (plus 16), so that a swarm
+// whose neighbourhoods do not grow never allocates; with an unlimited range, for all of them.
+void LockstepSimulator::reserve_neighbours_from_initial_range() {
+  const int count = config_.vehicle_count;
+  const std::size_t others = static_cast<std::size_t>(count - 1);
+  if (!std::isfinite(config_.network.range)) {
+    for (Vehicle& vehicle : vehicles_) vehicle.reserve_neighbours(others);
+    return;
+  }
+  RangeIndex initial_range(count, config_.network.range);
+  initial_range.index(config_.initial_positions.data());
+  for (int i = 0; i < count; ++i) {
+    std::size_t in_range = 0;
+    initial_range.for_each_within(i, [&in_range](int) { ++in_range; });
+    vehicles_[i].reserve_neighbours(std::min(others, 2 * in_range + 16));
+  }
+}
 
 const QuadrotorState& LockstepSimulator::vehicle_state(int vehicle) const {
   return vehicles_.at(static_cast<std::size_t>(vehicle)).plant.state();
@@ -120,9 +180,7 @@ void LockstepSimulator::run_safety_filter(int index, double now) noexcept {
   Vehicle& vehicle = vehicles_[index];
   const Vector3& own_position = vehicle.sample.kinematics.position;
   vehicle.safety_neighbours.clear();  // capacity reserved: no allocation
-  for (int j = 0; j < config_.vehicle_count; ++j) {
-    const HeardNeighbour& heard = vehicle.heard[j];
-    if (j == index || !heard.heard) continue;
+  for (const HeardNeighbour& heard : vehicle.heard) {
     SafetyNeighbour neighbour;
     neighbour.position = heard.state.position;
     neighbour.velocity = heard.state.velocity;
@@ -154,18 +212,16 @@ void LockstepSimulator::run_law(int index) noexcept {
   Vehicle& vehicle = vehicles_[index];
   const double now = time();
   vehicle.neighbour_inputs.clear();  // capacity reserved: no allocation
-  for (int j = 0; j < config_.vehicle_count; ++j) {
-    const HeardNeighbour& heard = vehicle.heard[j];
-    if (j == index || !heard.heard) continue;
+  for (const HeardNeighbour& heard : vehicle.heard) {
     const double age = now - heard.send_time;
     NeighbourInput input;
     input.is_fresh = age <= config_.neighbour_timeout;
-    input.is_consensus_neighbour = vehicle.is_consensus_neighbour[j] != 0;
+    input.is_consensus_neighbour = heard.is_consensus_neighbour;
     input.state = heard.state;
     if (!input.is_fresh) {
       input.state.position += heard.state.velocity * std::fmin(age, kMaxExtrapolation);
     }
-    input.formation_reference = formation_.reference(j, heard.send_time);
+    input.formation_reference = formation_.reference(heard.sender, heard.send_time);
     vehicle.neighbour_inputs.push_back(input);
   }
   LawInputs inputs;
@@ -191,54 +247,72 @@ void LockstepSimulator::run_law(int index) noexcept {
   vehicle.cascade.set_acceleration_command(vehicle.law_output.acceleration);
 }
 
+template <typename Work>
+void LockstepSimulator::for_each_vehicle(Work& work) noexcept {
+  if (pool_) {
+    pool_->run(config_.vehicle_count, work);
+  } else {
+    work(0, config_.vehicle_count);
+  }
+}
+
+// Per vehicle, the loops due in a step touch only that vehicle (its sensors, cascade, law, plant),
+// so they run on the pool's threads in any split; what couples the vehicles (the network, the
+// obstacles' motion, the wind) runs on the caller's thread in between, in vehicle order.
 void LockstepSimulator::step() noexcept {
   const int rate = config_.physics_rate_hz;
-  const std::uint64_t rate_divisor = static_cast<std::uint64_t>(rate / kRateLoopHz);
-  const std::uint64_t attitude_divisor = static_cast<std::uint64_t>(rate / kAttitudeLoopHz);
-  const std::uint64_t law_divisor = static_cast<std::uint64_t>(rate / kLawLoopHz);
+  const bool rate_due = step_count_ % static_cast<std::uint64_t>(rate / kRateLoopHz) == 0;
+  const bool attitude_due = step_count_ % static_cast<std::uint64_t>(rate / kAttitudeLoopHz) == 0;
+  const bool law_due = step_count_ % static_cast<std::uint64_t>(rate / kLawLoopHz) == 0;
   const double now = time();
   const int count = config_.vehicle_count;
+  const double dt = 1.0 / rate;
+  const Vector3 wind = wind_.step(dt);  // its draws depend on nothing the vehicles do
 
-  if (step_count_ % rate_divisor == 0) {
-    for (Vehicle& vehicle : vehicles_) {
+  auto sense = [this](int begin, int end) {
+    for (int i = begin; i < end; ++i) {
+      Vehicle& vehicle = vehicles_[i];
       vehicle.sample = vehicle.sensors.sample(vehicle.plant.state(), 1.0 / kRateLoopHz);
       vehicle.cascade.update_state_estimate(vehicle.sample, 1.0 / kRateLoopHz);
     }
-  }
-  if (step_count_ % law_divisor == 0) {
-    for (int i = 0; i < count; ++i) true_positions_[i] = vehicles_[i].plant.state().position;
-    for (int i = 0; i < count; ++i) {
-      NeighbourMessage message;
-      message.sender = i;
-      message.sequence = next_sequence_;
-      message.send_time = now;
-      message.state = vehicles_[i].cascade.state_estimate();  // what the vehicle believes, as it would send it
-      network_.broadcast(message, true_positions_.data(), now);
+  };
+  auto actuate = [this, rate_due, attitude_due, &wind, dt](int begin, int end) {
+    for (int i = begin; i < end; ++i) {
+      Vehicle& vehicle = vehicles_[i];
+      if (attitude_due) vehicle.cascade.update_attitude(vehicle.sample, 1.0 / kAttitudeLoopHz);
+      if (rate_due) vehicle.motor_commands = vehicle.cascade.update_rate(vehicle.sample, 1.0 / kRateLoopHz);
+      vehicle.plant.step(vehicle.motor_commands, wind, dt);
     }
-    ++next_sequence_;
-    network_.deliver(now, [this](int receiver, const NeighbourMessage& message) {
-      HeardNeighbour& heard = vehicles_[receiver].heard[message.sender];
-      if (heard.heard && message.sequence <= heard.sequence) return;  // late or duplicated
-      heard.heard = true;
-      heard.sequence = message.sequence;
-      heard.send_time = message.send_time;
-      heard.state = message.state;
-    });
-    obstacles_.update(now);
-    obstacles_.fill_law_inputs(obstacle_inputs_.data());
-    for (int i = 0; i < count; ++i) run_law(i);
+  };
+  if (!law_due) {
+    auto sense_and_actuate = [&](int begin, int end) {
+      if (rate_due) sense(begin, end);
+      actuate(begin, end);
+    };
+    for_each_vehicle(sense_and_actuate);
+    ++step_count_;
+    return;
   }
-  if (step_count_ % attitude_divisor == 0) {
-    for (Vehicle& vehicle : vehicles_) vehicle.cascade.update_attitude(vehicle.sample, 1.0 / kAttitudeLoopHz);
+  if (rate_due) for_each_vehicle(sense);
+  for (int i = 0; i < count; ++i) true_positions_[i] = vehicles_[i].plant.state().position;
+  network_.update_positions(true_positions_.data());
+  for (int i = 0; i < count; ++i) {
+    NeighbourMessage message;
+    message.sender = i;
+    message.sequence = next_sequence_;
+    message.send_time = now;
+    message.state = vehicles_[i].cascade.state_estimate();  // what the vehicle believes, as it would send it
+    network_.broadcast(message, now);
   }
-  const double dt = 1.0 / rate;
-  const Vector3 wind = wind_.step(dt);
-  for (Vehicle& vehicle : vehicles_) {
-    if (step_count_ % rate_divisor == 0) {
-      vehicle.motor_commands = vehicle.cascade.update_rate(vehicle.sample, 1.0 / kRateLoopHz);
-    }
-    vehicle.plant.step(vehicle.motor_commands, wind, dt);
-  }
+  ++next_sequence_;
+  network_.deliver(now, [this](int receiver, const NeighbourMessage& message) { vehicles_[receiver].hear(message); });
+  obstacles_.update(now);
+  obstacles_.fill_law_inputs(obstacle_inputs_.data());
+  auto law = [this](int begin, int end) {
+    for (int i = begin; i < end; ++i) run_law(i);
+  };
+  for_each_vehicle(law);
+  for_each_vehicle(actuate);
   ++step_count_;
 }
 
@@ -246,7 +320,7 @@ void LockstepSimulator::record(SimulationRecord* record) const {
   const double now = time();
   record->times.push_back(now);
   const int obstacle_count = obstacles_.count();
-  for (int i = 0; i < config_.vehicle_count; ++i) {
+  for (const int i : record->recorded_vehicles) {
     const Vehicle& vehicle = vehicles_[i];
     const QuadrotorState& state = vehicle.plant.state();
     const Vector3 attitude = euler_angles_from_quaternion(state.attitude);
@@ -276,13 +350,18 @@ void LockstepSimulator::record(SimulationRecord* record) const {
 SimulationRecord LockstepSimulator::run(const std::function<bool(double)>& progress, double progress_interval) {
   const auto wall_start = std::chrono::steady_clock::now();
   SimulationRecord result;
-  result.vehicle_count = config_.vehicle_count;
+  result.recorded_vehicles = config_.recorded_vehicles;
+  if (result.recorded_vehicles.empty()) {
+    result.recorded_vehicles.resize(static_cast<std::size_t>(config_.vehicle_count));
+    for (int i = 0; i < config_.vehicle_count; ++i) result.recorded_vehicles[i] = i;
+  }
+  result.vehicle_count = static_cast<int>(result.recorded_vehicles.size());
   result.obstacle_count = obstacles_.count();
   const std::uint64_t total_steps =
       static_cast<std::uint64_t>(std::llround(config_.duration * config_.physics_rate_hz));
   const std::uint64_t record_divisor = static_cast<std::uint64_t>(config_.physics_rate_hz / config_.record_rate_hz);
   const std::size_t samples = static_cast<std::size_t>(total_steps / record_divisor + 2);
-  const std::size_t vehicles = static_cast<std::size_t>(config_.vehicle_count);
+  const std::size_t vehicles = result.recorded_vehicles.size();
   result.times.reserve(samples);
   for (auto* series : {&result.positions, &result.velocities, &result.roll_pitch_yaw, &result.reference_positions,
                        &result.commanded_accelerations}) {
