@@ -12,7 +12,9 @@ network namespace, and reads the run's summary.json:
 - overruns: of every vehicle's three loops together (rate 250 Hz, attitude 50 Hz, law 20 Hz), the
   fraction of periods whose body ended after the next deadline; the plant's 1 kHz physics loop is
   reported beside it, and so are the CPU cores the runtime used (the user + system time of the
-  plant, the vehicles and the logger over the flight's wall time) and the messages the logger missed.
+  plant, the vehicles and the logger over the flight's wall time), the CPU time of one vehicle
+  process per second of flight (`veh ms/s`), the 1-minute load average after the flight, and the
+  messages the logger missed.
 
 The largest N that is real time with fewer than 0.1 % vehicle-loop overruns is the answer. With
 --realtime the launcher's stall witness (SCHED_DEADLINE) runs too; a count whose flight the machine
@@ -150,6 +152,9 @@ def fly(count: int, duration: float, realtime: bool, log: str, directory: str, a
     wall = flight_wall_time
     # The plant's, the vehicles' and the logger's CPU time (the launcher reaps them with wait4), not the witness's.
     cpu_seconds = sum(process["cpu_seconds"] or 0.0 for process in summary["processes"] if process["role"] != "witness")
+    vehicle_cpu_seconds = sum(
+        process["cpu_seconds"] or 0.0 for process in summary["processes"] if process["role"] == "vehicle"
+    )
     in_formation = all(set(data["modes"]) <= {"waiting", "formation"} for data in summary["vehicles"].values())
     fresh = bool(ages) and max(ages) < NEIGHBOUR_AGE_BUDGET_MS
     reasons = [
@@ -185,6 +190,10 @@ def fly(count: int, duration: float, realtime: bool, log: str, directory: str, a
         "not_real_time_because": reasons,
         "cpu_cores_used": cpu_seconds / wall if wall else None,
         "cpu_seconds": {process["name"]: process["cpu_seconds"] for process in summary["processes"]},
+        # CPU time of one vehicle process per second of flight (its whole life over the flight's wall
+        # time): what a vehicle costs, less dependent on the machine's load than real-time verdicts.
+        "vehicle_cpu_ms_per_vehicle_second": 1000.0 * vehicle_cpu_seconds / count / wall if wall else None,
+        "load_average_after": os.getloadavg()[0],
         "flight_wall_time_s": wall,
         "flown_s": summary["flown_seconds"],
         "vehicle_loop_overrun_fraction": fraction,
@@ -249,7 +258,7 @@ def main() -> int:
     )
     print(
         f"{'N':>3} {'real time':>9} {'overruns':>9} {'wake p99':>9} {'compute p99':>11} {'plant ovr':>9} "
-        f"{'cores':>5} {'age p99':>8} {'lost':>6} {'hop p50/p99 ms':>15} {'arrival age p50/p99 ms':>22} "
+        f"{'cores':>5} {'veh ms/s':>8} {'load':>5} {'age p99':>8} {'lost':>6} {'hop p50/p99 ms':>15} {'arrival age p50/p99 ms':>22} "
         f"{'min sep':>7} {'machine stall':>13}"
     )
     results = []
@@ -290,6 +299,7 @@ def report(count: int, result: dict) -> None:
         f"{show(result['worst_compute_p99_us'], '{:.0f} us'):>11} "
         f"{show(result['plant_physics_overrun_fraction'], '{:.2%}'):>9} "
         f"{show(result['cpu_cores_used'], '{:.2f}'):>5} "
+        f"{show(result['vehicle_cpu_ms_per_vehicle_second'], '{:.1f}'):>8} {result['load_average_after']:>5.1f} "
         f"{show(result['neighbour_age_p99_ms'], '{:.1f}'):>8} {result['messages_lost']:>6} "
         f"{show(hop['p50'])}/{show(hop['p99']):>7} {show(arrival['p50']):>13}/{show(arrival['p99']):>8} "
         f"{show(result['min_separation_m'], '{:.2f}'):>7} "

@@ -1,8 +1,13 @@
 // pigeon-vehicle-node: one vehicle of the distributed runtime. The 20 Hz law, 50 Hz attitude loop
 // and 250 Hz rate loop (VehicleRuntime) run in one thread on CLOCK_MONOTONIC, each on its own
-// absolute deadlines; LCM is received in a second thread. Exits 0 on COMMAND stop, SIGTERM or SIGINT.
+// absolute deadlines. On udpm:// URLs that thread also takes in what arrived, at every wake-up,
+// with UdpmReceiver (no receive thread: docs/launch.md, "Receive cost"); on other URLs LCM is
+// received in a second thread. Exits 0 on COMMAND stop, SIGTERM or SIGINT.
+#include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
+#include <memory>
 #include <string>
 
 #include "pigeon/lcm_transport.hpp"
@@ -10,6 +15,7 @@
 #include "pigeon/periodic_loop.hpp"
 #include "pigeon/runtime_config_json.hpp"
 #include "pigeon/runtime_process.hpp"
+#include "pigeon/udpm_receiver.hpp"
 #include "pigeon/vehicle_runtime.hpp"
 
 namespace {
@@ -40,6 +46,31 @@ void on_message(const lcm_recv_buf_t* buffer, const char*, void* user) {
       subscription->runtime->receive_obstacles(buffer->data, size, receive_time, pigeon::realtime_now_utime());
       break;
     case kCommands: subscription->runtime->receive_command(buffer->data, size, pigeon::realtime_now_utime()); break;
+  }
+}
+
+// What one wake-up takes in per socket at most: 4 ms of a 64-vehicle swarm is about 10 datagrams
+// and 50 us; a flood beyond this waits in the kernel's buffer (and is dropped there) instead of
+// holding the loops (UdpmReceiver::drain).
+constexpr int kMaxDatagramsPerWake = 256;
+constexpr std::int64_t kReceiveBudgetPerWakeNs = 500000;  // 0.5 ms of the 4 ms rate period
+
+// UdpmReceiver's handler: the kernel's receive time, also on CLOCK_MONOTONIC for the sensors.
+void on_datagram_message(const unsigned char* data, int size, std::int64_t receive_utime, void* user) {
+  const Subscription* subscription = static_cast<const Subscription*>(user);
+  switch (subscription->kind) {
+    case kSensors: {
+      const std::int64_t age_us = std::max<std::int64_t>(0, pigeon::realtime_now_utime() - receive_utime);
+      const double receive_time = static_cast<double>(pigeon::monotonic_now_ns()) * 1e-9 - age_us * 1e-6;
+      subscription->runtime->receive_sensors(data, size, receive_time);
+      break;
+    }
+    case kNeighbours: subscription->runtime->receive_neighbour_state(data, size, receive_utime); break;
+    case kObstacles:
+      subscription->runtime->receive_obstacles(data, size, static_cast<double>(pigeon::monotonic_now_ns()) * 1e-9,
+                                               receive_utime);
+      break;
+    case kCommands: subscription->runtime->receive_command(data, size, receive_utime); break;
   }
 }
 
@@ -103,17 +134,44 @@ int main(int argc, char** argv) {
     Subscription sensors{&runtime, kSensors}, neighbours{&runtime, kNeighbours}, obstacles{&runtime, kObstacles},
         commands{&runtime, kCommands};
     const std::string sensors_name = sensors_channel(id);
-    lcm_subscribe(own.receiver(), sensors_name.c_str(), on_message, &sensors);
-    lcm_subscribe(shared.receiver(), kNeighbourStateChannel, on_message, &neighbours);
-    lcm_subscribe(shared.receiver(), kObstaclesChannel, on_message, &obstacles);
-    lcm_subscribe(shared.receiver(), kCommandChannel, on_message, &commands);
-    std::vector<lcm_t*> receivers{shared.receiver()};
-    if (own.receiver() != shared.receiver()) receivers.push_back(own.receiver());
-    ReceiveThread receive_thread(receivers);
+    // udpm:// (the launcher's URLs): the loop thread drains its own sockets; anything else, or
+    // PIGEON_LCM_RECEIVE_THREAD=1 (to compare the costs): LCM's receive path in a thread of its own.
+    UdpmAddress address;
+    const char* receive_thread_asked = std::getenv("PIGEON_LCM_RECEIVE_THREAD");
+    const bool direct = !(receive_thread_asked != nullptr && std::string(receive_thread_asked) == "1") &&
+                        parse_udpm_url(shared_url, &address) && parse_udpm_url(vehicle_url_value, &address);
+    std::unique_ptr<UdpmReceiver> shared_receiver, own_receiver;
+    std::unique_ptr<ReceiveThread> receive_thread;
+    if (direct) {
+      shared_receiver.reset(new UdpmReceiver(shared_url));
+      if (vehicle_url_value != shared_url) own_receiver.reset(new UdpmReceiver(vehicle_url_value));
+      UdpmReceiver& sensors_receiver = own_receiver ? *own_receiver : *shared_receiver;
+      sensors_receiver.subscribe(sensors_name.c_str(), on_datagram_message, &sensors);
+      shared_receiver->subscribe(kNeighbourStateChannel, on_datagram_message, &neighbours);
+      shared_receiver->subscribe(kObstaclesChannel, on_datagram_message, &obstacles);
+      shared_receiver->subscribe(kCommandChannel, on_datagram_message, &commands);
+    } else {
+      lcm_subscribe(own.receiver(), sensors_name.c_str(), on_message, &sensors);
+      lcm_subscribe(shared.receiver(), kNeighbourStateChannel, on_message, &neighbours);
+      lcm_subscribe(shared.receiver(), kObstaclesChannel, on_message, &obstacles);
+      lcm_subscribe(shared.receiver(), kCommandChannel, on_message, &commands);
+      std::vector<lcm_t*> receivers{shared.receiver()};
+      if (own.receiver() != shared.receiver()) receivers.push_back(own.receiver());
+      receive_thread.reset(new ReceiveThread(receivers));
+    }
+    bool receive_failed = false;
+    const auto take_in_received = [&](std::int64_t) {
+      if (!direct) return true;
+      if (shared_receiver->drain(kMaxDatagramsPerWake, kReceiveBudgetPerWakeNs) < 0) receive_failed = true;
+      if (own_receiver && own_receiver->drain(kMaxDatagramsPerWake, kReceiveBudgetPerWakeNs) < 0) receive_failed = true;
+      return !receive_failed;
+    };
+    const auto receive_ok = [&] { return !receive_failed && !(receive_thread && receive_thread->failed()); };
 
     apply_loop_thread_options(realtime_options, &realtime);
-    std::fprintf(stderr, "pigeon-vehicle-node %d: shared %s, own %s, monitor %s; %s\n", id, shared_url.c_str(),
-                 vehicle_url_value.c_str(), monitor_url.c_str(), realtime.summary().c_str());
+    std::fprintf(stderr, "pigeon-vehicle-node %d: shared %s, own %s, monitor %s; receive %s; %s\n", id,
+                 shared_url.c_str(), vehicle_url_value.c_str(), monitor_url.c_str(),
+                 direct ? "by the loop thread (recvmmsg)" : "by an LCM thread", realtime.summary().c_str());
 
     enum { kLaw, kAttitude, kRate, kStatus };
     PeriodicLoop loops[] = {PeriodicLoop("law", kLawLoopHz), PeriodicLoop("attitude", kAttitudeLoopHz),
@@ -122,7 +180,7 @@ int main(int argc, char** argv) {
     const OutgoingMessages* produced = nullptr;
     VehicleMode reported_mode = runtime.mode();
     run_periodic_loops(
-        loops, 4, monotonic_now_ns(), stop,
+        loops, 4, monotonic_now_ns(), stop, take_in_received,
         [&](int loop, std::int64_t) {
           const RuntimeTime now = time_now();
           switch (loop) {
@@ -141,7 +199,7 @@ int main(int argc, char** argv) {
               }
               break;
           }
-          return !runtime.stop_requested() && !receive_thread.failed();
+          return !runtime.stop_requested() && receive_ok();
         },
         [&](int) { publish_all(*produced, endpoints, VehicleRuntime::kEndpointCount); });
 
@@ -163,8 +221,21 @@ int main(int argc, char** argv) {
         static_cast<unsigned long long>(runtime.authentication_counters().unauthenticated),
         static_cast<unsigned long long>(runtime.authentication_counters().bad_tag),
         static_cast<unsigned long long>(runtime.authentication_counters().replay));
-    if (receive_thread.failed()) {
-      std::fprintf(stderr, "pigeon-vehicle-node %d: the LCM receive thread failed\n", id);
+    if (direct) {
+      const UdpmReceiveCounters shared_counts = shared_receiver->counters();
+      const UdpmReceiveCounters own_counts = own_receiver ? own_receiver->counters() : UdpmReceiveCounters();
+      std::fprintf(stderr,
+                   "pigeon-vehicle-node %d: datagrams received %llu (messages %llu, other channels %llu, "
+                   "malformed %llu, oversized %llu)\n",
+                   id, static_cast<unsigned long long>(shared_counts.datagrams + own_counts.datagrams),
+                   static_cast<unsigned long long>(shared_counts.messages + own_counts.messages),
+                   static_cast<unsigned long long>(shared_counts.unsubscribed + own_counts.unsubscribed),
+                   static_cast<unsigned long long>(shared_counts.malformed + own_counts.malformed),
+                   static_cast<unsigned long long>(shared_counts.oversized + own_counts.oversized));
+    }
+    if (!receive_ok()) {
+      std::fprintf(stderr, "pigeon-vehicle-node %d: receiving failed (%s)\n", id,
+                   direct ? "a socket" : "the LCM receive thread");
       return 1;
     }
   } catch (const std::exception& error) {

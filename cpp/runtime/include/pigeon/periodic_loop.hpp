@@ -53,13 +53,15 @@ class PeriodicLoop {
 };
 
 // Runs loops[0 .. loop_count-1] in the calling thread until stop is set or step returns false:
-// sleeps to the earliest deadline, then serves every due loop in array order (so list the
-// loops in the order their work must happen when deadlines coincide). step(index, wake_ns) runs
-// the body and returns false to stop; publish(index) sends what it produced (not counted as
-// compute time). All loops start at first_deadline_ns.
-template <typename Step, typename Publish>
+// sleeps to the earliest deadline, then calls on_wake(wake_ns) (work every wake-up shares, such as
+// taking in what the sockets received; not counted as any loop's compute time, but in its
+// overruns) and serves every due loop in array order (so list the loops in the order their work
+// must happen when deadlines coincide). step(index, wake_ns) runs the body and returns false to
+// stop; publish(index) sends what it produced (not counted as compute time either). on_wake
+// returns false to stop. All loops start at first_deadline_ns.
+template <typename Wake, typename Step, typename Publish>
 void run_periodic_loops(PeriodicLoop* loops, int loop_count, std::int64_t first_deadline_ns,
-                        const std::atomic<bool>& stop, Step&& step, Publish&& publish) {
+                        const std::atomic<bool>& stop, Wake&& on_wake, Step&& step, Publish&& publish) {
   for (int index = 0; index < loop_count; ++index) loops[index].start(first_deadline_ns);
   while (!stop.load(std::memory_order_relaxed)) {
     std::int64_t earliest = loops[0].deadline_ns();
@@ -68,6 +70,7 @@ void run_periodic_loops(PeriodicLoop* loops, int loop_count, std::int64_t first_
     }
     if (!sleep_until_monotonic_ns(earliest)) continue;  // a signal: look at stop again
     const std::int64_t wake_ns = monotonic_now_ns();
+    if (!on_wake(wake_ns)) return;
     for (int index = 0; index < loop_count; ++index) {
       if (!loops[index].is_due(wake_ns)) continue;
       const std::int64_t body_start = monotonic_now_ns();
@@ -78,6 +81,14 @@ void run_periodic_loops(PeriodicLoop* loops, int loop_count, std::int64_t first_
       if (!keep_going) return;
     }
   }
+}
+
+// The same without work on every wake-up.
+template <typename Step, typename Publish>
+void run_periodic_loops(PeriodicLoop* loops, int loop_count, std::int64_t first_deadline_ns,
+                        const std::atomic<bool>& stop, Step&& step, Publish&& publish) {
+  run_periodic_loops(
+      loops, loop_count, first_deadline_ns, stop, [](std::int64_t) { return true; }, step, publish);
 }
 
 }  // namespace pigeon

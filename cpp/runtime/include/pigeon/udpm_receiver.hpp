@@ -1,0 +1,115 @@
+// The vehicles' receive path for udpm:// URLs, without LCM's receive thread. LCM 1.3's udpm
+// receiver reads every datagram in a thread of its own and hands it to lcm_handle() through a pipe:
+// two thread wake-ups and about six system calls per message, which at 32 vehicles (each hearing
+// 31 others at 20 Hz and its sensors at 250 Hz) was most of a vehicle process's CPU time
+// (docs/launch.md, "Receive cost"). UdpmReceiver joins the same group on a socket of its own, reads
+// whatever has arrived with recvmmsg() without blocking (many datagrams per system call, kernel
+// receive timestamps), and hands each complete message of a subscribed channel to its handler, in
+// the calling thread. It reads LCM's wire format: short messages ("LC02": magic, sequence number,
+// channel, NUL, payload) and fragmented ones ("LC03"). Sending stays with LCM.
+#pragma once
+
+#include <netinet/in.h>
+#include <sys/socket.h>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+namespace pigeon {
+
+struct UdpmAddress {
+  in_addr group{};
+  std::uint16_t port = 0;        // host order
+  int receive_buffer_bytes = 0;  // the URL's recv_buf_size, 0: the kernel's default
+};
+
+// "udpm://A.B.C.D:PORT[?key=value&...]" (the keys LCM knows: ttl, recv_buf_size). False for any
+// other provider or a malformed URL (then LCM's own receive path is used).
+bool parse_udpm_url(const std::string& url, UdpmAddress* out);
+
+// data/size: the message's bytes as LCM would hand them to a subscriber; receive_utime: the kernel's
+// receive time of its (last) datagram, microseconds since the Unix epoch.
+using UdpmHandler = void (*)(const unsigned char* data, int size, std::int64_t receive_utime, void* user);
+
+struct UdpmReceiveCounters {
+  std::uint64_t datagrams = 0;
+  std::uint64_t messages = 0;      // complete messages of subscribed channels handed out
+  std::uint64_t unsubscribed = 0;  // complete messages of other channels
+  std::uint64_t malformed = 0;     // not LCM, bad header or channel, inconsistent fragment
+  std::uint64_t oversized = 0;     // a datagram or message longer than the buffers
+};
+
+// LCM datagrams in, complete messages of subscribed channels out. No allocation after construction;
+// one fragmented message is reassembled at a time (as LCM does per sender, for the last sender).
+class LcmDatagramAssembler {
+ public:
+  static constexpr int kMaxChannels = 8;
+  // A fragmented message larger than this is dropped (counted oversized): the largest a vehicle
+  // takes, OBSTACLES with 64 entries, is about 6.7 kB.
+  static constexpr int kMaxMessageBytes = 16384;
+
+  LcmDatagramAssembler();
+  // channel must outlive the assembler. False when kMaxChannels are taken.
+  bool subscribe(const char* channel, UdpmHandler handler, void* user);
+  // One datagram from sender (any key telling senders apart, e.g. address and port).
+  void take(const unsigned char* datagram, int size, std::uint64_t sender, std::int64_t receive_utime) noexcept;
+  const UdpmReceiveCounters& counters() const noexcept { return counters_; }
+  UdpmReceiveCounters& counters() noexcept { return counters_; }
+
+ private:
+  struct Subscription {
+    const char* channel = nullptr;
+    UdpmHandler handler = nullptr;
+    void* user = nullptr;
+  };
+  const Subscription* find(const char* channel) const noexcept;
+  void take_fragment(const unsigned char* datagram, int size, std::uint64_t sender,
+                     std::int64_t receive_utime) noexcept;
+
+  Subscription subscriptions_[kMaxChannels];
+  int subscription_count_ = 0;
+  UdpmReceiveCounters counters_;
+  // The fragmented message being reassembled.
+  std::unique_ptr<unsigned char[]> fragment_data_;
+  const Subscription* fragment_subscription_ = nullptr;  // null: none in progress
+  std::uint64_t fragment_sender_ = 0;
+  std::uint32_t fragment_sequence_ = 0;
+  std::uint32_t fragment_size_ = 0;
+  int fragments_remaining_ = 0;
+};
+
+class UdpmReceiver {
+ public:
+  static constexpr int kBatch = 16;  // datagrams per recvmmsg()
+  // A longer datagram is cut by the kernel and counted oversized (the buffers are locked in memory
+  // with --realtime, so they stay small).
+  static constexpr int kMaxDatagramBytes = LcmDatagramAssembler::kMaxMessageBytes;
+
+  // Throws std::runtime_error naming the URL when it is not udpm:// or the socket cannot be set up.
+  explicit UdpmReceiver(const std::string& url);
+  ~UdpmReceiver();
+  UdpmReceiver(const UdpmReceiver&) = delete;
+  UdpmReceiver& operator=(const UdpmReceiver&) = delete;
+
+  bool subscribe(const char* channel, UdpmHandler handler, void* user) {
+    return assembler_.subscribe(channel, handler, user);
+  }
+  // Reads and handles what has arrived, without blocking: at most max_datagrams, and no further
+  // batch once budget_ns have passed (the rest waits in the kernel's buffer for the next call, and
+  // a flood is dropped there), so that a flood of datagrams that are costly to reject (forged
+  // signed commands, ~0.1 ms each) takes a bounded share of the calling loop's time. Returns the
+  // datagrams read, or -1 when the socket failed. No allocation, no lock.
+  int drain(int max_datagrams, std::int64_t budget_ns) noexcept;
+  int descriptor() const noexcept { return socket_; }
+  const UdpmReceiveCounters& counters() const noexcept { return assembler_.counters(); }
+
+ private:
+  int socket_ = -1;
+  LcmDatagramAssembler assembler_;
+  std::unique_ptr<unsigned char[]> buffers_;  // kBatch * kMaxDatagramBytes
+  struct Batch;
+  std::unique_ptr<Batch> batch_;
+};
+
+}  // namespace pigeon
