@@ -8,34 +8,13 @@
 #include <cstdlib>
 
 #include "benchmark_timing.hpp"
+#include "grid_through_poles.hpp"
 #include "pigeon/lockstep_simulator.hpp"
 
 using namespace pigeon;
 
-static SimulationConfig grid_config(int vehicle_count, double duration) {
-  SimulationConfig config;
-  config.vehicle_count = vehicle_count;
-  config.duration = duration;
-  const int columns = static_cast<int>(std::ceil(std::sqrt(vehicle_count)));
-  for (int i = 0; i < vehicle_count; ++i) {
-    const Vector3 offset(2.5 * (i % columns), -2.5 * (i / columns), 0.0);
-    config.formation.offsets.push_back(offset);
-    config.initial_positions.push_back(offset + Vector3(0.0, 0.0, 2.0));
-    config.edges.emplace_back((i + 1) % vehicle_count, i);
-  }
-  config.formation.centre_start = Vector3(0.0, 0.0, 2.0);
-  config.formation.centre_velocity = Vector3(0.0, -1.0, 0.0);
-  for (int k = 0; k < 10; ++k) {
-    ObstacleDescription cylinder;
-    cylinder.centre = Vector3(2.5 * columns * (k % 5) / 5.0 + 1.2, -8.0 - 6.0 * (k / 5), 0.0);
-    cylinder.radius = 0.3;
-    config.obstacles.push_back(cylinder);
-  }
-  return config;
-}
-
 static void run_one(int vehicle_count, double duration, bool safety) {
-  SimulationConfig config = grid_config(vehicle_count, duration);
+  SimulationConfig config = pigeon_test::grid_through_poles(vehicle_count, 2.5, duration);
   if (safety) config.safety_filter = SafetyFilterKind::Barrier;
   LockstepSimulator simulator(config);
   const double start = pigeon_benchmark::thread_cpu_nanoseconds();

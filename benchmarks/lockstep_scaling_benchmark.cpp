@@ -14,6 +14,7 @@
 #include <limits>
 
 #include "benchmark_timing.hpp"
+#include "grid_through_poles.hpp"
 #include "pigeon/lockstep_simulator.hpp"
 
 using namespace pigeon;
@@ -21,25 +22,7 @@ using namespace pigeon;
 namespace {
 
 SimulationConfig grid_through_poles(int vehicle_count, double range, double duration) {
-  SimulationConfig config;
-  config.vehicle_count = vehicle_count;
-  config.duration = duration;
-  const int columns = static_cast<int>(std::ceil(std::sqrt(vehicle_count)));
-  constexpr double spacing = 3.0;
-  for (int i = 0; i < vehicle_count; ++i) {
-    const Vector3 offset(spacing * (i % columns), -spacing * (i / columns), 0.0);
-    config.formation.offsets.push_back(offset);
-    config.initial_positions.push_back(offset + Vector3(0.0, 0.0, 2.0));
-    config.edges.emplace_back((i + 1) % vehicle_count, i);
-  }
-  config.formation.centre_start = Vector3(0.0, 0.0, 2.0);
-  config.formation.centre_velocity = Vector3(0.0, -1.0, 0.0);
-  for (int k = 0; k < 10; ++k) {
-    ObstacleDescription pole;
-    pole.centre = Vector3(spacing * columns * (k % 5) / 5.0 + 1.2, -8.0 - 6.0 * (k / 5), 0.0);
-    pole.radius = 0.3;
-    config.obstacles.push_back(pole);
-  }
+  SimulationConfig config = pigeon_test::grid_through_poles(vehicle_count, 3.0, duration);
   config.network.range = range;
   return config;
 }

@@ -123,6 +123,11 @@ SafetyFilter::SafetyFilter(const SafetyParameters& parameters) : parameters_(par
   if (!problem.empty()) throw std::invalid_argument(problem);
   solver_ = std::make_unique<Solver>();
   solver_->program.setMaxIter(kMaxIterations);
+  const double lag = parameters.tracking_lag;
+  const double look = look_ahead();
+  plant_decay_per_period_ = lag > 0.0 ? std::exp(-parameters.law_period / lag) : 0.0;
+  free_response_velocity_gain_ = lag * (1.0 - (lag > 0.0 ? std::exp(-look / lag) : 0.0));
+  free_response_position_gain_ = lag * (look - free_response_velocity_gain_);
 }
 
 SafetyFilter::~SafetyFilter() = default;
@@ -136,9 +141,7 @@ void SafetyFilter::reset() noexcept {
 }
 
 void SafetyFilter::follow_with_the_plant(const Vector3& command) noexcept {
-  const double lag = parameters_.tracking_lag;
-  const double decay = lag > 0.0 ? std::exp(-parameters_.law_period / lag) : 0.0;
-  plant_acceleration_ = command + (plant_acceleration_ - command) * decay;
+  plant_acceleration_ = command + (plant_acceleration_ - command) * plant_decay_per_period_;
 }
 
 double SafetyFilter::look_ahead() const { return parameters_.law_period + parameters_.tracking_lag; }
@@ -172,14 +175,10 @@ SafetyOutput SafetyFilter::filter(const SafetyInputs& inputs) noexcept {
   const double look = look_ahead();
   // The plant is still producing the acceleration of the commands before this one (a first-order
   // lag of tracking_lag behind them); its free response over the look-ahead moves the vehicle on.
-  const double lag = p.tracking_lag;
-  const double decay = lag > 0.0 ? std::exp(-look / lag) : 0.0;
-  const double velocity_gain = lag * (1.0 - decay);
-  const double position_gain = lag * (look - velocity_gain);
   const Vector3& acceleration_in_effect = plant_acceleration_;
   const Vector3 own_position =
-      inputs.own.position + inputs.own.velocity * look + position_gain * acceleration_in_effect;
-  const Vector3 own_velocity = inputs.own.velocity + velocity_gain * acceleration_in_effect;
+      inputs.own.position + inputs.own.velocity * look + free_response_position_gain_ * acceleration_in_effect;
+  const Vector3 own_velocity = inputs.own.velocity + free_response_velocity_gain_ * acceleration_in_effect;
   Solver& solver = *solver_;
 
   // Pairs: each vehicle takes half of the relative bound, the braking of both counted.

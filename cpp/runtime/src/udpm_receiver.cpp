@@ -8,8 +8,9 @@
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
-#include <ctime>
 #include <stdexcept>
+
+#include "pigeon/periodic_loop.hpp"
 
 namespace pigeon {
 namespace {
@@ -37,18 +38,6 @@ int channel_length(const unsigned char* bytes, int capacity) noexcept {
     if (bytes[k] == 0) return k;
   }
   return -1;
-}
-
-std::int64_t monotonic_ns() noexcept {
-  timespec now{};
-  clock_gettime(CLOCK_MONOTONIC, &now);
-  return static_cast<std::int64_t>(now.tv_sec) * 1000000000LL + now.tv_nsec;
-}
-
-std::int64_t wall_clock_utime() noexcept {
-  timespec now{};
-  clock_gettime(CLOCK_REALTIME, &now);
-  return static_cast<std::int64_t>(now.tv_sec) * 1000000LL + now.tv_nsec / 1000;
 }
 
 std::runtime_error url_error(const std::string& url, const char* what) {
@@ -240,9 +229,9 @@ UdpmReceiver::~UdpmReceiver() {
 }
 
 int UdpmReceiver::drain(int max_datagrams, std::int64_t budget_ns) noexcept {
-  const std::int64_t start_ns = monotonic_ns();
+  const std::int64_t start_ns = monotonic_now_ns();
   int total = 0;
-  while (total < max_datagrams && (total == 0 || monotonic_ns() - start_ns < budget_ns)) {
+  while (total < max_datagrams && (total == 0 || monotonic_now_ns() - start_ns < budget_ns)) {
     const int wanted = max_datagrams - total < kBatch ? max_datagrams - total : kBatch;
     Batch& b = *batch_;
     for (int k = 0; k < wanted; ++k) {
@@ -261,7 +250,7 @@ int UdpmReceiver::drain(int max_datagrams, std::int64_t budget_ns) noexcept {
       if (errno == EINTR) continue;
       return errno == EAGAIN || errno == EWOULDBLOCK ? total : -1;
     }
-    const std::int64_t fallback_utime = wall_clock_utime();
+    const std::int64_t fallback_utime = realtime_now_utime();
     for (int k = 0; k < received; ++k) {
       const msghdr& header = b.messages[k].msg_hdr;
       if ((header.msg_flags & MSG_TRUNC) != 0) {

@@ -5,30 +5,15 @@
 #include <cstdio>
 
 #include "allocation_counter.hpp"
+#include "grid_through_poles.hpp"
 #include "pigeon/lockstep_simulator.hpp"
 #include "test_support.hpp"
 
 using namespace pigeon;
 
 int main() {
-  SimulationConfig config;
-  const int count = 400, columns = 20;
-  config.vehicle_count = count;
-  for (int i = 0; i < count; ++i) {
-    const Vector3 offset(3.0 * (i % columns), -3.0 * (i / columns), 0.0);
-    config.formation.offsets.push_back(offset);
-    config.initial_positions.push_back(offset + Vector3(0.0, 0.0, 2.0));
-    config.edges.emplace_back((i + 1) % count, i);
-  }
-  config.formation.centre_start = Vector3(0.0, 0.0, 2.0);
-  config.formation.centre_velocity = Vector3(0.0, -1.0, 0.0);
-  for (int k = 0; k < 10; ++k) {
-    ObstacleDescription pole;
-    pole.centre = Vector3(3.0 * columns * (k % 5) / 5.0 + 1.2, -8.0 - 6.0 * (k / 5), 0.0);
-    pole.radius = 0.3;
-    config.obstacles.push_back(pole);
-  }
-  config.duration = 10.0;
+  const int count = 400;
+  SimulationConfig config = pigeon_test::grid_through_poles(count, 3.0, 10.0);
   config.network.range = 10.0;
   config.network.latency = 0.01;
   config.network.jitter = 0.005;

@@ -116,6 +116,10 @@ class SafetyFilter {
   // What the plant produces at the next step, modelled as a first-order lag behind the outputs.
   void follow_with_the_plant(const Vector3& command) noexcept;
   Vector3 plant_acceleration_ = Vector3::Zero();
+  // From the parameters: the lag's decay over one period, and its free response over the look-ahead.
+  double plant_decay_per_period_ = 0.0;
+  double free_response_velocity_gain_ = 0.0;  // s
+  double free_response_position_gain_ = 0.0;  // s^2
 };
 
 }  // namespace pigeon
