@@ -164,10 +164,11 @@ class Launcher:
         plant_alive = True
         state = self._bus.state
         for child in self.children:
-            if child.returncode is not None or state.stop_seen:
+            if child.exit_noticed or state.stop_seen:
                 continue
             if child.poll() is None:
                 continue
+            child.exit_noticed = True
             noticed_at = state.flight_time
             if child.returncode == 0 and child.role in ("plant", "vehicle") and self._stop_arrives(0.5):
                 continue  # it heard the plant's COMMAND "stop" at the scenario's end before we did

@@ -114,6 +114,7 @@ class Child:
     process: Optional[subprocess.Popen] = None
     returncode: Optional[int] = None
     died_during_flight: bool = False
+    exit_noticed: bool = False  # the launcher has looked at how it ended (poll() alone may reap it anywhere)
     stopped_by: str = ""  # "", "command", "SIGTERM", "SIGKILL"
     cpu_seconds: Optional[float] = None  # user + system time, once it has ended
     heartbeat_lost_at: Optional[float] = None  # flight time its heartbeat was found missing while it ran
