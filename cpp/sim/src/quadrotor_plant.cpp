@@ -4,6 +4,7 @@
 #include "pigeon/quadrotor_plant.hpp"
 
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 namespace pigeon {
@@ -13,19 +14,7 @@ namespace {
 // body rates 10-12, motor speeds 13-16.
 using FlatState = Eigen::Matrix<double, 17, 1>;
 
-// Everything the derivative needs that stays constant during one step.
-struct StepConstants {
-  double thrust_coefficient;
-  double yaw_torque_coefficient;
-  double arm_offset;  // arm length / sqrt(2): the motor's x and y offsets in the X configuration
-  double inverse_mass;
-  Vector3 inertia;
-  Vector3 inverse_inertia;
-  Vector3 linear_drag;
-  double inverse_motor_time_constant;
-  Vector4 commanded_motor_speeds;
-  Vector3 wind_velocity;
-};
+using StepConstants = QuadrotorPlant::StepConstants;
 
 inline FlatState derivative(const FlatState& x, const StepConstants& c) {
   const double qw = x[6], qx = x[7], qy = x[8], qz = x[9];
@@ -35,8 +24,8 @@ inline FlatState derivative(const FlatState& x, const StepConstants& c) {
   // Motor order and spin: 0 front-right CCW, 1 rear-left CCW, 2 front-left CW, 3 rear-right CW
   // (body x forward, y left, z up; a CCW rotor pushes the body clockwise seen from above).
   const double thrust = c.thrust_coefficient * (w0 + w1 + w2 + w3);
-  const double torque_x = c.thrust_coefficient * c.arm_offset * (-w0 + w1 + w2 - w3);
-  const double torque_y = c.thrust_coefficient * c.arm_offset * (-w0 + w1 - w2 + w3);
+  const double torque_x = c.arm_thrust_coefficient * (-w0 + w1 + w2 - w3);
+  const double torque_y = c.arm_thrust_coefficient * (-w0 + w1 - w2 + w3);
   const double torque_z = c.yaw_torque_coefficient * (-w0 - w1 + w2 + w3);
 
   // R (body to inertial) from the quaternion.
@@ -101,6 +90,16 @@ Quaternion quaternion_from_euler_angles(const Vector3& roll_pitch_yaw) noexcept 
 QuadrotorPlant::QuadrotorPlant(const QuadrotorParameters& parameters) : parameters_(parameters) {
   const std::string problem = validate(parameters);
   if (!problem.empty()) throw std::invalid_argument(problem);
+  const QuadrotorParameters& p = parameters_;
+  constants_.thrust_coefficient = p.thrust_coefficient;
+  constants_.yaw_torque_coefficient = p.drag_torque_coefficient;
+  // arm length / sqrt(2): the motor's x and y offsets in the X configuration
+  constants_.arm_thrust_coefficient = p.thrust_coefficient * (p.arm_length() * std::sqrt(0.5));
+  constants_.inverse_mass = 1.0 / p.mass;
+  constants_.inertia = p.inertia;
+  constants_.inverse_inertia = p.inertia.cwiseInverse();
+  constants_.linear_drag = p.linear_drag;
+  constants_.inverse_motor_time_constant = 1.0 / p.motor_time_constant;
   reset_to_hover(Vector3::Zero());
 }
 
@@ -115,26 +114,28 @@ void QuadrotorPlant::reset_to_hover(const Vector3& position, double yaw) {
   state_.motor_speeds = Vector4::Constant(hover_motor_speed());
 }
 
-void QuadrotorPlant::step(const Vector4& motor_thrust_commands, const Vector3& wind_velocity, double dt) noexcept {
-  if (!(dt > 0.0) || !std::isfinite(dt)) return;
+// The same bits of command give the same speeds: compared bit for bit (so -0 and NaN are too).
+void QuadrotorPlant::update_commanded_motor_speeds(const Vector4& motor_thrust_commands) noexcept {
+  if (have_commanded_motor_speeds_ &&
+      std::memcmp(motor_thrust_commands.data(), last_motor_thrust_commands_.data(), sizeof(double) * 4) == 0) {
+    return;
+  }
   const QuadrotorParameters& p = parameters_;
-
-  StepConstants constants;
-  constants.thrust_coefficient = p.thrust_coefficient;
-  constants.yaw_torque_coefficient = p.drag_torque_coefficient;
-  constants.arm_offset = p.arm_length() * std::sqrt(0.5);
-  constants.inverse_mass = 1.0 / p.mass;
-  constants.inertia = p.inertia;
-  constants.inverse_inertia = p.inertia.cwiseInverse();
-  constants.linear_drag = p.linear_drag;
-  constants.inverse_motor_time_constant = 1.0 / p.motor_time_constant;
-  constants.wind_velocity = wind_velocity.allFinite() ? wind_velocity : Vector3::Zero();
   for (int motor = 0; motor < 4; ++motor) {
     const double speed = std::sqrt(motor_thrust_commands[motor] / p.thrust_coefficient);
     // Written so that a NaN or negative command falls to the minimum speed.
-    constants.commanded_motor_speeds[motor] =
+    constants_.commanded_motor_speeds[motor] =
         speed > p.max_motor_speed ? p.max_motor_speed : (speed >= p.min_motor_speed ? speed : p.min_motor_speed);
   }
+  last_motor_thrust_commands_ = motor_thrust_commands;
+  have_commanded_motor_speeds_ = true;
+}
+
+void QuadrotorPlant::step(const Vector4& motor_thrust_commands, const Vector3& wind_velocity, double dt) noexcept {
+  if (!(dt > 0.0) || !std::isfinite(dt)) return;
+  update_commanded_motor_speeds(motor_thrust_commands);
+  constants_.wind_velocity = wind_velocity.allFinite() ? wind_velocity : Vector3::Zero();
+  const StepConstants& constants = constants_;
 
   FlatState x;
   x.segment<3>(0) = state_.position;

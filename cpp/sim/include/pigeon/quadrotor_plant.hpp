@@ -39,9 +39,30 @@ class QuadrotorPlant {
 
   double hover_motor_speed() const;
 
+  // Everything the derivative needs that stays constant during one step: the parameters' part is
+  // computed once at construction, the commanded motor speeds only when the commands change (the
+  // rate loop holds them for several physics steps), the wind every step.
+  struct StepConstants {
+    double thrust_coefficient = 0.0;
+    double yaw_torque_coefficient = 0.0;
+    double arm_thrust_coefficient = 0.0;  // thrust coefficient times the motor's x and y offsets
+    double inverse_mass = 0.0;
+    Vector3 inertia = Vector3::Zero();
+    Vector3 inverse_inertia = Vector3::Zero();
+    Vector3 linear_drag = Vector3::Zero();
+    double inverse_motor_time_constant = 0.0;
+    Vector4 commanded_motor_speeds = Vector4::Zero();
+    Vector3 wind_velocity = Vector3::Zero();
+  };
+
  private:
+  void update_commanded_motor_speeds(const Vector4& motor_thrust_commands) noexcept;
+
   QuadrotorParameters parameters_;
   QuadrotorState state_;
+  StepConstants constants_;
+  Vector4 last_motor_thrust_commands_;  // the commands constants_.commanded_motor_speeds were computed for
+  bool have_commanded_motor_speeds_ = false;
 };
 
 }  // namespace pigeon
