@@ -10,6 +10,8 @@
 namespace pigeon {
 namespace {
 
+constexpr int kDrawsPerSample = 15;  // five per axis
+
 void require_stddev(double value, const char* field, const char* unit) {
   if (std::isfinite(value) && value >= 0.0) return;
   std::ostringstream message;
@@ -28,8 +30,6 @@ SensorModel::SensorModel(const SensorNoiseParameters& parameters, std::uint64_t 
   require_stddev(parameters.rate_bias_random_walk, "rate_bias_random_walk", "rad/s per sqrt(s)");
 }
 
-double SensorModel::gaussian() noexcept { return normal_(generator_); }
-
 SensorSample SensorModel::sample(const QuadrotorState& truth, double dt) noexcept {
   SensorSample sample;
   sample.kinematics.position = truth.position;
@@ -38,13 +38,18 @@ SensorSample SensorModel::sample(const QuadrotorState& truth, double dt) noexcep
   sample.body_rates = truth.body_rates;
   if (!parameters_.enabled) return sample;
 
+  // The draws in the order they are used (per axis: position, velocity, attitude, rate bias, rate),
+  // all first: one tight loop of the generator, the arithmetic after it.
+  double draws[kDrawsPerSample];
+  for (double& draw : draws) draw = normal_(generator_);
   const double bias_step = (dt > 0.0 && std::isfinite(dt)) ? parameters_.rate_bias_random_walk * std::sqrt(dt) : 0.0;
   for (int axis = 0; axis < 3; ++axis) {
-    sample.kinematics.position[axis] += parameters_.position_stddev * gaussian();
-    sample.kinematics.velocity[axis] += parameters_.velocity_stddev * gaussian();
-    sample.roll_pitch_yaw[axis] += parameters_.attitude_stddev * gaussian();
-    rate_bias_[axis] += bias_step * gaussian();
-    sample.body_rates[axis] += rate_bias_[axis] + parameters_.rate_stddev * gaussian();
+    const double* axis_draws = draws + 5 * axis;
+    sample.kinematics.position[axis] += parameters_.position_stddev * axis_draws[0];
+    sample.kinematics.velocity[axis] += parameters_.velocity_stddev * axis_draws[1];
+    sample.roll_pitch_yaw[axis] += parameters_.attitude_stddev * axis_draws[2];
+    rate_bias_[axis] += bias_step * axis_draws[3];
+    sample.body_rates[axis] += rate_bias_[axis] + parameters_.rate_stddev * axis_draws[4];
   }
   sample.roll_pitch_yaw.z() = std::remainder(sample.roll_pitch_yaw.z(), 2.0 * kPi);
   return sample;

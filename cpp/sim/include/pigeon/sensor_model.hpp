@@ -27,7 +27,6 @@ class SensorModel {
   SensorSample sample(const QuadrotorState& truth, double dt) noexcept;
 
  private:
-  double gaussian() noexcept;
   SensorNoiseParameters parameters_;
   std::mt19937_64 generator_;
   std::normal_distribution<double> normal_{0.0, 1.0};
