@@ -14,6 +14,7 @@ namespace pigeon {
 namespace {
 
 constexpr double kNotANumber = std::numeric_limits<double>::quiet_NaN();
+constexpr double kClearanceBoundMargin = 1e-6;  // m, far above the rounding of FCL's point distances
 
 std::string format_number(double value) {
   std::ostringstream stream;
@@ -315,6 +316,14 @@ double ObstacleField::minimum_clearance(const Vector3& point, int* closest_index
   double smallest = std::numeric_limits<double>::infinity();
   int closest = -1;
   for (int k = 0; k < count(); ++k) {
+    // Every shape lies inside the vertical cylinder of its horizontal radius about its centre, so
+    // the distance to that cylinder bounds its clearance from below. An obstacle whose bound is
+    // positive (the point is outside it) and beyond the smallest clearance so far by more than
+    // FCL's rounding cannot be the closest: FCL is not asked (the result is the same).
+    const Obstacle& obstacle = implementation_->obstacles[static_cast<std::size_t>(k)];
+    const double dx = point.x() - obstacle.centre.x(), dy = point.y() - obstacle.centre.y();
+    const double lower_bound = std::sqrt(dx * dx + dy * dy) - obstacle.horizontal_radius;
+    if (lower_bound > 0.0 && lower_bound - kClearanceBoundMargin > smallest) continue;
     const double distance = clearance(k, point);
     if (distance < smallest) {
       smallest = distance;

@@ -3,6 +3,8 @@
 #include <fcl/fcl.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <limits>
 #include <random>
 #include <stdexcept>
@@ -151,6 +153,40 @@ void test_minimum_clearance() {
   CHECK(std::isnan(field.clearance(0, Vector3(std::nan(""), 0, 0))));
   CHECK(std::isnan(field.minimum_clearance(Vector3(0, std::nan(""), 0))));
   CHECK(std::isnan(field.centre(5).x()));
+}
+
+// minimum_clearance skips obstacles a cheap bound puts beyond the nearest so far: it must give the
+// same bits (and the same index) as the minimum of clearance() over every obstacle, for points
+// outside, between, touching and inside cylinders, spheres and boxes packed close together.
+void test_minimum_clearance_same_as_every_obstacle() {
+  const ObstacleField field({cylinder(Vector3(0, 0, 0), 0.3, 4.0), cylinder(Vector3(0.8, 0.1, 0), 0.4, 2.0),
+                             sphere(Vector3(-0.6, 0.5, 1.0), 0.5), box(Vector3(0.2, -0.9, 1.0), Vector3(0.4, 0.3, 1.0)),
+                             sphere(Vector3(3.0, 3.0, 2.0), 0.25),
+                             box(Vector3(-3.0, 2.0, 0.5), Vector3(1.0, 0.2, 0.5))});
+  std::mt19937_64 generator(11);
+  std::uniform_real_distribution<double> coordinate(-4.0, 4.0), height(-0.5, 5.0);
+  int compared = 0, inside = 0, mismatched = 0;
+  for (int sample = 0; sample < 20000; ++sample) {
+    const Vector3 point(coordinate(generator), coordinate(generator), height(generator));
+    double smallest = std::numeric_limits<double>::infinity();
+    int closest = -1;
+    for (int k = 0; k < field.count(); ++k) {
+      const double distance = field.clearance(k, point);
+      if (distance < smallest) {
+        smallest = distance;
+        closest = k;
+      }
+    }
+    int pruned_closest = -2;
+    const double pruned = field.minimum_clearance(point, &pruned_closest);
+    if (std::memcmp(&pruned, &smallest, sizeof(double)) != 0 || pruned_closest != closest) ++mismatched;
+    inside += smallest < 0.0 ? 1 : 0;
+    ++compared;
+  }
+  std::printf("minimum_clearance: %d points (%d inside an obstacle), %d differ from every obstacle's minimum\n",
+              compared, inside, mismatched);
+  CHECK(inside > 100);
+  CHECK(mismatched == 0);
 }
 
 void test_constant_velocity() {
@@ -307,6 +343,7 @@ int main() {
   test_box_clearance();
   test_agrees_with_fcl_distance();
   test_minimum_clearance();
+  test_minimum_clearance_same_as_every_obstacle();
   test_constant_velocity();
   test_waypoints();
   test_cylinder_on_waypoints_stays_on_the_ground();
