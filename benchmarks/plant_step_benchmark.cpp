@@ -32,6 +32,17 @@ int main() {
     if (call == 19999) lowest_altitude = std::min(lowest_altitude, plant.state().position.z());
   });
 
+  // Two plants side by side (QuadrotorPlant::step_pair, as the lockstep simulator steps them): per plant.
+  pigeon::QuadrotorPlant second_plant;
+  const Timing pair_timing = nanoseconds_per_call(31, 10000, [&](int call) {
+    if (call == 0) {
+      plant.reset_to_hover(pigeon::Vector3(0.0, 0.0, 10.0));
+      second_plant.reset_to_hover(pigeon::Vector3(1.0, 0.0, 10.0));
+    }
+    pigeon::QuadrotorPlant::step_pair(plant, commands, second_plant, commands, wind, dt);
+    if (call == 9999) lowest_altitude = std::min(lowest_altitude, second_plant.state().position.z());
+  });
+
   pigeon::VehicleCascade cascade{pigeon::QuadrotorParameters()};
   pigeon::SensorSample sensors;
   sensors.roll_pitch_yaw = pigeon::Vector3(0.01, -0.02, 0.0);
@@ -44,6 +55,8 @@ int main() {
 
   std::printf("plant RK4 step:                 median %.1f ns, best round %.1f ns\n", plant_timing.median_ns,
               plant_timing.best_ns);
+  std::printf("plant RK4 step_pair, per plant:  median %.1f ns, best round %.1f ns\n", pair_timing.median_ns / 2.0,
+              pair_timing.best_ns / 2.0);
   std::printf("cascade rate (+1/5 attitude):   median %.1f ns, best round %.1f ns\n", cascade_timing.median_ns,
               cascade_timing.best_ns);
   std::printf("lowest altitude at the end of a round %.3f m (must be above 0: airborne), sink %.3g\n", lowest_altitude,

@@ -372,8 +372,9 @@ const OutgoingMessages& PlantRuntime::physics_step(const RuntimeTime& now) noexc
 
   if (s.state == FlightState::Flying) {
     const Vector3 wind = s.wind.step(s.dt);
-    for (int i = 0; i < s.vehicle_count; ++i)
-      s.plants[static_cast<std::size_t>(i)].step(s.applied_thrust(i), wind, s.dt);
+    step_plants(
+        0, s.vehicle_count, [&s](int i) -> QuadrotorPlant& { return s.plants[static_cast<std::size_t>(i)]; },
+        [&s](int i) { return s.applied_thrust(i); }, wind, s.dt);
     ++s.flight_steps;
     if (s.flight_steps >= s.total_steps) {
       s.state = FlightState::Ended;

@@ -277,12 +277,16 @@ void LockstepSimulator::step() noexcept {
     }
   };
   auto actuate = [this, rate_due, attitude_due, &wind, dt](int begin, int end) {
-    for (int i = begin; i < end; ++i) {
-      Vehicle& vehicle = vehicles_[i];
-      if (attitude_due) vehicle.cascade.update_attitude(vehicle.sample, 1.0 / kAttitudeLoopHz);
-      if (rate_due) vehicle.motor_commands = vehicle.cascade.update_rate(vehicle.sample, 1.0 / kRateLoopHz);
-      vehicle.plant.step(vehicle.motor_commands, wind, dt);
+    if (attitude_due || rate_due) {
+      for (int i = begin; i < end; ++i) {
+        Vehicle& vehicle = vehicles_[i];
+        if (attitude_due) vehicle.cascade.update_attitude(vehicle.sample, 1.0 / kAttitudeLoopHz);
+        if (rate_due) vehicle.motor_commands = vehicle.cascade.update_rate(vehicle.sample, 1.0 / kRateLoopHz);
+      }
     }
+    step_plants(
+        begin, end, [this](int i) -> QuadrotorPlant& { return vehicles_[i].plant; },
+        [this](int i) -> const Vector4& { return vehicles_[i].motor_commands; }, wind, dt);
   };
   if (!law_due) {
     auto sense_and_actuate = [&](int begin, int end) {

@@ -12,39 +12,54 @@ namespace {
 
 // Flat integration state: position 0-2, velocity 3-5, quaternion (w, x, y, z) 6-9,
 // body rates 10-12, motor speeds 13-16.
-using FlatState = Eigen::Matrix<double, 17, 1>;
+constexpr int kStateSize = 17;
 
 using StepConstants = QuadrotorPlant::StepConstants;
 
-inline FlatState derivative(const FlatState& x, const StepConstants& c) {
-  const double qw = x[6], qx = x[7], qy = x[8], qz = x[9];
-  const double p = x[10], q = x[11], r = x[12];
-  const double w0 = x[13] * x[13], w1 = x[14] * x[14], w2 = x[15] * x[15], w3 = x[16] * x[16];
+// The integration is written once over a lane type T: double for one plant, or two doubles in one
+// SSE register for two plants at once (GCC/Clang vector extension: +, -, * act on each lane, one
+// IEEE operation each, exactly as on a double). Every lane computes what a plant alone computes.
+typedef double TwoLanes __attribute__((vector_size(16)));
+
+template <typename T>
+struct LaneInputs {
+  T thrust_coefficient, yaw_torque_coefficient, arm_thrust_coefficient, inverse_mass;
+  T inertia[3], inverse_inertia[3], linear_drag[3];
+  T inverse_motor_time_constant;
+  T commanded_motor_speeds[4];
+  T wind_velocity[3];
+};
+
+template <typename T>
+inline void derivative(const T (&x)[kStateSize], const LaneInputs<T>& c, T (&dx)[kStateSize]) {
+  const T qw = x[6], qx = x[7], qy = x[8], qz = x[9];
+  const T p = x[10], q = x[11], r = x[12];
+  const T w0 = x[13] * x[13], w1 = x[14] * x[14], w2 = x[15] * x[15], w3 = x[16] * x[16];
 
   // Motor order and spin: 0 front-right CCW, 1 rear-left CCW, 2 front-left CW, 3 rear-right CW
   // (body x forward, y left, z up; a CCW rotor pushes the body clockwise seen from above).
-  const double thrust = c.thrust_coefficient * (w0 + w1 + w2 + w3);
-  const double torque_x = c.arm_thrust_coefficient * (-w0 + w1 + w2 - w3);
-  const double torque_y = c.arm_thrust_coefficient * (-w0 + w1 - w2 + w3);
-  const double torque_z = c.yaw_torque_coefficient * (-w0 - w1 + w2 + w3);
+  const T thrust = c.thrust_coefficient * (w0 + w1 + w2 + w3);
+  const T torque_x = c.arm_thrust_coefficient * (-w0 + w1 + w2 - w3);
+  const T torque_y = c.arm_thrust_coefficient * (-w0 + w1 - w2 + w3);
+  const T torque_z = c.yaw_torque_coefficient * (-w0 - w1 + w2 + w3);
 
   // R (body to inertial) from the quaternion.
-  const double xx = qx * qx, yy = qy * qy, zz = qz * qz;
-  const double xy = qx * qy, xz = qx * qz, yz = qy * qz;
-  const double wx = qw * qx, wy = qw * qy, wz = qw * qz;
-  const double r00 = 1.0 - 2.0 * (yy + zz), r01 = 2.0 * (xy - wz), r02 = 2.0 * (xz + wy);
-  const double r10 = 2.0 * (xy + wz), r11 = 1.0 - 2.0 * (xx + zz), r12 = 2.0 * (yz - wx);
-  const double r20 = 2.0 * (xz - wy), r21 = 2.0 * (yz + wx), r22 = 1.0 - 2.0 * (xx + yy);
+  const T xx = qx * qx, yy = qy * qy, zz = qz * qz;
+  const T xy = qx * qy, xz = qx * qz, yz = qy * qz;
+  const T wx = qw * qx, wy = qw * qy, wz = qw * qz;
+  const T r00 = 1.0 - 2.0 * (yy + zz), r01 = 2.0 * (xy - wz), r02 = 2.0 * (xz + wy);
+  const T r10 = 2.0 * (xy + wz), r11 = 1.0 - 2.0 * (xx + zz), r12 = 2.0 * (yz - wx);
+  const T r20 = 2.0 * (xz - wy), r21 = 2.0 * (yz + wx), r22 = 1.0 - 2.0 * (xx + yy);
 
   // Drag on the air-relative velocity in body axes, plus thrust along body z, back to inertial.
-  const double air_x = x[3] - c.wind_velocity.x(), air_y = x[4] - c.wind_velocity.y(),
-               air_z = x[5] - c.wind_velocity.z();
-  const double body_force_x = -c.linear_drag.x() * (r00 * air_x + r10 * air_y + r20 * air_z);
-  const double body_force_y = -c.linear_drag.y() * (r01 * air_x + r11 * air_y + r21 * air_z);
-  const double body_force_z = thrust - c.linear_drag.z() * (r02 * air_x + r12 * air_y + r22 * air_z);
+  const T air_x = x[3] - c.wind_velocity[0], air_y = x[4] - c.wind_velocity[1], air_z = x[5] - c.wind_velocity[2];
+  const T body_force_x = -c.linear_drag[0] * (r00 * air_x + r10 * air_y + r20 * air_z);
+  const T body_force_y = -c.linear_drag[1] * (r01 * air_x + r11 * air_y + r21 * air_z);
+  const T body_force_z = thrust - c.linear_drag[2] * (r02 * air_x + r12 * air_y + r22 * air_z);
 
-  FlatState dx;
-  dx.segment<3>(0) = x.segment<3>(3);
+  dx[0] = x[3];
+  dx[1] = x[4];
+  dx[2] = x[5];
   dx[3] = (r00 * body_force_x + r01 * body_force_y + r02 * body_force_z) * c.inverse_mass;
   dx[4] = (r10 * body_force_x + r11 * body_force_y + r12 * body_force_z) * c.inverse_mass;
   dx[5] = (r20 * body_force_x + r21 * body_force_y + r22 * body_force_z) * c.inverse_mass - kGravity;
@@ -55,13 +70,79 @@ inline FlatState derivative(const FlatState& x, const StepConstants& c) {
   dx[9] = 0.5 * (qw * r + qx * q - qy * p);
 
   // Euler's equations with the gyroscopic term -Omega x J Omega.
-  const double jx = c.inertia.x(), jy = c.inertia.y(), jz = c.inertia.z();
-  dx[10] = (torque_x - (jz - jy) * q * r) * c.inverse_inertia.x();
-  dx[11] = (torque_y - (jx - jz) * r * p) * c.inverse_inertia.y();
-  dx[12] = (torque_z - (jy - jx) * p * q) * c.inverse_inertia.z();
+  const T jx = c.inertia[0], jy = c.inertia[1], jz = c.inertia[2];
+  dx[10] = (torque_x - (jz - jy) * q * r) * c.inverse_inertia[0];
+  dx[11] = (torque_y - (jx - jz) * r * p) * c.inverse_inertia[1];
+  dx[12] = (torque_z - (jy - jx) * p * q) * c.inverse_inertia[2];
 
-  dx.segment<4>(13) = (c.commanded_motor_speeds - x.segment<4>(13)) * c.inverse_motor_time_constant;
-  return dx;
+  for (int motor = 0; motor < 4; ++motor) {
+    dx[13 + motor] = (c.commanded_motor_speeds[motor] - x[13 + motor]) * c.inverse_motor_time_constant;
+  }
+}
+
+// One classical RK4 step of x over dt.
+template <typename T>
+inline void integrate(T (&x)[kStateSize], const LaneInputs<T>& c, double dt) {
+  const double half_dt = 0.5 * dt;
+  T k1[kStateSize], k2[kStateSize], k3[kStateSize], k4[kStateSize], stage[kStateSize];
+  derivative(x, c, k1);
+  for (int i = 0; i < kStateSize; ++i) stage[i] = x[i] + half_dt * k1[i];
+  derivative(stage, c, k2);
+  for (int i = 0; i < kStateSize; ++i) stage[i] = x[i] + half_dt * k2[i];
+  derivative(stage, c, k3);
+  for (int i = 0; i < kStateSize; ++i) stage[i] = x[i] + dt * k3[i];
+  derivative(stage, c, k4);
+  const double sixth_dt = dt / 6.0;
+  for (int i = 0; i < kStateSize; ++i) x[i] += sixth_dt * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+}
+
+// Lane `lane` of T: a double is its own only lane.
+inline void set_lane(double* value, int, double from) { *value = from; }
+inline double get_lane(const double& value, int) { return value; }
+inline void set_lane(TwoLanes* value, int lane, double from) { (*value)[lane] = from; }
+inline double get_lane(const TwoLanes& value, int lane) { return value[lane]; }
+
+template <typename T>
+void load_lane(const StepConstants& c, const QuadrotorState& state, int lane, LaneInputs<T>* in, T (&x)[kStateSize]) {
+  set_lane(&in->thrust_coefficient, lane, c.thrust_coefficient);
+  set_lane(&in->yaw_torque_coefficient, lane, c.yaw_torque_coefficient);
+  set_lane(&in->arm_thrust_coefficient, lane, c.arm_thrust_coefficient);
+  set_lane(&in->inverse_mass, lane, c.inverse_mass);
+  set_lane(&in->inverse_motor_time_constant, lane, c.inverse_motor_time_constant);
+  for (int axis = 0; axis < 3; ++axis) {
+    set_lane(&in->inertia[axis], lane, c.inertia[axis]);
+    set_lane(&in->inverse_inertia[axis], lane, c.inverse_inertia[axis]);
+    set_lane(&in->linear_drag[axis], lane, c.linear_drag[axis]);
+    set_lane(&in->wind_velocity[axis], lane, c.wind_velocity[axis]);
+    set_lane(&x[axis], lane, state.position[axis]);
+    set_lane(&x[3 + axis], lane, state.velocity[axis]);
+    set_lane(&x[10 + axis], lane, state.body_rates[axis]);
+  }
+  set_lane(&x[6], lane, state.attitude.w());
+  set_lane(&x[7], lane, state.attitude.x());
+  set_lane(&x[8], lane, state.attitude.y());
+  set_lane(&x[9], lane, state.attitude.z());
+  for (int motor = 0; motor < 4; ++motor) {
+    set_lane(&in->commanded_motor_speeds[motor], lane, c.commanded_motor_speeds[motor]);
+    set_lane(&x[13 + motor], lane, state.motor_speeds[motor]);
+  }
+}
+
+template <typename T>
+void store_lane(const T (&x)[kStateSize], int lane, QuadrotorState* state) {
+  for (int axis = 0; axis < 3; ++axis) {
+    state->position[axis] = get_lane(x[axis], lane);
+    state->velocity[axis] = get_lane(x[3 + axis], lane);
+    state->body_rates[axis] = get_lane(x[10 + axis], lane);
+  }
+  state->attitude =
+      Quaternion(get_lane(x[6], lane), get_lane(x[7], lane), get_lane(x[8], lane), get_lane(x[9], lane)).normalized();
+  for (int motor = 0; motor < 4; ++motor) state->motor_speeds[motor] = get_lane(x[13 + motor], lane);
+  // The ground stops a vehicle that reaches it; friction takes the horizontal speed too.
+  if (state->position.z() < 0.0) {
+    state->position.z() = 0.0;
+    state->velocity.setZero();
+  }
 }
 
 }  // namespace
@@ -131,40 +212,33 @@ void QuadrotorPlant::update_commanded_motor_speeds(const Vector4& motor_thrust_c
   have_commanded_motor_speeds_ = true;
 }
 
-void QuadrotorPlant::step(const Vector4& motor_thrust_commands, const Vector3& wind_velocity, double dt) noexcept {
-  if (!(dt > 0.0) || !std::isfinite(dt)) return;
+void QuadrotorPlant::prepare_step(const Vector4& motor_thrust_commands, const Vector3& wind_velocity) noexcept {
   update_commanded_motor_speeds(motor_thrust_commands);
   constants_.wind_velocity = wind_velocity.allFinite() ? wind_velocity : Vector3::Zero();
-  const StepConstants& constants = constants_;
+}
 
-  FlatState x;
-  x.segment<3>(0) = state_.position;
-  x.segment<3>(3) = state_.velocity;
-  x[6] = state_.attitude.w();
-  x[7] = state_.attitude.x();
-  x[8] = state_.attitude.y();
-  x[9] = state_.attitude.z();
-  x.segment<3>(10) = state_.body_rates;
-  x.segment<4>(13) = state_.motor_speeds;
+void QuadrotorPlant::step(const Vector4& motor_thrust_commands, const Vector3& wind_velocity, double dt) noexcept {
+  if (!(dt > 0.0) || !std::isfinite(dt)) return;
+  prepare_step(motor_thrust_commands, wind_velocity);
+  LaneInputs<double> inputs;
+  double x[kStateSize];
+  load_lane(constants_, state_, 0, &inputs, x);
+  integrate(x, inputs, dt);
+  store_lane(x, 0, &state_);
+}
 
-  const double half_dt = 0.5 * dt;
-  const FlatState k1 = derivative(x, constants);
-  const FlatState k2 = derivative(x + half_dt * k1, constants);
-  const FlatState k3 = derivative(x + half_dt * k2, constants);
-  const FlatState k4 = derivative(x + dt * k3, constants);
-  x += (dt / 6.0) * (k1 + 2.0 * (k2 + k3) + k4);
-
-  state_.position = x.segment<3>(0);
-  state_.velocity = x.segment<3>(3);
-  state_.attitude = Quaternion(x[6], x[7], x[8], x[9]).normalized();
-  state_.body_rates = x.segment<3>(10);
-  state_.motor_speeds = x.segment<4>(13);
-
-  // The ground stops a vehicle that reaches it; friction takes the horizontal speed too.
-  if (state_.position.z() < 0.0) {
-    state_.position.z() = 0.0;
-    state_.velocity.setZero();
-  }
+void QuadrotorPlant::step_pair(QuadrotorPlant& first, const Vector4& first_commands, QuadrotorPlant& second,
+                               const Vector4& second_commands, const Vector3& wind_velocity, double dt) noexcept {
+  if (!(dt > 0.0) || !std::isfinite(dt)) return;
+  first.prepare_step(first_commands, wind_velocity);
+  second.prepare_step(second_commands, wind_velocity);
+  LaneInputs<TwoLanes> inputs;
+  TwoLanes x[kStateSize];
+  load_lane(first.constants_, first.state_, 0, &inputs, x);
+  load_lane(second.constants_, second.state_, 1, &inputs, x);
+  integrate(x, inputs, dt);
+  store_lane(x, 0, &first.state_);
+  store_lane(x, 1, &second.state_);
 }
 
 }  // namespace pigeon

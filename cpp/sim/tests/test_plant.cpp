@@ -1,6 +1,7 @@
 // Ground-truth tests of the quadrotor plant: free fall, hover, torque-free rotation, motor lag,
 // drag and wind, the ground, torque signs against the mixer, Euler helpers and validation.
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -275,6 +276,64 @@ void test_validation() {
 
 }  // namespace
 
+bool same_state_bits(const QuadrotorState& a, const QuadrotorState& b) {
+  const Vector4 qa = a.attitude.coeffs(), qb = b.attitude.coeffs();
+  return std::memcmp(a.position.data(), b.position.data(), sizeof(double) * 3) == 0 &&
+         std::memcmp(a.velocity.data(), b.velocity.data(), sizeof(double) * 3) == 0 &&
+         std::memcmp(qa.data(), qb.data(), sizeof(double) * 4) == 0 &&
+         std::memcmp(a.body_rates.data(), b.body_rates.data(), sizeof(double) * 3) == 0 &&
+         std::memcmp(a.motor_speeds.data(), b.motor_speeds.data(), sizeof(double) * 4) == 0;
+}
+
+// step_pair (and step_plants) integrate two plants side by side: the same bits as step() on each,
+// for different parameters, tumbling states, changing and invalid commands, gusty wind and a
+// vehicle that reaches the ground; the pair and the singles really move (the check can fail).
+void test_step_pair_same_bits_as_step() {
+  QuadrotorParameters heavy;
+  heavy.mass = 2.1;
+  heavy.inertia = Vector3(0.03, 0.035, 0.06);
+  heavy.linear_drag = Vector3(0.2, 0.3, 0.4);
+  QuadrotorPlant single_a, single_b(heavy), pair_a, pair_b(heavy);
+  QuadrotorState tumbling = resting_state(Vector3(1.0, 2.0, 0.3));
+  tumbling.velocity = Vector3(0.5, -0.2, -1.5);
+  tumbling.attitude = quaternion_from_euler_angles(Vector3(0.4, -0.3, 2.0));
+  tumbling.body_rates = Vector3(1.0, -2.0, 0.5);
+  tumbling.motor_speeds = Vector4(400.0, 500.0, 450.0, 300.0);
+  single_a.reset_to_hover(Vector3(-3.0, 0.0, 5.0), 0.7);
+  pair_a.reset_to_hover(Vector3(-3.0, 0.0, 5.0), 0.7);
+  single_b.set_state(tumbling);
+  pair_b.set_state(tumbling);
+  const double hover = single_a.parameters().mass * kGravity / 4.0;
+  int identical_steps = 0;
+  const int steps = 3000;
+  for (int step = 0; step < steps; ++step) {
+    const double phase = 0.01 * step;
+    const Vector4 commands_a = Vector4(1.02, 0.98, 1.01, 0.99) * hover * (1.0 + 0.1 * std::sin(phase));
+    Vector4 commands_b = Vector4(0.3, 0.2, 0.25, 0.35) * hover * (step / 4 % 3);  // held for 4 steps
+    if (step % 500 == 7) commands_b[2] = std::nan("");
+    if (step % 700 == 9) commands_b[0] = -1.0;
+    const Vector3 wind(std::sin(phase), 0.5 * std::cos(3.0 * phase), 0.1);
+    single_a.step(commands_a, wind, kDt);
+    single_b.step(commands_b, wind, kDt);
+    if (step % 2 == 0) {
+      QuadrotorPlant::step_pair(pair_a, commands_a, pair_b, commands_b, wind, kDt);
+    } else {
+      QuadrotorPlant* plants[2] = {&pair_a, &pair_b};
+      const Vector4* commands[2] = {&commands_a, &commands_b};
+      step_plants(
+          0, 2, [&plants](int i) -> QuadrotorPlant& { return *plants[i]; },
+          [&commands](int i) -> const Vector4& { return *commands[i]; }, wind, kDt);
+    }
+    if (same_state_bits(single_a.state(), pair_a.state()) && same_state_bits(single_b.state(), pair_b.state())) {
+      ++identical_steps;
+    }
+  }
+  CHECK(identical_steps == steps);
+  CHECK(single_b.state().position.z() == 0.0);  // it reached the ground
+  CHECK((single_a.state().position - Vector3(-3.0, 0.0, 5.0)).norm() > 0.1);
+  CHECK(!same_state_bits(pair_a.state(), pair_b.state()));
+}
+
 int main() {
   test_free_fall_then_ground();
   test_hover_holds_still();
@@ -288,5 +347,6 @@ int main() {
   test_tilted_thrust_and_drag_follow_eq1();
   test_euler_helpers();
   test_validation();
+  test_step_pair_same_bits_as_step();
   return pigeon_test::test_exit_code();
 }

@@ -36,6 +36,10 @@ class QuadrotorPlant {
   // Motor thrust commands in N (clamped to the motor limits), wind velocity in m/s. RK4, no allocation.
   // The ground (z = 0) stops a descending vehicle.
   void step(const Vector4& motor_thrust_commands, const Vector3& wind_velocity, double dt) noexcept;
+  // first.step(first_commands, ...) and second.step(second_commands, ...) with the same wind and
+  // dt, bit for bit, the two integrated together in the two lanes of SIMD registers.
+  static void step_pair(QuadrotorPlant& first, const Vector4& first_commands, QuadrotorPlant& second,
+                        const Vector4& second_commands, const Vector3& wind_velocity, double dt) noexcept;
 
   double hover_motor_speed() const;
 
@@ -56,6 +60,7 @@ class QuadrotorPlant {
   };
 
  private:
+  void prepare_step(const Vector4& motor_thrust_commands, const Vector3& wind_velocity) noexcept;
   void update_commanded_motor_speeds(const Vector4& motor_thrust_commands) noexcept;
 
   QuadrotorParameters parameters_;
@@ -64,5 +69,17 @@ class QuadrotorPlant {
   Vector4 last_motor_thrust_commands_;  // the commands constants_.commanded_motor_speeds were computed for
   bool have_commanded_motor_speeds_ = false;
 };
+
+// Steps plant_at(i) with commands_at(i) for i in [begin, end), two at a time (step_pair): the same
+// bits as one step() each, in about half the time per plant (benchmarks/plant_step_benchmark.cpp).
+template <typename PlantAt, typename CommandsAt>
+void step_plants(int begin, int end, PlantAt&& plant_at, CommandsAt&& commands_at, const Vector3& wind_velocity,
+                 double dt) noexcept {
+  int i = begin;
+  for (; i + 1 < end; i += 2) {
+    QuadrotorPlant::step_pair(plant_at(i), commands_at(i), plant_at(i + 1), commands_at(i + 1), wind_velocity, dt);
+  }
+  if (i < end) plant_at(i).step(commands_at(i), wind_velocity, dt);
+}
 
 }  // namespace pigeon
