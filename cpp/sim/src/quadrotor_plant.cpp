@@ -103,7 +103,8 @@ inline void set_lane(TwoLanes* value, int lane, double from) { (*value)[lane] = 
 inline double get_lane(const TwoLanes& value, int lane) { return value[lane]; }
 
 template <typename T>
-void load_lane(const StepConstants& c, const QuadrotorState& state, int lane, LaneInputs<T>* in, T (&x)[kStateSize]) {
+inline __attribute__((always_inline)) void load_lane(const StepConstants& c, const QuadrotorState& state, int lane,
+                                                     LaneInputs<T>* in, T (&x)[kStateSize]) {
   set_lane(&in->thrust_coefficient, lane, c.thrust_coefficient);
   set_lane(&in->yaw_torque_coefficient, lane, c.yaw_torque_coefficient);
   set_lane(&in->arm_thrust_coefficient, lane, c.arm_thrust_coefficient);
@@ -129,7 +130,7 @@ void load_lane(const StepConstants& c, const QuadrotorState& state, int lane, La
 }
 
 template <typename T>
-void store_lane(const T (&x)[kStateSize], int lane, QuadrotorState* state) {
+inline __attribute__((always_inline)) void store_lane(const T (&x)[kStateSize], int lane, QuadrotorState* state) {
   for (int axis = 0; axis < 3; ++axis) {
     state->position[axis] = get_lane(x[axis], lane);
     state->velocity[axis] = get_lane(x[3 + axis], lane);
