@@ -36,12 +36,50 @@ class QuadrotorPlant {
   // Motor thrust commands in N (clamped to the motor limits), wind velocity in m/s. RK4, no allocation.
   // The ground (z = 0) stops a descending vehicle.
   void step(const Vector4& motor_thrust_commands, const Vector3& wind_velocity, double dt) noexcept;
+  // first.step(first_commands, ...) and second.step(second_commands, ...) with the same wind and
+  // dt, bit for bit, the two integrated together in the two lanes of SIMD registers.
+  static void step_pair(QuadrotorPlant& first, const Vector4& first_commands, QuadrotorPlant& second,
+                        const Vector4& second_commands, const Vector3& wind_velocity, double dt) noexcept;
 
   double hover_motor_speed() const;
 
+  // Everything the derivative needs that stays constant during one step: the parameters' part is
+  // computed once at construction, the commanded motor speeds only when the commands change (the
+  // rate loop holds them for several physics steps), the wind every step.
+  struct StepConstants {
+    double thrust_coefficient = 0.0;
+    double yaw_torque_coefficient = 0.0;
+    double arm_thrust_coefficient = 0.0;  // thrust coefficient times the motor's x and y offsets
+    double inverse_mass = 0.0;
+    Vector3 inertia = Vector3::Zero();
+    Vector3 inverse_inertia = Vector3::Zero();
+    Vector3 linear_drag = Vector3::Zero();
+    double inverse_motor_time_constant = 0.0;
+    Vector4 commanded_motor_speeds = Vector4::Zero();
+    Vector3 wind_velocity = Vector3::Zero();
+  };
+
  private:
+  void prepare_step(const Vector4& motor_thrust_commands, const Vector3& wind_velocity) noexcept;
+  void update_commanded_motor_speeds(const Vector4& motor_thrust_commands) noexcept;
+
   QuadrotorParameters parameters_;
   QuadrotorState state_;
+  StepConstants constants_;
+  Vector4 last_motor_thrust_commands_;  // the commands constants_.commanded_motor_speeds were computed for
+  bool have_commanded_motor_speeds_ = false;
 };
+
+// Steps plant_at(i) with commands_at(i) for i in [begin, end), two at a time (step_pair): the same
+// bits as one step() each, in about half the time per plant (benchmarks/plant_step_benchmark.cpp).
+template <typename PlantAt, typename CommandsAt>
+void step_plants(int begin, int end, PlantAt&& plant_at, CommandsAt&& commands_at, const Vector3& wind_velocity,
+                 double dt) noexcept {
+  int i = begin;
+  for (; i + 1 < end; i += 2) {
+    QuadrotorPlant::step_pair(plant_at(i), commands_at(i), plant_at(i + 1), commands_at(i + 1), wind_velocity, dt);
+  }
+  if (i < end) plant_at(i).step(commands_at(i), wind_velocity, dt);
+}
 
 }  // namespace pigeon
