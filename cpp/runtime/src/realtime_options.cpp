@@ -68,7 +68,7 @@ bool hold_cpu_dma_latency(int latency_us, RealtimeStatus* status) {
 std::string RealtimeStatus::summary() const {
   std::string text = "realtime: ";
   text += sched_priority > 0 ? "loop SCHED_FIFO " + std::to_string(sched_priority) : std::string("loop SCHED_OTHER");
-  if (receive_sched_priority > 0) text += ", receive threads SCHED_FIFO " + std::to_string(receive_sched_priority);
+  if (receive_sched_priority > 0) text += ", other threads SCHED_FIFO " + std::to_string(receive_sched_priority);
   text += memory_locked ? ", memory locked" : ", memory not locked";
   text += cpu >= 0 ? ", loop pinned to CPU " + std::to_string(cpu) : std::string(", not pinned");
   if (cpu_dma_latency_us >= 0) text += ", CPU latency request " + std::to_string(cpu_dma_latency_us) + " us";
@@ -89,8 +89,7 @@ RealtimeStatus prepare_process_for_realtime(const RealtimeOptions& options) {
   if (options.cpu_dma_latency_us >= 0 && hold_cpu_dma_latency(options.cpu_dma_latency_us, &status)) {
     status.cpu_dma_latency_us = options.cpu_dma_latency_us;
   }
-  if (options.sched_fifo_priority > 1 &&
-      set_fifo_priority(options.sched_fifo_priority - 1, "receive threads", &status)) {
+  if (options.sched_fifo_priority > 1 && set_fifo_priority(options.sched_fifo_priority - 1, "other threads", &status)) {
     status.receive_sched_priority = options.sched_fifo_priority - 1;
   }
   return status;
