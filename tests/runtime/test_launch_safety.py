@@ -97,9 +97,9 @@ def test_sixteen_vehicles_swapping_through_the_centre_collide_without_the_filter
 @needs_runtime
 def test_sixteen_vehicles_swapping_through_the_centre_pass_with_the_filter(namespace, tmp_path):
     """All sixteen meet at one point at v_max, so the rows cannot all be met at once (relaxed
-    episodes), and with the real network's delays the closest pair comes inside the separation:
-    0.705 m in one CI flight (lockstep with 20-50 ms latency: 0.61-0.85 m). What is asserted is what
-    the filter does keep here: no contact, and nobody left waiting in the crowd
+    episodes). Eight flights on the project's VM kept 0.735-0.916 m, seven of them the separation
+    - 0.05 m; lockstep flights with network delays come inside it in 4-9 of 100. What is asserted
+    is what the filter keeps in every flight: no contact, and nobody left waiting in the crowd
     (docs/safety-filter.md, Limits)."""
     arguments = ["--scenario", scenario_file(tmp_path, ANTIPODAL_SWAP), "--safety", "barrier"]
     truth = launch(namespace, tmp_path / "barrier", arguments, expect_success=True)

@@ -119,6 +119,20 @@ def test_sixteen_vehicles_swapping_through_the_centre_pass_without_touching(seed
     assert np.linalg.norm(filtered.positions[-1, :, :2] + starts[:, :2], axis=-1).max() < 0.5
 
 
+def test_sixteen_vehicles_swapping_with_network_delays_mostly_keep_the_separation():
+    """With 20 ms of latency and 10 ms of jitter the crowd at the centre cannot always be kept to the
+    separation (docs/safety-filter.md, Limits): over seeds 1-100, 4 flights came within it, the
+    closest at 0.686 m. Before pairs closing at a shallow angle were credited less braking, 59 of
+    those 100 did, and two touched (0.42 m)."""
+    closest = []
+    for seed in range(1, 21):
+        scenario = {**antipodal_swap_scenario(), "seed": seed, "safety": {"filter": "barrier"}}
+        scenario["network"] = {"latency_ms": 20.0, "jitter_ms": 10.0}
+        closest.append(simulate(scenario).metrics["min_inter_vehicle_distance_m"])
+    assert min(closest) >= 0.6, closest
+    assert sum(distance < SEPARATION - TOLERANCE for distance in closest) <= 3, closest
+
+
 def check_forest_rows(rows):
     for row in rows:
         assert row["vehicle_vehicle"] == 0 and row["vehicle_obstacle"] == 0, row

@@ -74,6 +74,32 @@ double barrier_bound(double distance, double rate, double braking, double gamma,
   return -gamma * h - slope * rate;
 }
 
+// The braking a pair is credited with along its normal. Braking along their own velocities (the
+// one manoeuvre that serves every row of a crowd at once) at a_b each, from the larger speed V,
+// the pair's closing speed c falls at a_b c / V, not at the 2 a_b of braking along the normal: at
+// a shallow angle (c much less than V, neighbours drifting together, a ring contracting) braking
+// along the normal would need a sideways push that a neighbour on the other side forbids. The pair
+// is credited a share of that, and never less than a floor (as c goes to 0 so does the stopping
+// distance, and the floor keeps the row smooth there).
+constexpr double kStopTogetherCredit = 0.8;
+constexpr double kLeastPairBrakingShare = 0.2;
+
+double pair_braking_along_normal(double rate, const Vector3& own_velocity, const Vector3& other_velocity,
+                                 double pair_braking) {
+  const double larger_speed = std::max(own_velocity.head<2>().norm(), other_velocity.head<2>().norm());
+  if (rate >= 0.0 || larger_speed < 1e-6) return pair_braking;
+  const double stop_together = kStopTogetherCredit * 0.5 * pair_braking * (-rate) / larger_speed;
+  return std::clamp(stop_together, kLeastPairBrakingShare * pair_braking, pair_braking);
+}
+
+// The horizontal acceleration that stops the vehicle within a law period, at most a_max.
+Vector2 braking_to_a_stop(const Vector3& velocity, double max_acceleration, double period) {
+  const Vector2 horizontal = velocity.head<2>();
+  const double speed = horizontal.norm();
+  if (speed < 1e-9) return Vector2::Zero();
+  return -horizontal / speed * std::min(max_acceleration, speed / period);
+}
+
 // A blocked vehicle's U points within this angle of straight into the row's face.
 constexpr double kBlockedWithin = 20.0 * 3.14159265358979323846 / 180.0;  // rad
 
@@ -200,7 +226,8 @@ SafetyOutput SafetyFilter::filter(const SafetyInputs& inputs) noexcept {
     row.normal = distance > 1e-9 ? Vector3(offset / distance) : Vector3::UnitX();
     row.distance = distance - p.separation - neighbour_margin(neighbour.age);
     const double rate = row.normal.dot(own_velocity - neighbour.velocity);
-    row.bound = 0.5 * barrier_bound(row.distance, rate, pair_braking, p.gamma, p.law_period);
+    const double braking = pair_braking_along_normal(rate, own_velocity, neighbour.velocity, pair_braking);
+    row.bound = 0.5 * barrier_bound(row.distance, rate, braking, p.gamma, p.law_period);
     neighbour_rows.add(row);
   }
   // Obstacles do not brake: the whole bound is the vehicle's.
@@ -272,9 +299,17 @@ SafetyOutput SafetyFilter::filter(const SafetyInputs& inputs) noexcept {
   // to the right, the same rule for every vehicle, so two blocked head-on pass each other.
   const Vector3 target = desired_is_blocked ? turned_to_the_right(desired) : desired;
   solver.gradient << -target, 0.5 * p.slack_penalty;
-  const auto status =
-      solver.program.solve_quadprog(solver.hessian, solver.gradient, solver.equality_matrix, solver.equality_vector,
-                                    solver.rows, solver.offsets, solver.solution);
+  auto status = solver.program.solve_quadprog(solver.hessian, solver.gradient, solver.equality_matrix,
+                                              solver.equality_vector, solver.rows, solver.offsets, solver.solution);
+  if (status == eiquadprog::solvers::RT_EIQUADPROG_OPTIMAL && solver.solution(3) > kRelaxedSlack) {
+    // The rows cannot all be met: among the accelerations that violate them least, the one that
+    // brakes hardest, not the one closest to U (which in a crowd steered vehicles into the rows the
+    // shared slack had relaxed).
+    solver.gradient << -braking_to_a_stop(inputs.own.velocity, p.max_acceleration, p.law_period), -desired.z(),
+        0.5 * p.slack_penalty;
+    status = solver.program.solve_quadprog(solver.hessian, solver.gradient, solver.equality_matrix,
+                                           solver.equality_vector, solver.rows, solver.offsets, solver.solution);
+  }
   Vector3 filtered = solver.solution.head<3>();
   double slack = solver.solution(3);
   if (status != eiquadprog::solvers::RT_EIQUADPROG_OPTIMAL || !solver.solution.allFinite()) {

@@ -1,6 +1,7 @@
 // The safety filter on its own: U passes unchanged when nothing is near, the output keeps the box,
 // turning the scene about the vertical turns the answer with it, a cornered vehicle relaxes and is
-// counted, a vehicle inside the margin is sent back out, one still accelerating is braked sooner,
+// counted and brakes, a pair closing at a shallow angle is held from further away than a head-on
+// one, a vehicle inside the margin is sent back out, one still accelerating is braked sooner,
 // one blocked by a face slides to its right, nothing allocates, and a pair of double integrators
 // flying head-on or crossing at v_max with the lag and message age of the real loop never comes
 // closer than the separation (and, head-on exactly, passes instead of waiting face to face).
@@ -162,6 +163,58 @@ void test_a_cornered_vehicle_relaxes_and_is_counted() {
   inputs.obstacle_count = 2;
   filter.filter(inputs);
   CHECK(filter.statistics().relaxed_episodes == 2);
+}
+
+void test_a_relaxed_vehicle_brakes_instead_of_following_u() {
+  // Squeezed between two vehicles flying alongside, both inside the margin: the rows cannot both be
+  // met, and no acceleration along the velocity meets them any better. U asks to speed up; of the
+  // accelerations that violate the rows least, the filter gives the one that brakes.
+  SafetyFilter filter;
+  SafetyNeighbour neighbours[2];
+  neighbours[0].position = Vector3(0.7, 0.0, 0.0);
+  neighbours[1].position = Vector3(-0.7, 0.0, 0.0);
+  neighbours[0].velocity = neighbours[1].velocity = Vector3(0.0, 1.0, 0.0);
+  SafetyInputs inputs;
+  inputs.own.velocity = Vector3(0.0, 1.0, 0.0);
+  inputs.desired_acceleration = Vector3(0.0, 4.0, 0.0);
+  inputs.neighbours = neighbours;
+  inputs.neighbour_count = 2;
+  const SafetyOutput output = filter.filter(inputs);
+  CHECK(output.relaxed);
+  CHECK(output.acceleration.y() < -4.9);  // stopping within a period, at a_max
+  CHECK(output.acceleration.cwiseAbs().maxCoeff() <= 5.0 + 1e-9);
+}
+
+// The largest centre distance (1 cm steps) at which the filter acts on a vehicle asking for nothing,
+// with one neighbour at `direction` times that distance.
+double farthest_distance_acted_on(const Vector3& own_velocity, const Vector3& direction,
+                                  const Vector3& neighbour_velocity) {
+  for (double distance = 4.0; distance > 0.8; distance -= 0.01) {
+    SafetyFilter filter;
+    SafetyNeighbour neighbour;
+    neighbour.position = direction * distance;
+    neighbour.velocity = neighbour_velocity;
+    SafetyInputs inputs;
+    inputs.own.velocity = own_velocity;
+    inputs.neighbours = &neighbour;
+    inputs.neighbour_count = 1;
+    if (filter.filter(inputs).acted) return distance;
+  }
+  return 0.0;
+}
+
+void test_a_pair_closing_at_a_shallow_angle_is_held_from_further_away() {
+  // The same closing speed, 0.3 m/s: head-on at 0.15 m/s each, or side by side at 1.5 m/s drifting
+  // together. Braking along their velocities, the second pair closes 0.3 m/s less only per 1.5 m/s
+  // shed; braking along the normal instead would need each to push sideways, which a neighbour on
+  // its other side forbids in a crowd.
+  const double head_on =
+      farthest_distance_acted_on(Vector3(0.15, 0.0, 0.0), Vector3(1.0, 0.0, 0.0), Vector3(-0.15, 0.0, 0.0));
+  const double shallow =
+      farthest_distance_acted_on(Vector3(1.5, -0.15, 0.0), Vector3(0.0, -1.0, 0.0), Vector3(1.5, 0.15, 0.0));
+  std::printf("closing at 0.3 m/s, the filter acts from %.2f m head-on and %.2f m side by side\n", head_on, shallow);
+  CHECK(head_on > 0.8);
+  CHECK(shallow > head_on + 0.02);
 }
 
 // A face across the x axis at x = face_x, seen from a vehicle at the origin.
@@ -347,6 +400,8 @@ int main() {
   test_a_close_approach_is_corrected_within_the_box();
   test_turning_the_scene_about_the_vertical_turns_the_answer();
   test_a_cornered_vehicle_relaxes_and_is_counted();
+  test_a_relaxed_vehicle_brakes_instead_of_following_u();
+  test_a_pair_closing_at_a_shallow_angle_is_held_from_further_away();
   test_a_vehicle_inside_the_margin_is_sent_back_out();
   test_a_vehicle_still_accelerating_is_braked_sooner();
   test_a_vehicle_blocked_by_a_face_slides_to_its_right();
