@@ -1,11 +1,14 @@
 """The safety filter in the distributed runtime (`pigeon-swarm launch --safety barrier`), judged from
 the plant's ground truth (the launch's trajectories.npz): two vehicles flown head-on at v_max with
 the law's repulsion off (k2d = 0), which collide without the filter and keep the separation with
-it; sixteen vehicles swapping to the far side of a circle through its centre with k2d = 0, which
-collide without the filter and pass with it; and the default four-vehicle launch with the filter,
-which keeps the separation and the clearance."""
+it; sixteen vehicles in a circle through a random forest, which hit poles without the filter and
+keep the separation and the clearance with it; sixteen vehicles swapping to the far side of a
+circle through its centre with k2d = 0, which collide without the filter and pass with it; and the
+default four-vehicle launch with the filter, which keeps the separation and the clearance."""
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 import pytest
@@ -14,6 +17,7 @@ import yaml
 from antipodal_swap import SWAP_COUNT, antipodal_swap_scenario, swap_starts
 from launcher_run import REALTIME, LauncherRun, summary_of
 from pigeonlcm.analysis.metrics import DEFAULT_VEHICLE_RADIUS, minimum_pair_distances
+from pigeonlcm.experiments.forest import FOREST_LENGTH_M, FOREST_START_M, ForestSpec, forest_scenario
 from pigeonlcm.runtime.netns import NetworkNamespace
 from runtime_availability import needs_runtime
 
@@ -84,6 +88,36 @@ def test_the_four_vehicle_launch_with_the_filter_keeps_separation_and_clearance(
     assert truth["positions"].shape[1] == 4
     assert minimum_pair_distances(truth["positions"]).min() >= SEPARATION - TOLERANCE
     assert truth["obstacle_clearances"].min() >= CLEARANCE - TOLERANCE
+
+
+def sixteen_through_a_forest(tmp_path) -> str:
+    """A forest of `pigeon-swarm forest` (seed 1, heading 45 deg) crossed by a circle of sixteen, of
+    radius 5 m so that its neighbours are 1.96 m apart. Lockstep: the law alone hits poles in 30 of 30
+    such flights (seeds 1-10, three headings); with the filter none does, smallest clearance 0.435 m."""
+    scenario = forest_scenario(ForestSpec(seed=1, formation="circle", vehicle_count=16, heading_deg=45.0))
+    scenario["formation"]["radius_m"] = 5.0
+    return scenario_file(tmp_path, scenario)
+
+
+@needs_runtime
+def test_sixteen_vehicles_through_a_forest_hit_poles_without_the_filter(namespace, tmp_path):
+    arguments = ["--scenario", sixteen_through_a_forest(tmp_path), "--safety", "none"]
+    truth = launch(namespace, tmp_path / "none", arguments, expect_success=False)
+    assert truth["positions"].shape[1] == 16
+    assert truth["obstacle_clearances"].min() < DEFAULT_VEHICLE_RADIUS
+
+
+@needs_runtime
+def test_sixteen_vehicles_through_a_forest_keep_separation_and_clearance_with_the_filter(namespace, tmp_path):
+    arguments = ["--scenario", sixteen_through_a_forest(tmp_path), "--safety", "barrier"]
+    truth = launch(namespace, tmp_path / "barrier", arguments, expect_success=False)
+    positions = truth["positions"]
+    assert positions.shape[1] == 16
+    assert minimum_pair_distances(positions).min() >= SEPARATION - TOLERANCE
+    assert truth["obstacle_clearances"].min() >= CLEARANCE - TOLERANCE
+    heading = math.radians(45.0)
+    along = positions[-1, :, 0] * math.cos(heading) + positions[-1, :, 1] * math.sin(heading)
+    assert along.min() > FOREST_START_M + FOREST_LENGTH_M  # every vehicle came out of the far side
 
 
 @needs_runtime
