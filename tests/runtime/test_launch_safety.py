@@ -110,6 +110,8 @@ def test_sixteen_vehicles_through_a_forest_hit_poles_without_the_filter(namespac
 @needs_runtime
 def test_sixteen_vehicles_through_a_forest_keep_separation_and_clearance_with_the_filter(namespace, tmp_path):
     arguments = ["--scenario", sixteen_through_a_forest(tmp_path), "--safety", "barrier"]
+    # Not judged a success with or without the filter: the circle's shape is not recovered in time
+    # (summary metrics), which is the law's formation term, not safety. Ground truth is asserted.
     truth = launch(namespace, tmp_path / "barrier", arguments, expect_success=False)
     positions = truth["positions"]
     assert positions.shape[1] == 16

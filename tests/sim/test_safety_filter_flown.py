@@ -102,9 +102,11 @@ def test_nothing_near_leaves_the_flight_unchanged():
     assert np.array_equal(filtered.commanded_accelerations, unfiltered.commanded_accelerations)
 
 
-def antipodal_swap(safety, seed):
+def antipodal_swap(safety, seed, network=None):
     """Sixteen vehicles swapping across a circle of radius 6 m through its centre, k2d = 0."""
     scenario = {**antipodal_swap_scenario(), "seed": seed, "safety": {"filter": safety}}
+    if network is not None:
+        scenario["network"] = network
     return simulate(scenario), np.asarray(swap_starts())
 
 
@@ -124,11 +126,10 @@ def test_sixteen_vehicles_swapping_with_network_delays_mostly_keep_the_separatio
     separation (docs/safety-filter.md, Limits): over seeds 1-100, 4 flights came within it, the
     closest at 0.686 m. Before pairs closing at a shallow angle were credited less braking, 59 of
     those 100 did, and two touched (0.42 m)."""
-    closest = []
-    for seed in range(1, 21):
-        scenario = {**antipodal_swap_scenario(), "seed": seed, "safety": {"filter": "barrier"}}
-        scenario["network"] = {"latency_ms": 20.0, "jitter_ms": 10.0}
-        closest.append(simulate(scenario).metrics["min_inter_vehicle_distance_m"])
+    delayed = {"latency_ms": 20.0, "jitter_ms": 10.0}
+    closest = [
+        antipodal_swap("barrier", seed, delayed)[0].metrics["min_inter_vehicle_distance_m"] for seed in range(1, 21)
+    ]
     assert min(closest) >= 0.6, closest
     assert sum(distance < SEPARATION - TOLERANCE for distance in closest) <= 3, closest
 

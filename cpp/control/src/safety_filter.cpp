@@ -84,9 +84,8 @@ double barrier_bound(double distance, double rate, double braking, double gamma,
 constexpr double kStopTogetherCredit = 0.8;
 constexpr double kLeastPairBrakingShare = 0.2;
 
-double pair_braking_along_normal(double rate, const Vector3& own_velocity, const Vector3& other_velocity,
-                                 double pair_braking) {
-  const double larger_speed = std::max(own_velocity.head<2>().norm(), other_velocity.head<2>().norm());
+double pair_braking_along_normal(double rate, double own_speed, const Vector3& other_velocity, double pair_braking) {
+  const double larger_speed = std::max(own_speed, other_velocity.head<2>().norm());
   if (rate >= 0.0 || larger_speed < 1e-6) return pair_braking;
   const double stop_together = kStopTogetherCredit * 0.5 * pair_braking * (-rate) / larger_speed;
   return std::clamp(stop_together, kLeastPairBrakingShare * pair_braking, pair_braking);
@@ -210,6 +209,7 @@ SafetyOutput SafetyFilter::filter(const SafetyInputs& inputs) noexcept {
   // Pairs: each vehicle takes half of the relative bound, the braking of both counted.
   NearestRows neighbour_rows(solver.barrier, kMaxSafetyNeighbours);
   const double pair_braking = 2.0 * p.braking_share * p.max_acceleration;
+  const double own_speed = own_velocity.head<2>().norm();
   for (int k = 0; k < inputs.neighbour_count; ++k) {
     const SafetyNeighbour& neighbour = inputs.neighbours[k];
     if (!neighbour.position.allFinite() || !neighbour.velocity.allFinite() || !std::isfinite(neighbour.age)) continue;
@@ -226,7 +226,7 @@ SafetyOutput SafetyFilter::filter(const SafetyInputs& inputs) noexcept {
     row.normal = distance > 1e-9 ? Vector3(offset / distance) : Vector3::UnitX();
     row.distance = distance - p.separation - neighbour_margin(neighbour.age);
     const double rate = row.normal.dot(own_velocity - neighbour.velocity);
-    const double braking = pair_braking_along_normal(rate, own_velocity, neighbour.velocity, pair_braking);
+    const double braking = pair_braking_along_normal(rate, own_speed, neighbour.velocity, pair_braking);
     row.bound = 0.5 * barrier_bound(row.distance, rate, braking, p.gamma, p.law_period);
     neighbour_rows.add(row);
   }

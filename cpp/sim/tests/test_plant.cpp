@@ -274,8 +274,6 @@ void test_validation() {
   CHECK(validate(parameters).rfind("motor_time_constant: 0: expected", 0) == 0);
 }
 
-}  // namespace
-
 bool same_state_bits(const QuadrotorState& a, const QuadrotorState& b) {
   const Vector4 qa = a.attitude.coeffs(), qb = b.attitude.coeffs();
   return std::memcmp(a.position.data(), b.position.data(), sizeof(double) * 3) == 0 &&
@@ -333,6 +331,8 @@ void test_step_pair_same_bits_as_step() {
   CHECK((single_a.state().position - Vector3(-3.0, 0.0, 5.0)).norm() > 0.1);
   CHECK(!same_state_bits(pair_a.state(), pair_b.state()));
 }
+
+}  // namespace
 
 int main() {
   test_free_fall_then_ground();
