@@ -1,7 +1,7 @@
 // Cost of the lockstep simulator per vehicle-second as the swarm grows: N vehicles in a square grid
 // at 3 m spacing flying through ten poles, ring topology, full cascade, 1 kHz physics, sensor noise
 // on; the network either range-limited (every vehicle hears the few within range) or complete.
-// step() only (nothing recorded). Prints one JSON line:
+// advance() only (nothing recorded). Prints one JSON line:
 //
 //   lockstep_scaling_benchmark VEHICLES RANGE_M|inf SIMULATED_SECONDS [THREADS]
 #include <sys/resource.h>
@@ -53,7 +53,7 @@ int main(int argc, char** argv) {
   const auto steps = static_cast<std::uint64_t>(std::llround(duration * config.physics_rate_hz));
   const double cpu_start = process_cpu_seconds();
   const auto wall_start = std::chrono::steady_clock::now();
-  for (std::uint64_t step = 0; step < steps; ++step) simulator.step();
+  simulator.advance(steps);
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   const double cpu_s = process_cpu_seconds() - cpu_start;
   rusage usage;

@@ -116,7 +116,8 @@ LockstepSimulator::LockstepSimulator(const SimulationConfig& config)
                in_flight_bound(config.network, kLawLoopHz)),
       wind_(config.wind, mix_seed(config.seed, 2)),
       obstacle_inputs_(config.obstacles.size()),
-      true_positions_(static_cast<std::size_t>(config.vehicle_count)) {
+      true_positions_(static_cast<std::size_t>(config.vehicle_count)),
+      block_winds_(static_cast<std::size_t>(config.physics_rate_hz / kLawLoopHz)) {
   vehicles_.reserve(static_cast<std::size_t>(config.vehicle_count));
   for (int i = 0; i < config.vehicle_count; ++i) {
     vehicles_.emplace_back(config, i);
@@ -139,6 +140,7 @@ LockstepSimulator::LockstepSimulator(const SimulationConfig& config)
   // is the same either way).
   const int threads = std::min(config.threads, std::max(1, config.vehicle_count / kVehiclesPerThreadAtLeast));
   if (threads > 1) pool_ = std::make_unique<StepThreadPool>(threads);
+  for (int part = 0; part < threads; ++part) delivery_parts_.push_back(network_.delivery_part());
   obstacles_.update(0.0);
 }
 
@@ -256,99 +258,196 @@ void LockstepSimulator::for_each_vehicle(Work& work) noexcept {
   }
 }
 
-// Per vehicle, the loops due in a step touch only that vehicle (its sensors, cascade, law, plant),
-// so they run on the pool's threads in any split; what couples the vehicles (the network, the
-// obstacles' motion, the wind) runs on the caller's thread in between, in vehicle order.
-void LockstepSimulator::step() noexcept {
-  const int rate = config_.physics_rate_hz;
-  const bool rate_due = step_count_ % static_cast<std::uint64_t>(rate / kRateLoopHz) == 0;
-  const bool attitude_due = step_count_ % static_cast<std::uint64_t>(rate / kAttitudeLoopHz) == 0;
-  const bool law_due = step_count_ % static_cast<std::uint64_t>(rate / kLawLoopHz) == 0;
-  const double now = time();
-  const int count = config_.vehicle_count;
-  const double dt = 1.0 / rate;
-  const Vector3 wind = wind_.step(dt);  // its draws depend on nothing the vehicles do
+bool LockstepSimulator::due(std::uint64_t step, int loop_hz) const noexcept {
+  return step % static_cast<std::uint64_t>(config_.physics_rate_hz / loop_hz) == 0;
+}
 
-  auto sense = [this](int begin, int end) {
-    for (int i = begin; i < end; ++i) {
-      Vehicle& vehicle = vehicles_[i];
-      vehicle.sample = vehicle.sensors.sample(vehicle.plant.state(), 1.0 / kRateLoopHz);
-      vehicle.cascade.update_state_estimate(vehicle.sample, 1.0 / kRateLoopHz);
-    }
-  };
-  auto actuate = [this, rate_due, attitude_due, &wind, dt](int begin, int end) {
-    if (attitude_due || rate_due) {
-      for (int i = begin; i < end; ++i) {
-        Vehicle& vehicle = vehicles_[i];
+void LockstepSimulator::sense(Vehicle& vehicle) noexcept {
+  vehicle.sample = vehicle.sensors.sample(vehicle.plant.state(), 1.0 / kRateLoopHz);
+  vehicle.cascade.update_state_estimate(vehicle.sample, 1.0 / kRateLoopHz);
+}
+
+// Vehicles begin..end-1 (four plants at a time, in SIMD lanes) through the steps [first, last) of
+// one law period: record, sense, the law at first when due, the attitude and rate loops, the plant;
+// then the sensors of last, when last is a law tick that reads them. What a vehicle computes in
+// these steps depends on nothing another vehicle computes in them, so running them vehicle by
+// vehicle (its state stays in cache) gives the bits that running them step by step gives.
+void LockstepSimulator::advance_vehicles(int begin, int end, std::uint64_t first, std::uint64_t last,
+                                         SimulationRecord* record) noexcept {
+  const double dt = 1.0 / config_.physics_rate_hz;
+  const std::uint64_t record_divisor = static_cast<std::uint64_t>(config_.physics_rate_hz / config_.record_rate_hz);
+  const bool law_at_first = due(first, kLawLoopHz);
+  const bool sense_at_last = due(last, kLawLoopHz) && due(last, kRateLoopHz);
+  for (int i = begin; i < end; i += 4) {
+    const int lanes = std::min(4, end - i);
+    for (std::uint64_t step = first; step < last; ++step) {
+      const bool rate_due = due(step, kRateLoopHz), attitude_due = due(step, kAttitudeLoopHz);
+      const bool law_due = step == first && law_at_first;
+      for (int lane = 0; lane < lanes; ++lane) {
+        const int index = i + lane;
+        Vehicle& vehicle = vehicles_[index];
+        if (record != nullptr && step % record_divisor == 0) record_vehicle(record, sample_of(step), step, index);
+        if (law_due) {
+          run_law(index);  // its sensors were read before the neighbour states went out
+        } else if (rate_due) {
+          sense(vehicle);
+        }
         if (attitude_due) vehicle.cascade.update_attitude(vehicle.sample, 1.0 / kAttitudeLoopHz);
         if (rate_due) vehicle.motor_commands = vehicle.cascade.update_rate(vehicle.sample, 1.0 / kRateLoopHz);
       }
+      const Vector3& wind = block_winds_[static_cast<std::size_t>(step - first)];
+      step_plants(
+          i, i + lanes, [this](int k) -> QuadrotorPlant& { return vehicles_[k].plant; },
+          [this](int k) -> const Vector4& { return vehicles_[k].motor_commands; }, wind, dt);
     }
-    step_plants(
-        begin, end, [this](int i) -> QuadrotorPlant& { return vehicles_[i].plant; },
-        [this](int i) -> const Vector4& { return vehicles_[i].motor_commands; }, wind, dt);
-  };
-  if (!law_due) {
-    auto sense_and_actuate = [&](int begin, int end) {
-      if (rate_due) sense(begin, end);
-      actuate(begin, end);
-    };
-    for_each_vehicle(sense_and_actuate);
-    ++step_count_;
-    return;
+    if (sense_at_last) {
+      for (int lane = 0; lane < lanes; ++lane) sense(vehicles_[i + lane]);
+    }
   }
-  if (rate_due) for_each_vehicle(sense);
-  for (int i = 0; i < count; ++i) true_positions_[i] = vehicles_[i].plant.state().position;
-  network_.update_positions(true_positions_.data());
-  for (int i = 0; i < count; ++i) {
-    NeighbourMessage message;
-    message.sender = i;
-    message.sequence = next_sequence_;
-    message.send_time = now;
-    message.state = vehicles_[i].cascade.state_estimate();  // what the vehicle believes, as it would send it
-    network_.broadcast(message, now);
-  }
-  ++next_sequence_;
-  network_.deliver(now, [this](int receiver, const NeighbourMessage& message) { vehicles_[receiver].hear(message); });
-  obstacles_.update(now);
-  obstacles_.fill_law_inputs(obstacle_inputs_.data());
-  auto law = [this](int begin, int end) {
-    for (int i = begin; i < end; ++i) run_law(i);
-  };
-  for_each_vehicle(law);
-  for_each_vehicle(actuate);
-  ++step_count_;
 }
 
-void LockstepSimulator::record(SimulationRecord* record) const {
-  const double now = time();
-  record->times.push_back(now);
-  const int obstacle_count = obstacles_.count();
-  for (const int i : record->recorded_vehicles) {
-    const Vehicle& vehicle = vehicles_[i];
-    const QuadrotorState& state = vehicle.plant.state();
-    const Vector3 attitude = euler_angles_from_quaternion(state.attitude);
-    const Vector3 reference = formation_.reference(i, now).position;
-    for (int axis = 0; axis < 3; ++axis) {
-      record->positions.push_back(state.position[axis]);
-      record->velocities.push_back(state.velocity[axis]);
-      record->roll_pitch_yaw.push_back(attitude[axis]);
-      record->reference_positions.push_back(reference[axis]);
-      record->commanded_accelerations.push_back(vehicle.law_output.acceleration[axis]);
+// At a law tick every vehicle broadcasts what it believes and hears what is due. The draws of the
+// broadcasts and the deliveries to each receiver run on the pool's threads; queueing the
+// broadcasts and returning the delivered bodies run on the caller's, in vehicle order.
+void LockstepSimulator::exchange_neighbour_states(double now) noexcept {
+  const int count = config_.vehicle_count;
+  for (int i = 0; i < count; ++i) true_positions_[i] = vehicles_[i].plant.state().position;
+  network_.update_positions(true_positions_.data());
+  auto decide = [this, now](int begin, int end) {
+    for (int i = begin; i < end; ++i) {
+      NeighbourMessage message;
+      message.sender = i;
+      message.sequence = next_sequence_;
+      message.send_time = now;
+      message.state = vehicles_[i].cascade.state_estimate();  // what the vehicle believes, as it would send it
+      network_.decide(message, now);
     }
-    record->obstacle_clearances.push_back(obstacle_count > 0 ? obstacles_.minimum_clearance(state.position)
-                                                             : std::numeric_limits<double>::infinity());
-    record->detected_obstacles.push_back(vehicle.law_output.detected_obstacle_count);
-    record->collision_active.push_back(vehicle.law_output.collision_active_count);
-    record->safety_acted.push_back(vehicle.safety_output.acted ? 1 : 0);
-    record->safety_active_constraints.push_back(vehicle.safety_output.active_constraints);
-    record->safety_corrections.push_back(vehicle.safety_output.correction);
-    record->safety_relaxed.push_back(vehicle.safety_output.relaxed ? 1 : 0);
+  };
+  for_each_vehicle(decide);
+  network_.commit_decided();
+  ++next_sequence_;
+  auto deliver = [this, now](int part, int begin, int end) {
+    network_.deliver_part(now, begin, end, delivery_parts_[static_cast<std::size_t>(part)],
+                          [this](int receiver, const NeighbourMessage& message) { vehicles_[receiver].hear(message); });
+  };
+  if (pool_) {
+    pool_->run_parts(count, deliver);
+  } else {
+    deliver(0, 0, count);
+  }
+  for (NetworkModel::DeliveryPart& part : delivery_parts_) network_.finish_delivery(part);
+  obstacles_.update(now);
+  obstacles_.fill_law_inputs(obstacle_inputs_.data());
+}
+
+// The steps [step_count_, last), last at most the next law tick.
+void LockstepSimulator::advance_block(std::uint64_t last, SimulationRecord* record) noexcept {
+  const std::uint64_t first = step_count_;
+  const double dt = 1.0 / config_.physics_rate_hz;
+  for (std::uint64_t step = first; step < last; ++step) {
+    block_winds_[static_cast<std::size_t>(step - first)] =
+        wind_.step(dt);  // its draws depend on nothing the vehicles do
+  }
+  if (due(first, kLawLoopHz)) {
+    if (due(first, kRateLoopHz) && sensed_step_ != first) {
+      auto sense_all = [this](int begin, int end) {
+        for (int i = begin; i < end; ++i) sense(vehicles_[i]);
+      };
+      for_each_vehicle(sense_all);
+    }
+    exchange_neighbour_states(time());
+  }
+  auto advance = [this, first, last, record](int begin, int end) { advance_vehicles(begin, end, first, last, record); };
+  for_each_vehicle(advance);
+  step_count_ = last;
+  sensed_step_ = last;
+  if (record != nullptr) {
+    const std::uint64_t record_divisor = static_cast<std::uint64_t>(config_.physics_rate_hz / config_.record_rate_hz);
+    for (std::uint64_t step = (first + record_divisor - 1) / record_divisor * record_divisor; step < last;
+         step += record_divisor) {
+      record_shared(record, sample_of(step), step);
+    }
+  }
+}
+
+std::uint64_t LockstepSimulator::sample_of(std::uint64_t step) const noexcept {
+  return step / static_cast<std::uint64_t>(config_.physics_rate_hz / config_.record_rate_hz) - first_recorded_sample_;
+}
+
+std::uint64_t LockstepSimulator::next_law_step() const noexcept {
+  const std::uint64_t period = static_cast<std::uint64_t>(config_.physics_rate_hz / kLawLoopHz);
+  return (step_count_ / period + 1) * period;
+}
+
+void LockstepSimulator::step() noexcept { advance(1); }
+
+void LockstepSimulator::advance(std::uint64_t steps) noexcept {
+  const std::uint64_t target = step_count_ + steps;
+  while (step_count_ < target) advance_block(std::min(target, next_law_step()), nullptr);
+}
+
+// What record() keeps of one vehicle at one sample, but the obstacle clearance (record_shared).
+void LockstepSimulator::record_vehicle(SimulationRecord* record, std::size_t sample, std::uint64_t step,
+                                       int index) const noexcept {
+  const int slot = record_slots_[static_cast<std::size_t>(index)];
+  if (slot < 0) return;
+  const std::size_t row = sample * static_cast<std::size_t>(record->vehicle_count) + static_cast<std::size_t>(slot);
+  const Vehicle& vehicle = vehicles_[index];
+  const QuadrotorState& state = vehicle.plant.state();
+  const double now = static_cast<double>(step) / config_.physics_rate_hz;
+  const Vector3 attitude = euler_angles_from_quaternion(state.attitude);
+  const Vector3 reference = formation_.reference(index, now).position;
+  for (int axis = 0; axis < 3; ++axis) {
+    record->positions[3 * row + axis] = state.position[axis];
+    record->velocities[3 * row + axis] = state.velocity[axis];
+    record->roll_pitch_yaw[3 * row + axis] = attitude[axis];
+    record->reference_positions[3 * row + axis] = reference[axis];
+    record->commanded_accelerations[3 * row + axis] = vehicle.law_output.acceleration[axis];
+  }
+  record->detected_obstacles[row] = vehicle.law_output.detected_obstacle_count;
+  record->collision_active[row] = vehicle.law_output.collision_active_count;
+  record->safety_acted[row] = vehicle.safety_output.acted ? 1 : 0;
+  record->safety_active_constraints[row] = vehicle.safety_output.active_constraints;
+  record->safety_corrections[row] = vehicle.safety_output.correction;
+  record->safety_relaxed[row] = vehicle.safety_output.relaxed ? 1 : 0;
+}
+
+// The sample's time, the obstacles' centres then and every recorded vehicle's clearance from them.
+void LockstepSimulator::record_shared(SimulationRecord* record, std::size_t sample, std::uint64_t step) noexcept {
+  const double now = static_cast<double>(step) / config_.physics_rate_hz;
+  obstacles_.update(now);
+  record->times[sample] = now;
+  const int obstacle_count = obstacles_.count();
+  const std::size_t vehicles = static_cast<std::size_t>(record->vehicle_count);
+  for (std::size_t slot = 0; slot < vehicles; ++slot) {
+    const std::size_t row = sample * vehicles + slot;
+    const Vector3 position(record->positions[3 * row], record->positions[3 * row + 1], record->positions[3 * row + 2]);
+    record->obstacle_clearances[row] =
+        obstacle_count > 0 ? obstacles_.minimum_clearance(position) : std::numeric_limits<double>::infinity();
   }
   for (int k = 0; k < obstacle_count; ++k) {
     const Vector3 centre = obstacles_.centre(k);
-    for (int axis = 0; axis < 3; ++axis) record->obstacle_centres.push_back(centre[axis]);
+    for (int axis = 0; axis < 3; ++axis) {
+      record->obstacle_centres[(sample * static_cast<std::size_t>(obstacle_count) + static_cast<std::size_t>(k)) * 3 +
+                               axis] = centre[axis];
+    }
   }
+}
+
+void LockstepSimulator::resize_record(SimulationRecord* record, std::size_t samples) {
+  const std::size_t rows = samples * static_cast<std::size_t>(record->vehicle_count);
+  record->times.resize(samples);
+  for (auto* series : {&record->positions, &record->velocities, &record->roll_pitch_yaw, &record->reference_positions,
+                       &record->commanded_accelerations}) {
+    series->resize(3 * rows);
+  }
+  record->obstacle_clearances.resize(rows);
+  record->safety_corrections.resize(rows);
+  for (auto* series : {&record->detected_obstacles, &record->collision_active, &record->safety_acted,
+                       &record->safety_active_constraints, &record->safety_relaxed}) {
+    series->resize(rows);
+  }
+  record->obstacle_centres.resize(3 * samples * static_cast<std::size_t>(record->obstacle_count));
 }
 
 SimulationRecord LockstepSimulator::run(const std::function<bool(double)>& progress, double progress_interval) {
@@ -364,34 +463,28 @@ SimulationRecord LockstepSimulator::run(const std::function<bool(double)>& progr
   const std::uint64_t total_steps =
       static_cast<std::uint64_t>(std::llround(config_.duration * config_.physics_rate_hz));
   const std::uint64_t record_divisor = static_cast<std::uint64_t>(config_.physics_rate_hz / config_.record_rate_hz);
-  const std::size_t samples = static_cast<std::size_t>(total_steps / record_divisor + 2);
   const std::size_t vehicles = result.recorded_vehicles.size();
-  result.times.reserve(samples);
-  for (auto* series : {&result.positions, &result.velocities, &result.roll_pitch_yaw, &result.reference_positions,
-                       &result.commanded_accelerations}) {
-    series->reserve(samples * vehicles * 3);
-  }
-  result.obstacle_clearances.reserve(samples * vehicles);
-  result.detected_obstacles.reserve(samples * vehicles);
-  result.collision_active.reserve(samples * vehicles);
-  for (auto* series : {&result.safety_acted, &result.safety_active_constraints, &result.safety_relaxed}) {
-    series->reserve(samples * vehicles);
-  }
-  result.safety_corrections.reserve(samples * vehicles);
-  result.obstacle_centres.reserve(samples * static_cast<std::size_t>(obstacles_.count()) * 3);
+  record_slots_.assign(vehicles_.size(), -1);
+  for (std::size_t slot = 0; slot < vehicles; ++slot)
+    record_slots_[result.recorded_vehicles[slot]] = static_cast<int>(slot);
+  // Samples at every multiple of record_divisor from here to the end, and one at the end.
+  first_recorded_sample_ = (step_count_ + record_divisor - 1) / record_divisor;
+  const std::size_t samples = static_cast<std::size_t>(
+      (std::max(total_steps, step_count_) + record_divisor - 1) / record_divisor - first_recorded_sample_ + 1);
+  resize_record(&result, samples);
 
   const std::uint64_t progress_steps =
       std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(progress_interval * config_.physics_rate_hz)));
   while (step_count_ < total_steps) {
-    if (step_count_ % record_divisor == 0) {
-      obstacles_.update(time());
-      record(&result);
-    }
-    step();
+    const std::uint64_t next_progress = (step_count_ / progress_steps + 1) * progress_steps;
+    advance_block(std::min({total_steps, next_law_step(), next_progress}), &result);
     if (progress && step_count_ % progress_steps == 0 && !progress(time())) break;
   }
-  obstacles_.update(time());
-  record(&result);
+  const std::size_t final_sample =
+      static_cast<std::size_t>((step_count_ + record_divisor - 1) / record_divisor - first_recorded_sample_);
+  for (int i = 0; i < config_.vehicle_count; ++i) record_vehicle(&result, final_sample, step_count_, i);
+  record_shared(&result, final_sample, step_count_);
+  resize_record(&result, final_sample + 1);
   result.network = network_.counters();
   for (const Vehicle& vehicle : vehicles_) {
     result.rejected_law_inputs += vehicle.law.rejected_input_count() + vehicle.potential_field.rejected_input_count() +

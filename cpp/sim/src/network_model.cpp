@@ -10,8 +10,6 @@
 namespace pigeon {
 namespace {
 
-constexpr std::uint32_t kNoBody = 0xffffffffu;
-
 // Streams of the counter-based generator, one per kind of draw.
 constexpr std::uint64_t kBurstTransitionStream = 1;
 constexpr std::uint64_t kLossStream = 2;
@@ -143,14 +141,16 @@ NetworkModel::NetworkModel(const NetworkParameters& parameters, int vehicle_coun
       1, std::min(vehicles - 1, kInitialSendersPerReceiver) * static_cast<std::size_t>(max_in_flight_per_link));
   queues_.assign(vehicles, Queue());
   for (Queue& queue : queues_) queue.entries.resize(initial_capacity);
-  merge_scratch_.resize(initial_capacity);
+  serial_part_.merge_scratch.resize(initial_capacity);
+  decisions_.resize(vehicles);
+  for (Decision& decision : decisions_) decision.accepted.reserve(std::min(vehicles - 1, kInitialSendersPerReceiver));
   link_in_flight_.assign(vehicles * vehicles, 0);
   link_is_bad_.assign(vehicles * vehicles, 0);
   broadcast_count_.assign(vehicles, 0);
   // A body is shared by every link that carries it; twice the per-link bound per sender leaves room
   // for the spread of jittered delays across receivers.
   const std::size_t body_count = vehicles * 2 * (static_cast<std::size_t>(max_in_flight_per_link) + 1);
-  bodies_.resize(body_count);
+  bodies_ = std::make_unique<Body[]>(body_count);
   free_bodies_.resize(body_count);
   for (std::size_t k = 0; k < body_count; ++k) free_bodies_[k] = static_cast<std::uint32_t>(body_count - 1 - k);
   free_body_count_ = body_count;
@@ -185,7 +185,6 @@ void NetworkModel::grow_queue(Queue& queue) noexcept {
   }
   queue.entries.swap(entries);
   queue.head = 0;
-  if (merge_scratch_.size() < grown) merge_scratch_.resize(grown);
 }
 
 void NetworkModel::enqueue(int receiver, double delivery_time, std::uint32_t body) noexcept {
@@ -206,7 +205,7 @@ void NetworkModel::enqueue(int receiver, double delivery_time, std::uint32_t bod
 }
 
 // Sorts the arrivals (in the scratch buffer) and merges them, from the back, behind the sorted part.
-void NetworkModel::merge_arrivals(int receiver) noexcept {
+void NetworkModel::merge_arrivals(int receiver, std::vector<Pending>& merge_scratch) noexcept {
   Queue& queue = queues_[receiver];
   Pending* entries = queue.entries.data();
   const std::size_t capacity = queue.entries.size();
@@ -215,7 +214,8 @@ void NetworkModel::merge_arrivals(int receiver) noexcept {
     return index >= capacity ? index - capacity : index;
   };
   if (!queue.arrivals_in_order) {
-    Pending* scratch = merge_scratch_.data();
+    if (merge_scratch.size() < queue.arrivals) merge_scratch.resize(capacity);  // only when its queue grew
+    Pending* scratch = merge_scratch.data();
     for (std::size_t k = 0; k < queue.arrivals; ++k) scratch[k] = entries[physical(queue.sorted + k)];
     const auto earlier_entry = [](const Pending& a, const Pending& b) {
       return earlier(a.delivery_time, a.order, b.delivery_time, b.order);
@@ -238,34 +238,63 @@ void NetworkModel::merge_arrivals(int receiver) noexcept {
   queue.arrivals_in_order = true;
 }
 
-// One link of a broadcast found in range: loss, then the link's bound and the body pool, then the
-// queue. *body is the message's body, taken from the pool at the first link that carries it.
-void NetworkModel::offer(const NeighbourMessage& message, int receiver, std::uint64_t draw_index, double now,
-                         std::uint32_t* body) noexcept {
-  const std::size_t link = static_cast<std::size_t>(message.sender) * static_cast<std::size_t>(vehicle_count_) +
-                           static_cast<std::size_t>(receiver);
+// One link of a broadcast found in range: loss, then the link's bound; what passes both is accepted
+// with its delivery time (the body pool is asked in commit()).
+void NetworkModel::decide_link(Decision& decision, int receiver, std::uint64_t draw_index, double now) noexcept {
+  const std::size_t link =
+      static_cast<std::size_t>(decision.message.sender) * static_cast<std::size_t>(vehicle_count_) +
+      static_cast<std::size_t>(receiver);
   if (link_drops(link, draw_index)) {
-    ++counters_.lost;
+    ++decision.lost;
     return;
   }
   if (link_in_flight_[link] >= max_in_flight_per_link_) {
-    ++counters_.overflowed;
+    ++decision.overflowed;
     return;
-  }
-  if (*body == kNoBody) {
-    if (free_body_count_ == 0) {
-      ++counters_.overflowed;
-      return;
-    }
-    *body = free_bodies_[--free_body_count_];
-    bodies_[*body].message = message;
-    bodies_[*body].references = 0;
   }
   double delay = parameters_.latency;
   if (parameters_.jitter > 0.0) delay = std::max(0.0, delay + parameters_.jitter * delay_normal(link, draw_index));
-  ++bodies_[*body].references;
-  ++link_in_flight_[link];
-  enqueue(receiver, now + delay, *body);
+  decision.accepted.push_back(Accepted{receiver, now + delay});  // room reserved; grows with the receivers in range
+}
+
+// Queues one decided broadcast: one body from the pool for all its links (none left: every link
+// overflows), then each accepted link.
+void NetworkModel::commit(Decision& decision) noexcept {
+  decision.pending = false;
+  counters_.sent += static_cast<std::uint64_t>(vehicle_count_ - 1);
+  counters_.lost += decision.lost;
+  counters_.overflowed += decision.overflowed;
+  counters_.out_of_range += decision.out_of_range;
+  if (decision.accepted.empty()) return;
+  if (free_body_count_.load(std::memory_order_relaxed) == 0) {
+    counters_.overflowed += decision.accepted.size();
+    return;
+  }
+  const std::uint32_t body = free_bodies_[free_body_count_.fetch_sub(1, std::memory_order_relaxed) - 1];
+  bodies_[body].message = decision.message;
+  bodies_[body].references.store(static_cast<std::uint32_t>(decision.accepted.size()), std::memory_order_relaxed);
+  const std::size_t sender_links = static_cast<std::size_t>(decision.message.sender) * vehicle_count_;
+  for (const Accepted& accepted : decision.accepted) {
+    ++link_in_flight_[sender_links + static_cast<std::size_t>(accepted.receiver)];
+    enqueue(accepted.receiver, accepted.delivery_time, body);
+  }
+}
+
+void NetworkModel::commit_decided() noexcept {
+  for (Decision& decision : decisions_) {
+    if (decision.pending) commit(decision);
+  }
+}
+
+NetworkModel::DeliveryPart NetworkModel::delivery_part() const {
+  DeliveryPart part;
+  part.merge_scratch.resize(serial_part_.merge_scratch.size());
+  return part;
+}
+
+void NetworkModel::finish_delivery(DeliveryPart& part) noexcept {
+  counters_.delivered += part.delivered;
+  part.delivered = 0;
 }
 
 void NetworkModel::update_positions(const Vector3* true_positions) noexcept {
@@ -275,25 +304,35 @@ void NetworkModel::update_positions(const Vector3* true_positions) noexcept {
 // Every draw of a link depends only on the link and the sender's broadcast count, and a receiver
 // gets at most one entry per broadcast, so the order in which the receivers are offered the
 // message changes nothing: the range index may visit them in any order.
-void NetworkModel::broadcast(const NeighbourMessage& message, double now) noexcept {
+void NetworkModel::decide(const NeighbourMessage& message, double now) noexcept {
   const int sender = message.sender;
   if (sender < 0 || sender >= vehicle_count_ || !std::isfinite(now)) return;
+  Decision& decision = decisions_[static_cast<std::size_t>(sender)];
+  decision.pending = true;
+  decision.message = message;
+  decision.lost = decision.overflowed = decision.out_of_range = 0;
+  decision.accepted.clear();
   const std::uint64_t draw_index = broadcast_count_[static_cast<std::size_t>(sender)]++;
-  const std::uint64_t others = static_cast<std::uint64_t>(vehicle_count_ - 1);
-  counters_.sent += others;
-  std::uint32_t body = kNoBody;
   if (!std::isfinite(parameters_.range)) {
     for (int receiver = 0; receiver < vehicle_count_; ++receiver) {
-      if (receiver != sender) offer(message, receiver, draw_index, now, &body);
+      if (receiver != sender) decide_link(decision, receiver, draw_index, now);
     }
     return;
   }
   std::uint64_t in_range = 0;
   range_index_.for_each_within(sender, [&](int receiver) {
     ++in_range;
-    offer(message, receiver, draw_index, now, &body);
+    decide_link(decision, receiver, draw_index, now);
   });
-  counters_.out_of_range += others - in_range;
+  decision.out_of_range = static_cast<std::uint64_t>(vehicle_count_ - 1) - in_range;
+}
+
+void NetworkModel::broadcast(const NeighbourMessage& message, double now) noexcept {
+  decide(message, now);
+  const int sender = message.sender;
+  if (sender >= 0 && sender < vehicle_count_ && decisions_[static_cast<std::size_t>(sender)].pending) {
+    commit(decisions_[static_cast<std::size_t>(sender)]);
+  }
 }
 
 void NetworkModel::broadcast(const NeighbourMessage& message, const Vector3* sender_positions, double now) noexcept {

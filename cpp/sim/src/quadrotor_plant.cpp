@@ -20,6 +20,9 @@ using StepConstants = QuadrotorPlant::StepConstants;
 // SSE register for two plants at once (GCC/Clang vector extension: +, -, * act on each lane, one
 // IEEE operation each, exactly as on a double). Every lane computes what a plant alone computes.
 typedef double TwoLanes __attribute__((vector_size(16)));
+// Four plants in one AVX register, used only where the processor has AVX (and no FMA: without it
+// the operations are the same IEEE operations as SSE2's).
+typedef double FourLanes __attribute__((vector_size(32)));
 
 template <typename T>
 struct LaneInputs {
@@ -31,7 +34,8 @@ struct LaneInputs {
 };
 
 template <typename T>
-inline void derivative(const T (&x)[kStateSize], const LaneInputs<T>& c, T (&dx)[kStateSize]) {
+inline __attribute__((always_inline)) void derivative(const T (&x)[kStateSize], const LaneInputs<T>& c,
+                                                      T (&dx)[kStateSize]) {
   const T qw = x[6], qx = x[7], qy = x[8], qz = x[9];
   const T p = x[10], q = x[11], r = x[12];
   const T w0 = x[13] * x[13], w1 = x[14] * x[14], w2 = x[15] * x[15], w3 = x[16] * x[16];
@@ -82,7 +86,7 @@ inline void derivative(const T (&x)[kStateSize], const LaneInputs<T>& c, T (&dx)
 
 // One classical RK4 step of x over dt.
 template <typename T>
-inline void integrate(T (&x)[kStateSize], const LaneInputs<T>& c, double dt) {
+inline __attribute__((always_inline)) void integrate(T (&x)[kStateSize], const LaneInputs<T>& c, double dt) {
   const double half_dt = 0.5 * dt;
   T k1[kStateSize], k2[kStateSize], k3[kStateSize], k4[kStateSize], stage[kStateSize];
   derivative(x, c, k1);
@@ -101,6 +105,8 @@ inline void set_lane(double* value, int, double from) { *value = from; }
 inline double get_lane(const double& value, int) { return value; }
 inline void set_lane(TwoLanes* value, int lane, double from) { (*value)[lane] = from; }
 inline double get_lane(const TwoLanes& value, int lane) { return value[lane]; }
+inline __attribute__((always_inline)) void set_lane(FourLanes* value, int lane, double from) { (*value)[lane] = from; }
+inline __attribute__((always_inline)) double get_lane(const FourLanes& value, int lane) { return value[lane]; }
 
 template <typename T>
 inline __attribute__((always_inline)) void load_lane(const StepConstants& c, const QuadrotorState& state, int lane,
@@ -144,6 +150,20 @@ inline __attribute__((always_inline)) void store_lane(const T (&x)[kStateSize], 
     state->position.z() = 0.0;
     state->velocity.setZero();
   }
+}
+
+__attribute__((target("avx"))) void integrate_four(QuadrotorPlant::StepConstants* const constants[4],
+                                                   QuadrotorState* const states[4], double dt) noexcept {
+  LaneInputs<FourLanes> inputs;
+  FourLanes x[kStateSize];
+  for (int lane = 0; lane < 4; ++lane) load_lane(*constants[lane], *states[lane], lane, &inputs, x);
+  integrate(x, inputs, dt);
+  for (int lane = 0; lane < 4; ++lane) store_lane(x, lane, states[lane]);
+}
+
+bool processor_has_avx() noexcept {
+  static const bool has_avx = __builtin_cpu_supports("avx");
+  return has_avx;
 }
 
 }  // namespace
@@ -240,6 +260,24 @@ void QuadrotorPlant::step_pair(QuadrotorPlant& first, const Vector4& first_comma
   integrate(x, inputs, dt);
   store_lane(x, 0, &first.state_);
   store_lane(x, 1, &second.state_);
+}
+
+void QuadrotorPlant::step_four(QuadrotorPlant* const plants[4], const Vector4* const commands[4],
+                               const Vector3& wind_velocity, double dt) noexcept {
+  if (!(dt > 0.0) || !std::isfinite(dt)) return;
+  if (!processor_has_avx()) {
+    step_pair(*plants[0], *commands[0], *plants[1], *commands[1], wind_velocity, dt);
+    step_pair(*plants[2], *commands[2], *plants[3], *commands[3], wind_velocity, dt);
+    return;
+  }
+  StepConstants* constants[4];
+  QuadrotorState* states[4];
+  for (int lane = 0; lane < 4; ++lane) {
+    plants[lane]->prepare_step(*commands[lane], wind_velocity);
+    constants[lane] = &plants[lane]->constants_;
+    states[lane] = &plants[lane]->state_;
+  }
+  integrate_four(constants, states, dt);
 }
 
 }  // namespace pigeon

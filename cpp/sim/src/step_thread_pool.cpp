@@ -41,7 +41,7 @@ void StepThreadPool::run_part(int part) noexcept {
   const long long threads = static_cast<long long>(workers_.size()) + 1;
   const int begin = static_cast<int>(count_ * part / threads);
   const int end = static_cast<int>(count_ * (part + 1) / threads);
-  if (begin < end) function_(context_, begin, end);
+  if (begin < end) function_(context_, part, begin, end);
 }
 
 void StepThreadPool::dispatch(int count, PartFunction function, void* context) noexcept {

@@ -4,6 +4,7 @@
 #include <cstring>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "pigeon/motor_mixer.hpp"
 #include "pigeon/quadrotor_plant.hpp"
@@ -332,9 +333,58 @@ void test_step_pair_same_bits_as_step() {
   CHECK(!same_state_bits(pair_a.state(), pair_b.state()));
 }
 
+// step_four (and step_plants over four and more) gives each of four different plants the bits of
+// step(), with four different commands, whichever lane a plant is in.
+void test_step_four_same_bits_as_step() {
+  QuadrotorParameters heavy;
+  heavy.mass = 2.1;
+  heavy.inertia = Vector3(0.03, 0.035, 0.06);
+  heavy.linear_drag = Vector3(0.2, 0.3, 0.4);
+  QuadrotorParameters light;
+  light.mass = 0.6;
+  const QuadrotorParameters parameters[5] = {QuadrotorParameters(), heavy, light, heavy, QuadrotorParameters()};
+  std::vector<QuadrotorPlant> singles, lanes;
+  for (int k = 0; k < 5; ++k) {
+    singles.emplace_back(parameters[k]);
+    lanes.emplace_back(parameters[k]);
+    QuadrotorState state = resting_state(Vector3(k, -k, 2.0 + k));
+    state.velocity = Vector3(0.3 * k, -0.2, -0.4 * k);
+    state.attitude = quaternion_from_euler_angles(Vector3(0.1 * k, -0.2, 0.5 * k));
+    state.body_rates = Vector3(0.5 * k, -1.0, 0.25);
+    state.motor_speeds = Vector4(400.0, 500.0 - 20 * k, 450.0, 300.0 + 30 * k);
+    singles.back().set_state(state);
+    lanes.back().set_state(state);
+  }
+  int identical_steps = 0;
+  const int steps = 2000;
+  for (int step = 0; step < steps; ++step) {
+    Vector4 commands[5];
+    for (int k = 0; k < 5; ++k) {
+      const double hover = parameters[k].mass * kGravity / 4.0;
+      commands[k] = Vector4(1.02, 0.98 - 0.01 * k, 1.01, 0.99) * hover * (1.0 + 0.1 * std::sin(0.01 * step * (k + 1)));
+    }
+    if (step % 300 == 5) commands[2][1] = std::nan("");
+    const Vector3 wind(std::sin(0.01 * step), 0.5, 0.1 * std::cos(0.02 * step));
+    for (int k = 0; k < 5; ++k) singles[k].step(commands[k], wind, kDt);
+    const int first = step % 2;  // plants 0-3, or 1-4 in the four lanes
+    if (first == 0) lanes[4].step(commands[4], wind, kDt);
+    step_plants(
+        first, first + 4, [&lanes](int i) -> QuadrotorPlant& { return lanes[i]; },
+        [&commands](int i) -> const Vector4& { return commands[i]; }, wind, kDt);
+    if (first == 1) lanes[0].step(commands[0], wind, kDt);
+    bool identical = true;
+    for (int k = 0; k < 5; ++k) identical = identical && same_state_bits(singles[k].state(), lanes[k].state());
+    if (identical) ++identical_steps;
+  }
+  CHECK(identical_steps == steps);
+  CHECK(!same_state_bits(lanes[1].state(), lanes[3].state()));  // same parameters, different flights
+  CHECK((lanes[2].state().position - Vector3(2.0, -2.0, 4.0)).norm() > 0.1);
+}
+
 }  // namespace
 
 int main() {
+  test_step_four_same_bits_as_step();
   test_free_fall_then_ground();
   test_hover_holds_still();
   test_torque_free_rotation_conserves_momentum_and_energy();

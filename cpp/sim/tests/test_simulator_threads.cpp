@@ -1,5 +1,6 @@
 // The lockstep step on 1, 2 and 3 threads gives bit-identical records (a range-limited, lossy,
-// jittery swarm with wind gusts and the safety filter on); the threaded step allocates nothing;
+// jittery swarm with wind gusts and the safety filter on), and so does advance() in any chunks;
+// the threaded step allocates nothing;
 // StepThreadPool covers every index exactly once whatever the split.
 #include <cstdio>
 #include <cstring>
@@ -62,6 +63,15 @@ bool same_record(const SimulationRecord& a, const SimulationRecord& b) {
          a.safety_totals.acted_steps == b.safety_totals.acted_steps;
 }
 
+bool same_state_bits(const QuadrotorState& a, const QuadrotorState& b) {
+  const auto same = [](const double* x, const double* y, std::size_t count) {
+    return std::memcmp(x, y, count * sizeof(double)) == 0;
+  };
+  return same(a.position.data(), b.position.data(), 3) && same(a.velocity.data(), b.velocity.data(), 3) &&
+         same(a.attitude.coeffs().data(), b.attitude.coeffs().data(), 4) &&
+         same(a.body_rates.data(), b.body_rates.data(), 3) && same(a.motor_speeds.data(), b.motor_speeds.data(), 4);
+}
+
 }  // namespace
 
 int main() {
@@ -81,6 +91,25 @@ int main() {
   reseeded.seed = 2;
   LockstepSimulator other(reseeded);
   CHECK(!same_record(other.run(), reference));
+
+  // advance() runs each vehicle through the steps up to the next law tick before the next vehicle:
+  // the same bits as one step() at a time for every vehicle, whatever the chunks and the threads.
+  LockstepSimulator stepped(swarm(1));
+  for (int step = 0; step < 2000; ++step) stepped.step();
+  for (const int threads : {1, 3}) {
+    LockstepSimulator advanced(swarm(threads));
+    const std::uint64_t chunks[] = {1, 7, 50, 13, 333, 49, 1, 1000, 546};
+    for (const std::uint64_t chunk : chunks) advanced.advance(chunk);
+    CHECK(advanced.step_count() == stepped.step_count());
+    bool same_states = true;
+    for (int i = 0; i < 60; ++i) {
+      same_states = same_states && same_state_bits(advanced.vehicle_state(i), stepped.vehicle_state(i));
+    }
+    std::printf("advance() in chunks on %d thread(s): %s step() one at a time\n", threads,
+                same_states ? "same as" : "DIFFERS from");
+    CHECK(same_states);
+  }
+  CHECK((stepped.vehicle_state(0).position - swarm(1).initial_positions[0]).norm() > 0.5);
 
   LockstepSimulator threaded(swarm(2));
   for (int step = 0; step < 1000; ++step) threaded.step();

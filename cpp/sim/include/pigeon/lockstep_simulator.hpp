@@ -61,6 +61,9 @@ class LockstepSimulator {
 
   // One physics step with every loop due in it. No allocation.
   void step() noexcept;
+  // As many physics steps as `steps` calls of step() (the same result), vehicle by vehicle from one
+  // law tick to the next. No allocation.
+  void advance(std::uint64_t steps) noexcept;
   double time() const { return static_cast<double>(step_count_) / config_.physics_rate_hz; }
   std::uint64_t step_count() const { return step_count_; }
   const QuadrotorState& vehicle_state(int vehicle) const;
@@ -77,7 +80,16 @@ class LockstepSimulator {
   struct Vehicle;
   void run_law(int vehicle) noexcept;
   void run_safety_filter(int vehicle, double now) noexcept;
-  void record(SimulationRecord* record) const;
+  bool due(std::uint64_t step, int loop_hz) const noexcept;
+  std::uint64_t next_law_step() const noexcept;
+  std::uint64_t sample_of(std::uint64_t step) const noexcept;
+  void sense(Vehicle& vehicle) noexcept;
+  void exchange_neighbour_states(double now) noexcept;
+  void advance_block(std::uint64_t last, SimulationRecord* record) noexcept;
+  void advance_vehicles(int begin, int end, std::uint64_t first, std::uint64_t last, SimulationRecord* record) noexcept;
+  void record_vehicle(SimulationRecord* record, std::size_t sample, std::uint64_t step, int index) const noexcept;
+  void record_shared(SimulationRecord* record, std::size_t sample, std::uint64_t step) noexcept;
+  static void resize_record(SimulationRecord* record, std::size_t samples);
   void reserve_neighbours_from_initial_range();
   template <typename Work>
   void for_each_vehicle(Work& work) noexcept;
@@ -90,7 +102,12 @@ class LockstepSimulator {
   std::vector<Vehicle> vehicles_;
   std::vector<ObstacleInput> obstacle_inputs_;
   std::vector<Vector3> true_positions_;
+  std::vector<NetworkModel::DeliveryPart> delivery_parts_;  // one per thread
+  std::vector<Vector3> block_winds_;                        // the wind of each step from one law tick to the next
+  std::vector<int> record_slots_;                           // per vehicle: its place among the recorded ones, or -1
+  std::uint64_t first_recorded_sample_ = 0;
   std::uint64_t step_count_ = 0;
+  std::uint64_t sensed_step_ = ~std::uint64_t{0};  // the law tick whose sensors were already read
   std::uint64_t next_sequence_ = 0;
   std::unique_ptr<StepThreadPool> pool_;  // only with config.threads > 1
 };

@@ -4,8 +4,10 @@
 // receiver holds more messages in flight than its queue has ever held (see the constructor).
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -90,6 +92,23 @@ class NetworkModel {
   template <typename Callback>
   void deliver(double now, Callback&& on_delivery) noexcept;
 
+  // The same broadcasts and deliveries, split so that a caller's threads can share them (the
+  // lockstep simulator's): what is computed is the same as with broadcast() and deliver().
+  // decide(message, now) makes the random draws of one broadcast over the indexed positions; calls
+  // for different senders may run on different threads at once, each sender at most once before
+  // commit_decided(), which then queues every decided broadcast in sender order, on one thread.
+  void decide(const NeighbourMessage& message, double now) noexcept;
+  void commit_decided() noexcept;
+  // deliver() for receivers [begin, end) only: parts over disjoint receivers may run on different
+  // threads at once, each with its own part, and nothing else of the model meanwhile;
+  // finish_delivery(part) then, on one thread, adds what the part delivered to the counters.
+  // delivery_part() makes a part with room to merge what the queues hold now.
+  class DeliveryPart;
+  DeliveryPart delivery_part() const;
+  template <typename Callback>
+  void deliver_part(double now, int begin, int end, DeliveryPart& part, Callback&& on_delivery) noexcept;
+  void finish_delivery(DeliveryPart& part) noexcept;
+
   const NetworkCounters& counters() const { return counters_; }
 
  private:
@@ -98,9 +117,32 @@ class NetworkModel {
     std::uint32_t body;
     std::uint32_t order;  // per-receiver broadcast order, compared modulo 2^32
   };
+
+ public:
+  class DeliveryPart {
+   private:
+    friend class NetworkModel;
+    std::vector<Pending> merge_scratch;  // as large as the largest queue it merged
+    std::uint64_t delivered = 0;
+  };
+
+ private:
+  // One broadcast's draws, as decide() leaves them for commit_decided().
+  struct Accepted {
+    int receiver;
+    double delivery_time;
+  };
+  struct Decision {
+    bool pending = false;
+    NeighbourMessage message;
+    std::uint64_t lost = 0;
+    std::uint64_t overflowed = 0;
+    std::uint64_t out_of_range = 0;
+    std::vector<Accepted> accepted;  // in the order the receivers were visited
+  };
   struct Body {
     NeighbourMessage message;
-    std::uint32_t references = 0;  // links still holding it
+    std::atomic<std::uint32_t> references{0};  // links still holding it
   };
   // A receiver's ring of entries.size() slots from head: `sorted` entries in delivery order, then
   // `arrivals` appended by broadcast() since, sorted and merged in only when one of them could be due
@@ -115,10 +157,10 @@ class NetworkModel {
     std::vector<Pending> entries;
   };
 
-  void merge_arrivals(int receiver) noexcept;
+  void merge_arrivals(int receiver, std::vector<Pending>& scratch) noexcept;
   void grow_queue(Queue& queue) noexcept;
-  void offer(const NeighbourMessage& message, int receiver, std::uint64_t draw_index, double now,
-             std::uint32_t* body) noexcept;
+  void decide_link(Decision& decision, int receiver, std::uint64_t draw_index, double now) noexcept;
+  void commit(Decision& decision) noexcept;
   void enqueue(int receiver, double delivery_time, std::uint32_t body) noexcept;
   bool link_drops(std::size_t link, std::uint64_t draw_index) noexcept;
   double delay_normal(std::size_t link, std::uint64_t draw_index) const noexcept;
@@ -128,23 +170,32 @@ class NetworkModel {
   std::uint64_t seed_key_;
   int max_in_flight_per_link_;
   std::size_t largest_queue_capacity_;  // per receiver: (vehicle_count - 1) * per-link bound
-  std::vector<Pending> merge_scratch_;  // as large as the largest queue
   std::vector<Queue> queues_;
+  std::vector<Decision> decisions_;             // per sender
+  DeliveryPart serial_part_;                    // deliver()'s
   RangeIndex range_index_;                      // used only when the range is finite
   std::vector<std::uint16_t> link_in_flight_;   // [sender * vehicle_count + receiver]
   std::vector<unsigned char> link_is_bad_;      // Gilbert-Elliott state, same indexing
   std::vector<std::uint64_t> broadcast_count_;  // per sender
-  std::vector<Body> bodies_;
+  std::unique_ptr<Body[]> bodies_;
   std::vector<std::uint32_t> free_bodies_;
-  std::size_t free_body_count_ = 0;
+  std::atomic<std::size_t> free_body_count_{0};  // deliveries on several threads return bodies at once
   NetworkCounters counters_;
 };
 
 template <typename Callback>
 void NetworkModel::deliver(double now, Callback&& on_delivery) noexcept {
-  for (int receiver = 0; receiver < vehicle_count_; ++receiver) {
+  deliver_part(now, 0, vehicle_count_, serial_part_, on_delivery);
+  finish_delivery(serial_part_);
+}
+
+template <typename Callback>
+void NetworkModel::deliver_part(double now, int begin, int end, DeliveryPart& part, Callback&& on_delivery) noexcept {
+  for (int receiver = begin; receiver < end; ++receiver) {
     Queue& queue = queues_[receiver];
-    if (queue.arrivals != 0 && (queue.arrivals_in_order || queue.earliest_arrival <= now)) merge_arrivals(receiver);
+    if (queue.arrivals != 0 && (queue.arrivals_in_order || queue.earliest_arrival <= now)) {
+      merge_arrivals(receiver, part.merge_scratch);
+    }
     const Pending* entries = queue.entries.data();
     const std::size_t capacity = queue.entries.size();
     while (queue.sorted != 0) {
@@ -152,11 +203,13 @@ void NetworkModel::deliver(double now, Callback&& on_delivery) noexcept {
       if (!(due.delivery_time <= now)) break;
       if (++queue.head == capacity) queue.head = 0;
       --queue.sorted;
-      Body& body = bodies_[due.body];
+      const Body& body = bodies_[due.body];
       --link_in_flight_[static_cast<std::size_t>(body.message.sender) * vehicle_count_ + receiver];
-      ++counters_.delivered;
+      ++part.delivered;
       on_delivery(receiver, static_cast<const NeighbourMessage&>(body.message));
-      if (--body.references == 0) free_bodies_[free_body_count_++] = due.body;
+      if (bodies_[due.body].references.fetch_sub(1, std::memory_order_relaxed) == 1) {
+        free_bodies_[free_body_count_.fetch_add(1, std::memory_order_relaxed)] = due.body;
+      }
     }
   }
 }

@@ -40,6 +40,9 @@ class QuadrotorPlant {
   // dt, bit for bit, the two integrated together in the two lanes of SIMD registers.
   static void step_pair(QuadrotorPlant& first, const Vector4& first_commands, QuadrotorPlant& second,
                         const Vector4& second_commands, const Vector3& wind_velocity, double dt) noexcept;
+  // The same for four plants, in one AVX register where the processor has AVX (else two pairs).
+  static void step_four(QuadrotorPlant* const plants[4], const Vector4* const commands[4], const Vector3& wind_velocity,
+                        double dt) noexcept;
 
   double hover_motor_speed() const;
 
@@ -70,12 +73,19 @@ class QuadrotorPlant {
   bool have_commanded_motor_speeds_ = false;
 };
 
-// Steps plant_at(i) with commands_at(i) for i in [begin, end), two at a time (step_pair): the same
-// bits as one step() each, in about half the time per plant (benchmarks/plant_step_benchmark.cpp).
+// Steps plant_at(i) with commands_at(i) for i in [begin, end), four or two at a time (step_four,
+// step_pair): the same bits as one step() each, in a fraction of the time per plant
+// (benchmarks/plant_step_benchmark.cpp).
 template <typename PlantAt, typename CommandsAt>
 void step_plants(int begin, int end, PlantAt&& plant_at, CommandsAt&& commands_at, const Vector3& wind_velocity,
                  double dt) noexcept {
   int i = begin;
+  for (; i + 3 < end; i += 4) {
+    QuadrotorPlant* const plants[4] = {&plant_at(i), &plant_at(i + 1), &plant_at(i + 2), &plant_at(i + 3)};
+    const Vector4 command_values[4] = {commands_at(i), commands_at(i + 1), commands_at(i + 2), commands_at(i + 3)};
+    const Vector4* const commands[4] = {&command_values[0], &command_values[1], &command_values[2], &command_values[3]};
+    QuadrotorPlant::step_four(plants, commands, wind_velocity, dt);
+  }
   for (; i + 1 < end; i += 2) {
     QuadrotorPlant::step_pair(plant_at(i), commands_at(i), plant_at(i + 1), commands_at(i + 1), wind_velocity, dt);
   }

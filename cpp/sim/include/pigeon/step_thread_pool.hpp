@@ -27,16 +27,23 @@ class StepThreadPool {
   // Calls work(begin, end) once per thread over contiguous parts of [0, count); work must not throw.
   template <typename Work>
   void run(int count, Work& work) noexcept {
+    auto part_work = [&work](int, int begin, int end) { work(begin, end); };
+    run_parts(count, part_work);
+  }
+  // The same with work(part, begin, end), part in [0, threads()) (the caller's thread takes part 0).
+  template <typename Work>
+  void run_parts(int count, Work& work) noexcept {
     if (workers_.empty()) {
-      work(0, count);
+      work(0, 0, count);
       return;
     }
     dispatch(
-        count, [](void* context, int begin, int end) { (*static_cast<Work*>(context))(begin, end); }, &work);
+        count, [](void* context, int part, int begin, int end) { (*static_cast<Work*>(context))(part, begin, end); },
+        &work);
   }
 
  private:
-  using PartFunction = void (*)(void* context, int begin, int end);
+  using PartFunction = void (*)(void* context, int part, int begin, int end);
   void dispatch(int count, PartFunction function, void* context) noexcept;
   void run_part(int part) noexcept;
   void worker_loop(int part) noexcept;
