@@ -24,7 +24,7 @@ import pathlib
 import subprocess
 import sys
 
-VEHICLE_SECONDS_PER_RUN = 400.0  # about 0.2 to 2 s of CPU a run on the project's VM
+VEHICLE_SECONDS_PER_RUN = 5000.0  # about 1 to 3 s of CPU a run on the project's VM
 
 
 def simulated_seconds(vehicles: int) -> float:

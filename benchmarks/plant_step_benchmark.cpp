@@ -43,6 +43,18 @@ int main() {
     if (call == 9999) lowest_altitude = std::min(lowest_altitude, second_plant.state().position.z());
   });
 
+  // Four side by side (QuadrotorPlant::step_four: one AVX register where the processor has AVX): per plant.
+  pigeon::QuadrotorPlant third_plant, fourth_plant;
+  pigeon::QuadrotorPlant* const four_plants[4] = {&plant, &second_plant, &third_plant, &fourth_plant};
+  const pigeon::Vector4* const four_commands[4] = {&commands, &commands, &commands, &commands};
+  const Timing four_timing = nanoseconds_per_call(31, 5000, [&](int call) {
+    if (call == 0) {
+      for (int k = 0; k < 4; ++k) four_plants[k]->reset_to_hover(pigeon::Vector3(k, 0.0, 10.0));
+    }
+    pigeon::QuadrotorPlant::step_four(four_plants, four_commands, wind, dt);
+    if (call == 4999) lowest_altitude = std::min(lowest_altitude, fourth_plant.state().position.z());
+  });
+
   pigeon::VehicleCascade cascade{pigeon::QuadrotorParameters()};
   pigeon::SensorSample sensors;
   sensors.roll_pitch_yaw = pigeon::Vector3(0.01, -0.02, 0.0);
@@ -57,6 +69,8 @@ int main() {
               plant_timing.best_ns);
   std::printf("plant RK4 step_pair, per plant:  median %.1f ns, best round %.1f ns\n", pair_timing.median_ns / 2.0,
               pair_timing.best_ns / 2.0);
+  std::printf("plant RK4 step_four, per plant:  median %.1f ns, best round %.1f ns\n", four_timing.median_ns / 4.0,
+              four_timing.best_ns / 4.0);
   std::printf("cascade rate (+1/5 attitude):   median %.1f ns, best round %.1f ns\n", cascade_timing.median_ns,
               cascade_timing.best_ns);
   std::printf("lowest altitude at the end of a round %.3f m (must be above 0: airborne), sink %.3g\n", lowest_altitude,
