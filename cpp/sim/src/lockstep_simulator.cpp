@@ -117,7 +117,8 @@ LockstepSimulator::LockstepSimulator(const SimulationConfig& config)
       wind_(config.wind, mix_seed(config.seed, 2)),
       obstacle_inputs_(config.obstacles.size()),
       true_positions_(static_cast<std::size_t>(config.vehicle_count)),
-      block_winds_(static_cast<std::size_t>(config.physics_rate_hz / kLawLoopHz)) {
+      block_winds_(static_cast<std::size_t>(config.physics_rate_hz / kLawLoopHz)),
+      round_messages_(static_cast<std::size_t>(config.vehicle_count)) {
   vehicles_.reserve(static_cast<std::size_t>(config.vehicle_count));
   for (int i = 0; i < config.vehicle_count; ++i) {
     vehicles_.emplace_back(config, i);
@@ -258,6 +259,15 @@ void LockstepSimulator::for_each_vehicle(Work& work) noexcept {
   }
 }
 
+template <typename Work>
+void LockstepSimulator::for_each_vehicle_part(Work& work) noexcept {
+  if (pool_) {
+    pool_->run_parts(config_.vehicle_count, work);
+  } else {
+    work(0, 0, config_.vehicle_count);
+  }
+}
+
 bool LockstepSimulator::due(std::uint64_t step, int loop_hz) const noexcept {
   return step % static_cast<std::uint64_t>(config_.physics_rate_hz / loop_hz) == 0;
 }
@@ -306,36 +316,49 @@ void LockstepSimulator::advance_vehicles(int begin, int end, std::uint64_t first
   }
 }
 
+NeighbourMessage LockstepSimulator::neighbour_message(int index, double now) const noexcept {
+  NeighbourMessage message;
+  message.sender = index;
+  message.sequence = next_sequence_;
+  message.send_time = now;
+  message.state = vehicles_[index].cascade.state_estimate();  // what the vehicle believes, as it would send it
+  return message;
+}
+
 // At a law tick every vehicle broadcasts what it believes and hears what is due. The draws of the
 // broadcasts and the deliveries to each receiver run on the pool's threads; queueing the
-// broadcasts and returning the delivered bodies run on the caller's, in vehicle order.
+// broadcasts and returning the delivered bodies run on the caller's, in vehicle order. Without
+// latency and jitter the round needs no queues: each receiver finds its senders in range.
 void LockstepSimulator::exchange_neighbour_states(double now) noexcept {
   const int count = config_.vehicle_count;
   for (int i = 0; i < count; ++i) true_positions_[i] = vehicles_[i].plant.state().position;
   network_.update_positions(true_positions_.data());
-  auto decide = [this, now](int begin, int end) {
-    for (int i = begin; i < end; ++i) {
-      NeighbourMessage message;
-      message.sender = i;
-      message.sequence = next_sequence_;
-      message.send_time = now;
-      message.state = vehicles_[i].cascade.state_estimate();  // what the vehicle believes, as it would send it
-      network_.decide(message, now);
-    }
-  };
-  for_each_vehicle(decide);
-  network_.commit_decided();
-  ++next_sequence_;
-  auto deliver = [this, now](int part, int begin, int end) {
-    network_.deliver_part(now, begin, end, delivery_parts_[static_cast<std::size_t>(part)],
-                          [this](int receiver, const NeighbourMessage& message) { vehicles_[receiver].hear(message); });
-  };
-  if (pool_) {
-    pool_->run_parts(count, deliver);
+  const auto hear = [this](int receiver, const NeighbourMessage& message) { vehicles_[receiver].hear(message); };
+  if (network_.immediate_round_possible()) {
+    auto compose = [this, now](int begin, int end) {
+      for (int i = begin; i < end; ++i) round_messages_[i] = neighbour_message(i, now);
+    };
+    for_each_vehicle(compose);
+    auto deliver = [this, &hear](int part, int begin, int end) {
+      network_.deliver_round_immediately(
+          begin, end, delivery_parts_[static_cast<std::size_t>(part)],
+          [this](int sender) -> const NeighbourMessage& { return round_messages_[sender]; }, hear);
+    };
+    for_each_vehicle_part(deliver);
+    network_.finish_immediate_round(delivery_parts_.data(), delivery_parts_.size());
   } else {
-    deliver(0, 0, count);
+    auto decide = [this, now](int begin, int end) {
+      for (int i = begin; i < end; ++i) network_.decide(neighbour_message(i, now), now);
+    };
+    for_each_vehicle(decide);
+    network_.commit_decided();
+    auto deliver = [this, now, &hear](int part, int begin, int end) {
+      network_.deliver_part(now, begin, end, delivery_parts_[static_cast<std::size_t>(part)], hear);
+    };
+    for_each_vehicle_part(deliver);
+    for (NetworkModel::DeliveryPart& part : delivery_parts_) network_.finish_delivery(part);
   }
-  for (NetworkModel::DeliveryPart& part : delivery_parts_) network_.finish_delivery(part);
+  ++next_sequence_;
   obstacles_.update(now);
   obstacles_.fill_law_inputs(obstacle_inputs_.data());
 }

@@ -289,7 +289,34 @@ void NetworkModel::commit_decided() noexcept {
 NetworkModel::DeliveryPart NetworkModel::delivery_part() const {
   DeliveryPart part;
   part.merge_scratch.resize(serial_part_.merge_scratch.size());
+  part.senders.reserve(std::min(queues_.size() - 1, kInitialSendersPerReceiver));
   return part;
+}
+
+bool NetworkModel::immediate_round_possible() const noexcept {
+  if (parameters_.latency != 0.0 || parameters_.jitter != 0.0) return false;
+  for (const Queue& queue : queues_) {
+    if (queue.sorted != 0 || queue.arrivals != 0) return false;
+  }
+  return true;
+}
+
+// What commit() and deliver() would have counted: every sender's N - 1 links sent, those not in
+// range, and the parts' losses and deliveries (with nothing in flight, no link is full and no body
+// missing).
+void NetworkModel::finish_immediate_round(DeliveryPart* parts, std::size_t part_count) noexcept {
+  const std::uint64_t vehicles = static_cast<std::uint64_t>(vehicle_count_);
+  std::uint64_t in_range = 0;
+  for (std::size_t k = 0; k < part_count; ++k) {
+    DeliveryPart& part = parts[k];
+    counters_.lost += part.lost;
+    counters_.delivered += part.delivered;
+    in_range += part.in_range;
+    part.lost = part.delivered = part.in_range = 0;
+  }
+  counters_.sent += vehicles * (vehicles - 1);
+  if (std::isfinite(parameters_.range)) counters_.out_of_range += vehicles * (vehicles - 1) - in_range;
+  for (std::uint64_t& count : broadcast_count_) ++count;
 }
 
 void NetworkModel::finish_delivery(DeliveryPart& part) noexcept {

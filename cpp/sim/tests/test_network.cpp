@@ -1,5 +1,6 @@
 // NetworkModel: delay statistics, i.i.d. and burst loss rates, range cutoff, ordering, overflow,
-// determinism (also under a different order of senders), and counters that add up.
+// determinism (also under a different order of senders), counters that add up, and the round
+// without queues that equals broadcasts then deliver().
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -425,6 +426,54 @@ void test_determinism_and_counters() {
   CHECK(counters_add_up(counters, in_flight));
 }
 
+// Without latency and jitter, a round found receiver by receiver (deliver_round_immediately over
+// two parts, then finish_immediate_round) delivers what broadcast() from every sender then
+// deliver() delivers, in the same order per receiver, with the same counters, through loss, bursts
+// and the range; with latency, or something in flight, it is not offered.
+void test_immediate_round_equals_broadcast_then_deliver() {
+  NetworkParameters parameters = pigeon_test::impaired_network();
+  parameters.latency = 0.0;
+  parameters.jitter = 0.0;
+  parameters.range = 5.0;
+  const int count = 40;
+  NetworkModel queued(parameters, count, 7), immediate(parameters, count, 7);
+  NetworkModel::DeliveryPart parts[2] = {immediate.delivery_part(), immediate.delivery_part()};
+  std::vector<Vector3> positions(count);
+  std::vector<NeighbourMessage> messages(count);
+  std::vector<Delivery> from_queues, from_round;
+  for (int round = 0; round < 60; ++round) {
+    for (int k = 0; k < count; ++k) {
+      positions[k] = Vector3(1.5 * (k % 8) + 0.1 * round, 1.5 * (k / 8), 0.0);
+      messages[k] = message_from(k, static_cast<std::uint64_t>(round), 0.05 * round);
+    }
+    queued.update_positions(positions.data());
+    for (const NeighbourMessage& message : messages) queued.broadcast(message, 0.05 * round);
+    queued.deliver(0.05 * round, [&](int receiver, const NeighbourMessage& message) {
+      from_queues.push_back(Delivery{receiver, message.sender, message.sequence, round});
+    });
+    CHECK(immediate.immediate_round_possible());
+    immediate.update_positions(positions.data());
+    const auto message_of = [&messages](int sender) -> const NeighbourMessage& { return messages[sender]; };
+    const auto record = [&](int receiver, const NeighbourMessage& message) {
+      from_round.push_back(Delivery{receiver, message.sender, message.sequence, round});
+    };
+    immediate.deliver_round_immediately(0, 17, parts[0], message_of, record);
+    immediate.deliver_round_immediately(17, count, parts[1], message_of, record);
+    immediate.finish_immediate_round(parts, 2);
+  }
+  CHECK(from_queues == from_round);
+  const NetworkCounters& a = queued.counters();
+  const NetworkCounters& b = immediate.counters();
+  CHECK(a.sent == b.sent && a.delivered == b.delivered && a.lost == b.lost && a.out_of_range == b.out_of_range &&
+        a.overflowed == b.overflowed);
+  CHECK(a.lost > 0 && a.out_of_range > 0 && a.delivered > 0);
+
+  NetworkModel delayed(pigeon_test::impaired_network(), count, 7);
+  CHECK(!delayed.immediate_round_possible());
+  queued.broadcast(messages[0], 10.0);  // in flight until the next deliver()
+  CHECK(!queued.immediate_round_possible());
+}
+
 }  // namespace
 
 int main() {
@@ -440,5 +489,6 @@ int main() {
   test_in_flight_bound_delays_instead_of_dropping();
   test_jittered_order();
   test_determinism_and_counters();
+  test_immediate_round_equals_broadcast_then_deliver();
   return pigeon_test::test_exit_code();
 }

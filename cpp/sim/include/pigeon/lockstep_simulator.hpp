@@ -93,6 +93,9 @@ class LockstepSimulator {
   void reserve_neighbours_from_initial_range();
   template <typename Work>
   void for_each_vehicle(Work& work) noexcept;
+  template <typename Work>
+  void for_each_vehicle_part(Work& work) noexcept;
+  NeighbourMessage neighbour_message(int index, double now) const noexcept;
 
   SimulationConfig config_;
   FormationReference formation_;
@@ -104,6 +107,7 @@ class LockstepSimulator {
   std::vector<Vector3> true_positions_;
   std::vector<NetworkModel::DeliveryPart> delivery_parts_;  // one per thread
   std::vector<Vector3> block_winds_;                        // the wind of each step from one law tick to the next
+  std::vector<NeighbourMessage> round_messages_;            // what each vehicle sends at a law tick without queues
   std::vector<int> record_slots_;                           // per vehicle: its place among the recorded ones, or -1
   std::uint64_t first_recorded_sample_ = 0;
   std::uint64_t step_count_ = 0;

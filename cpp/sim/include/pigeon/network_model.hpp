@@ -4,7 +4,9 @@
 // receiver holds more messages in flight than its queue has ever held (see the constructor).
 #pragma once
 
+#include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <memory>
@@ -109,6 +111,19 @@ class NetworkModel {
   void deliver_part(double now, int begin, int end, DeliveryPart& part, Callback&& on_delivery) noexcept;
   void finish_delivery(DeliveryPart& part) noexcept;
 
+  // With neither latency nor jitter and nothing in flight, what one round of broadcasts (one from
+  // every vehicle, over the indexed positions) followed by deliver() delivers can be found receiver
+  // by receiver, without queues: for receivers [begin, end), deliver_round_immediately() makes each
+  // link's draws and calls on_delivery(receiver, message_of(sender)) for what arrives, senders in
+  // increasing index, as deliver() would; parts over disjoint receivers may run on different
+  // threads at once. finish_immediate_round() then counts the round's broadcasts and adds the
+  // parts. The same draws, counters and deliveries as broadcast() for every sender, then deliver().
+  bool immediate_round_possible() const noexcept;
+  template <typename MessageOf, typename Callback>
+  void deliver_round_immediately(int begin, int end, DeliveryPart& part, MessageOf&& message_of,
+                                 Callback&& on_delivery) noexcept;
+  void finish_immediate_round(DeliveryPart* parts, std::size_t part_count) noexcept;
+
   const NetworkCounters& counters() const { return counters_; }
 
  private:
@@ -123,7 +138,10 @@ class NetworkModel {
    private:
     friend class NetworkModel;
     std::vector<Pending> merge_scratch;  // as large as the largest queue it merged
+    std::vector<int> senders;            // of one receiver, in an immediate round
     std::uint64_t delivered = 0;
+    std::uint64_t lost = 0;
+    std::uint64_t in_range = 0;
   };
 
  private:
@@ -210,6 +228,36 @@ void NetworkModel::deliver_part(double now, int begin, int end, DeliveryPart& pa
       if (bodies_[due.body].references.fetch_sub(1, std::memory_order_relaxed) == 1) {
         free_bodies_[free_body_count_.fetch_add(1, std::memory_order_relaxed)] = due.body;
       }
+    }
+  }
+}
+
+template <typename MessageOf, typename Callback>
+void NetworkModel::deliver_round_immediately(int begin, int end, DeliveryPart& part, MessageOf&& message_of,
+                                             Callback&& on_delivery) noexcept {
+  const bool range_limited = std::isfinite(parameters_.range);
+  const std::size_t vehicles = static_cast<std::size_t>(vehicle_count_);
+  std::vector<int>& senders = part.senders;
+  for (int receiver = begin; receiver < end; ++receiver) {
+    senders.clear();  // room reserved; grows with the senders in range
+    if (range_limited) {
+      // Within range is symmetric: the senders near the receiver are those it is near.
+      range_index_.for_each_within(receiver, [&senders](int sender) { senders.push_back(sender); });
+      std::sort(senders.begin(), senders.end());
+      part.in_range += senders.size();
+    } else {
+      for (int sender = 0; sender < vehicle_count_; ++sender) {
+        if (sender != receiver) senders.push_back(sender);
+      }
+    }
+    for (const int sender : senders) {
+      const std::size_t link = static_cast<std::size_t>(sender) * vehicles + static_cast<std::size_t>(receiver);
+      if (link_drops(link, broadcast_count_[static_cast<std::size_t>(sender)])) {
+        ++part.lost;
+        continue;
+      }
+      ++part.delivered;
+      on_delivery(receiver, static_cast<const NeighbourMessage&>(message_of(sender)));
     }
   }
 }
