@@ -1,10 +1,18 @@
 // pigeon-plant-node: the plant of the distributed runtime. Every rigid body at the physics rate
-// (PlantRuntime) on CLOCK_MONOTONIC absolute deadlines, catching up when late; LCM received in a
+// (PlantRuntime) on CLOCK_MONOTONIC absolute deadlines, catching up when late. With udpm:// URLs,
+// one per vehicle (the launcher's), the physics loop reads the sockets that epoll finds ready at
+// each wake-up (UdpmReceiver: no receive thread, as the vehicles); otherwise LCM receives in a
 // second thread. Starts the flight on COMMAND start (or at once with --autostart), publishes
 // COMMAND stop after the scenario's duration and exits 0; also exits 0 on SIGTERM/SIGINT.
+#include <sys/epoll.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -13,6 +21,7 @@
 #include "pigeon/plant_runtime.hpp"
 #include "pigeon/runtime_config_json.hpp"
 #include "pigeon/runtime_process.hpp"
+#include "pigeon/udpm_receiver.hpp"
 
 namespace {
 
@@ -32,6 +41,70 @@ void on_motors(const lcm_recv_buf_t* buffer, const char*, void* user) {
   subscription->runtime->receive_motors(subscription->vehicle, buffer->data, static_cast<int>(buffer->data_size),
                                         static_cast<double>(pigeon::monotonic_now_ns()) * 1e-9);
 }
+
+void on_motors_datagram(const unsigned char* data, int size, std::int64_t, void* user) {
+  const MotorSubscription* subscription = static_cast<const MotorSubscription*>(user);
+  subscription->runtime->receive_motors(subscription->vehicle, data, size,
+                                        static_cast<double>(pigeon::monotonic_now_ns()) * 1e-9);
+}
+
+void on_command_datagram(const unsigned char* data, int size, std::int64_t, void* user) {
+  static_cast<pigeon::PlantRuntime*>(user)->receive_command(data, size, pigeon::realtime_now_utime());
+}
+
+constexpr int kMaxDatagramsPerSocket = 64;
+constexpr std::int64_t kReceiveBudgetPerSocketNs = 100000;
+
+// The launcher's URLs: every one udpm://, each vehicle's its own (a receiver takes few channels).
+bool can_receive_directly(const std::string& shared_url, const std::vector<std::string>& vehicle_urls) {
+  const char* receive_thread_asked = std::getenv("PIGEON_LCM_RECEIVE_THREAD");
+  if (receive_thread_asked != nullptr && std::string(receive_thread_asked) == "1") return false;
+  pigeon::UdpmAddress address;
+  if (!pigeon::parse_udpm_url(shared_url, &address)) return false;
+  for (std::size_t i = 0; i < vehicle_urls.size(); ++i) {
+    if (!pigeon::parse_udpm_url(vehicle_urls[i], &address) || vehicle_urls[i] == shared_url) return false;
+    for (std::size_t j = 0; j < i; ++j) {
+      if (vehicle_urls[j] == vehicle_urls[i]) return false;
+    }
+  }
+  return true;
+}
+
+// The sockets of the direct path, drained from the physics loop: epoll says which have datagrams.
+class DirectReceivers {
+ public:
+  DirectReceivers() : epoll_(epoll_create1(EPOLL_CLOEXEC)) {
+    if (epoll_ < 0) throw std::runtime_error("epoll_create1 failed");
+  }
+  ~DirectReceivers() { close(epoll_); }
+  DirectReceivers(const DirectReceivers&) = delete;
+  DirectReceivers& operator=(const DirectReceivers&) = delete;
+  pigeon::UdpmReceiver& add(const std::string& url) {
+    receivers_.emplace_back(new pigeon::UdpmReceiver(url));
+    epoll_event event{};
+    event.events = EPOLLIN;
+    event.data.u32 = static_cast<std::uint32_t>(receivers_.size() - 1);
+    if (epoll_ctl(epoll_, EPOLL_CTL_ADD, receivers_.back()->descriptor(), &event) != 0) {
+      throw std::runtime_error(url + ": epoll_ctl failed");
+    }
+    events_.resize(receivers_.size());
+    return *receivers_.back();
+  }
+  // False when a socket failed. No allocation.
+  bool drain() noexcept {
+    const int ready = epoll_wait(epoll_, events_.data(), static_cast<int>(events_.size()), 0);
+    if (ready < 0) return errno == EINTR;
+    for (int k = 0; k < ready; ++k) {
+      if (receivers_[events_[k].data.u32]->drain(kMaxDatagramsPerSocket, kReceiveBudgetPerSocketNs) < 0) return false;
+    }
+    return true;
+  }
+
+ private:
+  int epoll_;
+  std::vector<std::unique_ptr<pigeon::UdpmReceiver>> receivers_;
+  std::vector<epoll_event> events_;
+};
 
 void on_command(const lcm_recv_buf_t* buffer, const char*, void* user) {
   static_cast<pigeon::PlantRuntime*>(user)->receive_command(buffer->data, static_cast<int>(buffer->data_size),
@@ -87,27 +160,50 @@ int main(int argc, char** argv) {
     for (const auto& endpoint : owned) endpoints.push_back(endpoint.get());
 
     std::vector<MotorSubscription> subscriptions(static_cast<std::size_t>(count));
-    std::vector<std::string> motor_channels;
-    std::vector<lcm_t*> receivers{endpoints[PlantRuntime::kSharedEndpoint]->receiver()};
-    lcm_subscribe(receivers[0], kCommandChannel, on_command, &runtime);
-    for (int i = 0; i < count; ++i) motor_channels.push_back(motors_channel(i));
+    std::vector<std::string> motor_channels, vehicle_urls;
     for (int i = 0; i < count; ++i) {
+      motor_channels.push_back(motors_channel(i));
+      vehicle_urls.push_back(vehicle_url(url_template, i));
       subscriptions[static_cast<std::size_t>(i)] = MotorSubscription{&runtime, i};
-      lcm_t* receiver = endpoints[PlantRuntime::vehicle_endpoint(i)]->receiver();
-      lcm_subscribe(receiver, motor_channels[static_cast<std::size_t>(i)].c_str(), on_motors,
-                    &subscriptions[static_cast<std::size_t>(i)]);
-      bool listed = false;
-      for (lcm_t* known : receivers) listed = listed || known == receiver;
-      if (!listed) receivers.push_back(receiver);
     }
-    ReceiveThread receive_thread(receivers);
+    const bool direct = can_receive_directly(shared_url, vehicle_urls);
+    DirectReceivers direct_receivers;
+    std::unique_ptr<ReceiveThread> receive_thread;
+    if (direct) {
+      direct_receivers.add(shared_url).subscribe(kCommandChannel, on_command_datagram, &runtime);
+      for (int i = 0; i < count; ++i) {
+        direct_receivers.add(vehicle_urls[static_cast<std::size_t>(i)])
+            .subscribe(motor_channels[static_cast<std::size_t>(i)].c_str(), on_motors_datagram,
+                       &subscriptions[static_cast<std::size_t>(i)]);
+      }
+    } else {
+      std::vector<lcm_t*> receivers{endpoints[PlantRuntime::kSharedEndpoint]->receiver()};
+      lcm_subscribe(receivers[0], kCommandChannel, on_command, &runtime);
+      for (int i = 0; i < count; ++i) {
+        lcm_t* receiver = endpoints[PlantRuntime::vehicle_endpoint(i)]->receiver();
+        lcm_subscribe(receiver, motor_channels[static_cast<std::size_t>(i)].c_str(), on_motors,
+                      &subscriptions[static_cast<std::size_t>(i)]);
+        bool listed = false;
+        for (lcm_t* known : receivers) listed = listed || known == receiver;
+        if (!listed) receivers.push_back(receiver);
+      }
+      receive_thread.reset(new ReceiveThread(receivers));
+    }
+    bool receive_failed = false;
+    const auto take_in_received = [&](std::int64_t) {
+      if (direct && !direct_receivers.drain()) receive_failed = true;
+      return !receive_failed;
+    };
+    const auto receive_ok = [&] { return !receive_failed && !(receive_thread && receive_thread->failed()); };
 
     apply_loop_thread_options(realtime_options, &realtime);
     std::fprintf(
         stderr,
-        "pigeon-plant-node: %d vehicles, %d obstacles, %d Hz physics, %.1f s; shared %s, monitor %s, vehicles %s; %s\n",
+        "pigeon-plant-node: %d vehicles, %d obstacles, %d Hz physics, %.1f s; shared %s, monitor %s, vehicles %s; "
+        "receive %s; %s\n",
         count, static_cast<int>(config.obstacles.size()), config.physics_rate_hz, config.duration, shared_url.c_str(),
-        monitor_url.c_str(), url_template.c_str(), realtime.summary().c_str());
+        monitor_url.c_str(), url_template.c_str(), direct ? "by the physics loop (recvmmsg)" : "by an LCM thread",
+        realtime.summary().c_str());
 
     enum { kPhysics, kStatus };
     PeriodicLoop loops[] = {PeriodicLoop("physics", config.physics_rate_hz, MissedDeadlinePolicy::CatchUp),
@@ -117,7 +213,7 @@ int main(int argc, char** argv) {
     const char* const state_names[] = {"waiting", "flying", "ended"};
     const int endpoint_count = static_cast<int>(endpoints.size());
     run_periodic_loops(
-        loops, 2, monotonic_now_ns(), stop,
+        loops, 2, monotonic_now_ns(), stop, take_in_received,
         [&](int loop, std::int64_t) {
           const RuntimeTime now = time_now();
           if (loop == kPhysics) {
@@ -130,7 +226,7 @@ int main(int argc, char** argv) {
                            state_names[static_cast<int>(reported_state)], runtime.flight_time());
             }
           }
-          return !runtime.finished() && !receive_thread.failed();
+          return !runtime.finished() && receive_ok();
         },
         [&](int) { publish_all(*produced, endpoints.data(), endpoint_count); });
 
@@ -152,8 +248,9 @@ int main(int argc, char** argv) {
                      static_cast<unsigned long long>(runtime.motor_commands_rejected(i)));
       }
     }
-    if (receive_thread.failed()) {
-      std::fprintf(stderr, "pigeon-plant-node: the LCM receive thread failed\n");
+    if (!receive_ok()) {
+      std::fprintf(stderr, "pigeon-plant-node: receiving failed (%s)\n",
+                   direct ? "a socket" : "the LCM receive thread");
       return 1;
     }
   } catch (const std::exception& error) {
