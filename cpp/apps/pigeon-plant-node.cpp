@@ -9,7 +9,6 @@
 
 #include <cerrno>
 #include <cstdio>
-#include <cstdlib>
 #include <exception>
 #include <memory>
 #include <stdexcept>
@@ -57,8 +56,7 @@ constexpr std::int64_t kReceiveBudgetPerSocketNs = 100000;
 
 // The launcher's URLs: every one udpm://, each vehicle's its own (a receiver takes few channels).
 bool can_receive_directly(const std::string& shared_url, const std::vector<std::string>& vehicle_urls) {
-  const char* receive_thread_asked = std::getenv("PIGEON_LCM_RECEIVE_THREAD");
-  if (receive_thread_asked != nullptr && std::string(receive_thread_asked) == "1") return false;
+  if (pigeon::lcm_receive_thread_asked()) return false;
   pigeon::UdpmAddress address;
   if (!pigeon::parse_udpm_url(shared_url, &address)) return false;
   for (std::size_t i = 0; i < vehicle_urls.size(); ++i) {

@@ -5,7 +5,6 @@
 // received in a second thread. Exits 0 on COMMAND stop, SIGTERM or SIGINT.
 #include <algorithm>
 #include <cstdio>
-#include <cstdlib>
 #include <exception>
 #include <memory>
 #include <string>
@@ -137,9 +136,8 @@ int main(int argc, char** argv) {
     // udpm:// (the launcher's URLs): the loop thread drains its own sockets; anything else, or
     // PIGEON_LCM_RECEIVE_THREAD=1 (to compare the costs): LCM's receive path in a thread of its own.
     UdpmAddress address;
-    const char* receive_thread_asked = std::getenv("PIGEON_LCM_RECEIVE_THREAD");
-    const bool direct = !(receive_thread_asked != nullptr && std::string(receive_thread_asked) == "1") &&
-                        parse_udpm_url(shared_url, &address) && parse_udpm_url(vehicle_url_value, &address);
+    const bool direct = !lcm_receive_thread_asked() && parse_udpm_url(shared_url, &address) &&
+                        parse_udpm_url(vehicle_url_value, &address);
     std::unique_ptr<UdpmReceiver> shared_receiver, own_receiver;
     std::unique_ptr<ReceiveThread> receive_thread;
     if (direct) {

@@ -3,6 +3,7 @@
 
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
 
 namespace pigeon {
@@ -139,6 +140,11 @@ ReceiveThread::ReceiveThread(std::vector<lcm_t*> instances) {
 ReceiveThread::~ReceiveThread() {
   stop_.store(true);
   if (thread_.joinable()) thread_.join();
+}
+
+bool lcm_receive_thread_asked() {
+  const char* asked = std::getenv("PIGEON_LCM_RECEIVE_THREAD");
+  return asked != nullptr && std::string(asked) == "1";
 }
 
 }  // namespace pigeon

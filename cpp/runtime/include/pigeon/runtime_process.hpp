@@ -42,6 +42,10 @@ AuthenticationKeys authentication_keys_from(const CommandLine& command_line, con
 // Sets *stop on SIGTERM and SIGINT (async-signal-safe: a lock-free atomic store).
 void install_stop_signal_handlers(std::atomic<bool>* stop);
 
+// PIGEON_LCM_RECEIVE_THREAD=1: receive through LCM's own thread even on udpm:// URLs (to compare
+// the costs of the two receive paths, docs/launch.md).
+bool lcm_receive_thread_asked();
+
 // Runs an LcmReceiveLoop over the instances in its own thread; stops and joins on destruction.
 class ReceiveThread {
  public:
