@@ -22,7 +22,7 @@ void require_stddev(double value, const char* field, const char* unit) {
 }  // namespace
 
 SensorModel::SensorModel(const SensorNoiseParameters& parameters, std::uint64_t seed)
-    : parameters_(parameters), generator_(seed) {
+    : parameters_(parameters), normal_draws_(seed) {
   require_stddev(parameters.position_stddev, "position_stddev", "m");
   require_stddev(parameters.velocity_stddev, "velocity_stddev", "m/s");
   require_stddev(parameters.attitude_stddev, "attitude_stddev", "rad");
@@ -38,10 +38,9 @@ SensorSample SensorModel::sample(const QuadrotorState& truth, double dt) noexcep
   sample.body_rates = truth.body_rates;
   if (!parameters_.enabled) return sample;
 
-  // The draws in the order they are used (per axis: position, velocity, attitude, rate bias, rate),
-  // all first: one tight loop of the generator, the arithmetic after it.
+  // The draws in the order they are used (per axis: position, velocity, attitude, rate bias, rate).
   double draws[kDrawsPerSample];
-  for (double& draw : draws) draw = normal_(generator_);
+  normal_draws_.fill(draws, kDrawsPerSample);
   const double bias_step = (dt > 0.0 && std::isfinite(dt)) ? parameters_.rate_bias_random_walk * std::sqrt(dt) : 0.0;
   for (int axis = 0; axis < 3; ++axis) {
     const double* axis_draws = draws + 5 * axis;

@@ -9,7 +9,8 @@
 #include <string>
 
 namespace pigeon {
-WindModel::WindModel(const WindParameters& parameters, std::uint64_t seed) : parameters_(parameters), generator_(seed) {
+WindModel::WindModel(const WindParameters& parameters, std::uint64_t seed)
+    : parameters_(parameters), normal_draws_(seed) {
   if (!parameters.steady.allFinite()) {
     throw std::invalid_argument("WindParameters.steady: expected three finite numbers (m/s)");
   }
@@ -22,7 +23,7 @@ WindModel::WindModel(const WindParameters& parameters, std::uint64_t seed) : par
   }
   if (!problem.str().empty()) throw std::invalid_argument(problem.str());
   if (parameters_.gust_stddev > 0.0) {
-    for (int axis = 0; axis < 3; ++axis) gust_[axis] = parameters_.gust_stddev * normal_(generator_);
+    for (int axis = 0; axis < 3; ++axis) gust_[axis] = parameters_.gust_stddev * normal_draws_.next();
   }
 }
 
@@ -30,7 +31,7 @@ Vector3 WindModel::step(double dt) noexcept {
   if (parameters_.gust_stddev > 0.0 && dt > 0.0 && std::isfinite(dt)) {
     const double correlation = std::exp(-dt / parameters_.gust_time_constant);
     const double innovation = parameters_.gust_stddev * std::sqrt(1.0 - correlation * correlation);
-    for (int axis = 0; axis < 3; ++axis) gust_[axis] = correlation * gust_[axis] + innovation * normal_(generator_);
+    for (int axis = 0; axis < 3; ++axis) gust_[axis] = correlation * gust_[axis] + innovation * normal_draws_.next();
   }
   return parameters_.steady + gust_;
 }

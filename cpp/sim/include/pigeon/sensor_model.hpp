@@ -3,11 +3,11 @@
 #pragma once
 
 #include <cstdint>
-#include <random>
 
 #include "pigeon/math_types.hpp"
 #include "pigeon/quadrotor_plant.hpp"
 #include "pigeon/sensor_sample.hpp"
+#include "pigeon/standard_normal_draws.hpp"
 
 namespace pigeon {
 
@@ -28,8 +28,7 @@ class SensorModel {
 
  private:
   SensorNoiseParameters parameters_;
-  std::mt19937_64 generator_;
-  std::normal_distribution<double> normal_{0.0, 1.0};
+  StandardNormalDraws normal_draws_;
   Vector3 rate_bias_ = Vector3::Zero();
 };
 

@@ -2,9 +2,9 @@
 #pragma once
 
 #include <cstdint>
-#include <random>
 
 #include "pigeon/math_types.hpp"
+#include "pigeon/standard_normal_draws.hpp"
 
 namespace pigeon {
 
@@ -22,8 +22,7 @@ class WindModel {
 
  private:
   WindParameters parameters_;
-  std::mt19937_64 generator_;
-  std::normal_distribution<double> normal_{0.0, 1.0};
+  StandardNormalDraws normal_draws_;
   Vector3 gust_ = Vector3::Zero();
 };
 

@@ -1,0 +1,35 @@
+// Standard normal draws from a seeded 64-bit Mersenne twister by Marsaglia's polar method: the
+// sequence std::normal_distribution<double>(0, 1) gives on std::mt19937_64 in libstdc++, bit for
+// bit, written so that the random bits steer no branch but the polar method's own.
+#pragma once
+
+#include <cstdint>
+
+#include "pigeon/mersenne_twister_64.hpp"
+
+namespace pigeon {
+
+// A uniform draw in [0, 1) from one 64-bit word, as std::generate_canonical<double, 53> makes it.
+// The compiler converts an unsigned 64-bit word to double with a branch on its top bit, which a
+// random word mispredicts half the time; the two exact 32-bit halves added once round the same.
+inline double canonical_from_word(std::uint64_t word) noexcept {
+  const double high = static_cast<double>(static_cast<std::int64_t>(word >> 32)) * 4294967296.0;
+  const double low = static_cast<double>(static_cast<std::int64_t>(word & 0xffffffffu));
+  const double value = (high + low) * 0x1p-64;
+  return value >= 1.0 ? 0x1.fffffffffffffp-1 : value;  // the largest double below 1
+}
+
+class StandardNormalDraws {
+ public:
+  explicit StandardNormalDraws(std::uint64_t seed) : generator_(seed) {}
+  // The next count draws, in order. No allocation.
+  void fill(double* draws, int count) noexcept;
+  double next() noexcept;
+
+ private:
+  MersenneTwister64 generator_;
+  double saved_ = 0.0;
+  bool saved_available_ = false;
+};
+
+}  // namespace pigeon
