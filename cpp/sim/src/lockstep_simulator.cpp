@@ -69,17 +69,29 @@ struct LockstepSimulator::Vehicle {
     neighbour_inputs.reserve(senders_expected);
     safety_neighbours.reserve(senders_expected);
   }
+  // The first entry of heard whose sender is not below sender. A round delivers its senders in
+  // increasing order, so the search starts where the previous one ended, a few steps from it.
+  std::size_t heard_position(int sender) const {
+    const auto sender_below = [](const HeardNeighbour& neighbour, int value) { return neighbour.sender < value; };
+    std::size_t position = hear_cursor;
+    if (position > heard.size() || (position > 0 && heard[position - 1].sender >= sender)) position = 0;
+    for (int step = 0; step < 4; ++step) {
+      if (position == heard.size() || heard[position].sender >= sender) return position;
+      ++position;
+    }
+    return static_cast<std::size_t>(
+        std::lower_bound(heard.begin() + static_cast<std::ptrdiff_t>(position), heard.end(), sender, sender_below) -
+        heard.begin());
+  }
   void hear(const NeighbourMessage& message) {
-    const auto later_sender =
-        std::lower_bound(heard.begin(), heard.end(), message.sender,
-                         [](const HeardNeighbour& neighbour, int sender) { return neighbour.sender < sender; });
+    const std::size_t position = heard_position(message.sender);
+    hear_cursor = position + 1;
     HeardNeighbour* neighbour = nullptr;
-    if (later_sender != heard.end() && later_sender->sender == message.sender) {
-      neighbour = &*later_sender;
+    if (position < heard.size() && heard[position].sender == message.sender) {
+      neighbour = &heard[position];
       if (message.sequence <= neighbour->sequence) return;  // late or duplicated
     } else {
       // A sender heard for the first time: allocates only beyond the room reserved so far.
-      const std::size_t position = static_cast<std::size_t>(later_sender - heard.begin());
       if (heard.size() == heard.capacity()) reserve_neighbours(2 * heard.capacity() + 8);
       neighbour = &*heard.insert(heard.begin() + static_cast<std::ptrdiff_t>(position), HeardNeighbour());
       neighbour->sender = message.sender;
@@ -102,6 +114,7 @@ struct LockstepSimulator::Vehicle {
   SafetyOutput safety_output;
   Vector4 motor_commands = Vector4::Zero();  // N, held between 250 Hz rate-loop ticks
   std::vector<HeardNeighbour> heard;         // sorted by sender
+  std::size_t hear_cursor = 0;               // just after where the last hear() looked
   std::vector<int> consensus_senders;        // sorted: the j with w_ij = 1
   std::vector<NeighbourInput> neighbour_inputs;
   std::vector<SafetyNeighbour> safety_neighbours;
