@@ -4,10 +4,6 @@
 // each wake-up (UdpmReceiver: no receive thread, as the vehicles); otherwise LCM receives in a
 // second thread. Starts the flight on COMMAND start (or at once with --autostart), publishes
 // COMMAND stop after the scenario's duration and exits 0; also exits 0 on SIGTERM/SIGINT.
-#include <sys/epoll.h>
-#include <unistd.h>
-
-#include <cerrno>
 #include <cstdio>
 #include <exception>
 #include <memory>
@@ -20,7 +16,7 @@
 #include "pigeon/plant_runtime.hpp"
 #include "pigeon/runtime_config_json.hpp"
 #include "pigeon/runtime_process.hpp"
-#include "pigeon/udpm_receiver.hpp"
+#include "pigeon/udpm_receiver_set.hpp"
 
 namespace {
 
@@ -56,53 +52,10 @@ constexpr std::int64_t kReceiveBudgetPerSocketNs = 100000;
 
 // The launcher's URLs: every one udpm://, each vehicle's its own (a receiver takes few channels).
 bool can_receive_directly(const std::string& shared_url, const std::vector<std::string>& vehicle_urls) {
-  if (pigeon::lcm_receive_thread_asked()) return false;
-  pigeon::UdpmAddress address;
-  if (!pigeon::parse_udpm_url(shared_url, &address)) return false;
-  for (std::size_t i = 0; i < vehicle_urls.size(); ++i) {
-    if (!pigeon::parse_udpm_url(vehicle_urls[i], &address) || vehicle_urls[i] == shared_url) return false;
-    for (std::size_t j = 0; j < i; ++j) {
-      if (vehicle_urls[j] == vehicle_urls[i]) return false;
-    }
-  }
-  return true;
+  std::vector<std::string> urls{shared_url};
+  urls.insert(urls.end(), vehicle_urls.begin(), vehicle_urls.end());
+  return !pigeon::lcm_receive_thread_asked() && pigeon::distinct_udpm_urls(urls);
 }
-
-// The sockets of the direct path, drained from the physics loop: epoll says which have datagrams.
-class DirectReceivers {
- public:
-  DirectReceivers() : epoll_(epoll_create1(EPOLL_CLOEXEC)) {
-    if (epoll_ < 0) throw std::runtime_error("epoll_create1 failed");
-  }
-  ~DirectReceivers() { close(epoll_); }
-  DirectReceivers(const DirectReceivers&) = delete;
-  DirectReceivers& operator=(const DirectReceivers&) = delete;
-  pigeon::UdpmReceiver& add(const std::string& url) {
-    receivers_.emplace_back(new pigeon::UdpmReceiver(url));
-    epoll_event event{};
-    event.events = EPOLLIN;
-    event.data.u32 = static_cast<std::uint32_t>(receivers_.size() - 1);
-    if (epoll_ctl(epoll_, EPOLL_CTL_ADD, receivers_.back()->descriptor(), &event) != 0) {
-      throw std::runtime_error(url + ": epoll_ctl failed");
-    }
-    events_.resize(receivers_.size());
-    return *receivers_.back();
-  }
-  // False when a socket failed. No allocation.
-  bool drain() noexcept {
-    const int ready = epoll_wait(epoll_, events_.data(), static_cast<int>(events_.size()), 0);
-    if (ready < 0) return errno == EINTR;
-    for (int k = 0; k < ready; ++k) {
-      if (receivers_[events_[k].data.u32]->drain(kMaxDatagramsPerSocket, kReceiveBudgetPerSocketNs) < 0) return false;
-    }
-    return true;
-  }
-
- private:
-  int epoll_;
-  std::vector<std::unique_ptr<pigeon::UdpmReceiver>> receivers_;
-  std::vector<epoll_event> events_;
-};
 
 void on_command(const lcm_recv_buf_t* buffer, const char*, void* user) {
   static_cast<pigeon::PlantRuntime*>(user)->receive_command(buffer->data, static_cast<int>(buffer->data_size),
@@ -165,7 +118,7 @@ int main(int argc, char** argv) {
       subscriptions[static_cast<std::size_t>(i)] = MotorSubscription{&runtime, i};
     }
     const bool direct = can_receive_directly(shared_url, vehicle_urls);
-    DirectReceivers direct_receivers;
+    UdpmReceiverSet direct_receivers;
     std::unique_ptr<ReceiveThread> receive_thread;
     if (direct) {
       direct_receivers.add(shared_url).subscribe(kCommandChannel, on_command_datagram, &runtime);
@@ -189,7 +142,8 @@ int main(int argc, char** argv) {
     }
     bool receive_failed = false;
     const auto take_in_received = [&](std::int64_t) {
-      if (direct && !direct_receivers.drain()) receive_failed = true;
+      if (direct && !direct_receivers.drain(0, kMaxDatagramsPerSocket, kReceiveBudgetPerSocketNs))
+        receive_failed = true;
       return !receive_failed;
     };
     const auto receive_ok = [&] { return !receive_failed && !(receive_thread && receive_thread->failed()); };

@@ -5,6 +5,7 @@
 #include <sys/time.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
@@ -19,7 +20,7 @@ constexpr std::uint32_t kShortMagic = 0x4c433032;     // "LC02"
 constexpr std::uint32_t kFragmentMagic = 0x4c433033;  // "LC03"
 constexpr int kShortHeaderBytes = 8;                  // magic, sequence number
 constexpr int kFragmentHeaderBytes = 20;              // magic, sequence number, size, offset, fragment number, count
-constexpr int kMaxChannelBytes = 63;                  // LCM_MAX_CHANNEL_NAME_LENGTH
+constexpr int kMaxChannelBytes = LcmDatagramAssembler::kMaxChannelBytes;
 
 std::uint32_t read_u32(const unsigned char* bytes) noexcept {
   return (std::uint32_t{bytes[0]} << 24) | (std::uint32_t{bytes[1]} << 16) | (std::uint32_t{bytes[2]} << 8) |
@@ -79,11 +80,18 @@ bool parse_udpm_url(const std::string& url, UdpmAddress* out) {
   return true;
 }
 
-LcmDatagramAssembler::LcmDatagramAssembler() : fragment_data_(new unsigned char[kMaxMessageBytes]) {}
+LcmDatagramAssembler::LcmDatagramAssembler(int max_message_bytes)
+    : max_message_bytes_(max_message_bytes), fragment_data_(new unsigned char[max_message_bytes]) {}
 
 bool LcmDatagramAssembler::subscribe(const char* channel, UdpmHandler handler, void* user) {
   if (subscription_count_ >= kMaxChannels || channel == nullptr || handler == nullptr) return false;
-  subscriptions_[subscription_count_++] = Subscription{channel, handler, user};
+  subscriptions_[subscription_count_++] = Subscription{channel, handler, nullptr, user};
+  return true;
+}
+
+bool LcmDatagramAssembler::subscribe_every_channel(UdpmChannelHandler handler, void* user) {
+  if (handler == nullptr || every_channel_.channel_handler != nullptr) return false;
+  every_channel_ = Subscription{nullptr, nullptr, handler, user};
   return true;
 }
 
@@ -91,7 +99,17 @@ const LcmDatagramAssembler::Subscription* LcmDatagramAssembler::find(const char*
   for (int k = 0; k < subscription_count_; ++k) {
     if (std::strcmp(subscriptions_[k].channel, channel) == 0) return &subscriptions_[k];
   }
-  return nullptr;
+  return every_channel_.channel_handler != nullptr ? &every_channel_ : nullptr;
+}
+
+void LcmDatagramAssembler::hand_out(const Subscription* subscription, const char* channel, const unsigned char* data,
+                                    int size, std::int64_t receive_utime) noexcept {
+  ++counters_.messages;
+  if (subscription->channel_handler != nullptr) {
+    subscription->channel_handler(channel, data, size, receive_utime, subscription->user);
+  } else {
+    subscription->handler(data, size, receive_utime, subscription->user);
+  }
 }
 
 void LcmDatagramAssembler::take(const unsigned char* datagram, int size, std::uint64_t sender,
@@ -115,14 +133,14 @@ void LcmDatagramAssembler::take(const unsigned char* datagram, int size, std::ui
     ++counters_.malformed;
     return;
   }
-  const Subscription* subscription = find(reinterpret_cast<const char*>(datagram + kShortHeaderBytes));
+  const char* channel = reinterpret_cast<const char*>(datagram + kShortHeaderBytes);
+  const Subscription* subscription = find(channel);
   if (subscription == nullptr) {
     ++counters_.unsubscribed;
     return;
   }
   const int offset = kShortHeaderBytes + length + 1;
-  ++counters_.messages;
-  subscription->handler(datagram + offset, size - offset, receive_utime, subscription->user);
+  hand_out(subscription, channel, datagram + offset, size - offset, receive_utime);
 }
 
 void LcmDatagramAssembler::take_fragment(const unsigned char* datagram, int size, std::uint64_t sender,
@@ -150,11 +168,12 @@ void LcmDatagramAssembler::take_fragment(const unsigned char* datagram, int size
       ++counters_.unsubscribed;
       return;
     }
-    if (message_size > static_cast<std::uint32_t>(kMaxMessageBytes)) {
+    if (message_size > static_cast<std::uint32_t>(max_message_bytes_)) {
       ++counters_.oversized;
       return;
     }
     fragment_subscription_ = subscription;
+    std::memcpy(fragment_channel_, data, static_cast<std::size_t>(length) + 1);
     fragment_sender_ = sender;
     fragment_sequence_ = sequence;
     fragment_size_ = message_size;
@@ -174,8 +193,7 @@ void LcmDatagramAssembler::take_fragment(const unsigned char* datagram, int size
   if (--fragments_remaining_ > 0) return;
   const Subscription* subscription = fragment_subscription_;
   fragment_subscription_ = nullptr;
-  ++counters_.messages;
-  subscription->handler(fragment_data_.get(), static_cast<int>(fragment_size_), receive_utime, subscription->user);
+  hand_out(subscription, fragment_channel_, fragment_data_.get(), static_cast<int>(fragment_size_), receive_utime);
 }
 
 struct UdpmReceiver::Batch {
@@ -185,8 +203,13 @@ struct UdpmReceiver::Batch {
   alignas(cmsghdr) unsigned char control[kBatch][CMSG_SPACE(sizeof(timeval))];
 };
 
-UdpmReceiver::UdpmReceiver(const std::string& url)
-    : buffers_(new unsigned char[static_cast<std::size_t>(kBatch) * kMaxDatagramBytes]), batch_(new Batch()) {
+UdpmReceiver::UdpmReceiver(const std::string& url, int max_message_bytes)
+    : assembler_(max_message_bytes),
+      datagram_bytes_(
+          std::max(kMaxDatagramBytes,
+                   std::min(kLargestDatagramBytes, max_message_bytes + kShortHeaderBytes + kMaxChannelBytes + 1))),
+      buffers_(new unsigned char[static_cast<std::size_t>(kBatch) * static_cast<std::size_t>(datagram_bytes_)]),
+      batch_(new Batch()) {
   UdpmAddress address;
   errno = 0;
   if (!parse_udpm_url(url, &address)) throw url_error(url, "expected udpm://A.B.C.D:PORT");
@@ -219,8 +242,9 @@ UdpmReceiver::UdpmReceiver(const std::string& url)
     throw error;
   }
   for (int k = 0; k < kBatch; ++k) {
-    batch_->vectors[k].iov_base = buffers_.get() + static_cast<std::size_t>(k) * kMaxDatagramBytes;
-    batch_->vectors[k].iov_len = kMaxDatagramBytes;
+    batch_->vectors[k].iov_base =
+        buffers_.get() + static_cast<std::size_t>(k) * static_cast<std::size_t>(datagram_bytes_);
+    batch_->vectors[k].iov_len = static_cast<std::size_t>(datagram_bytes_);
   }
 }
 

@@ -93,6 +93,21 @@ void take(LcmDatagramAssembler* assembler, const std::vector<unsigned char>& dat
   assembler->take(datagram.data(), static_cast<int>(datagram.size()), sender, utime);
 }
 
+struct ReceivedWithChannels {
+  std::vector<std::string> channels;
+  std::vector<std::vector<unsigned char>> messages;
+  int calls = 0;
+};
+
+void on_any_channel(const char* channel, const unsigned char* data, int size, std::int64_t, void* user) {
+  ReceivedWithChannels* received = static_cast<ReceivedWithChannels*>(user);
+  ++received->calls;
+  if (received->messages.size() < received->messages.capacity()) {
+    received->channels.emplace_back(channel);
+    received->messages.emplace_back(data, data + size);
+  }
+}
+
 void urls_are_parsed_or_refused() {
   pigeon::UdpmAddress address;
   CHECK(pigeon::parse_udpm_url("udpm://239.255.76.67:7667?ttl=0", &address));
@@ -206,6 +221,40 @@ void fragmented_messages_are_reassembled() {
   CHECK(received.messages.size() == 2);
   CHECK(assembler.counters().oversized == 1);
   CHECK(assembler.counters().unsubscribed == 1);
+
+  // An assembler made for larger messages (the logger's) takes it.
+  LcmDatagramAssembler larger(2 * LcmDatagramAssembler::kMaxMessageBytes);
+  Received logged;
+  logged.messages.reserve(1);
+  larger.subscribe("OBSTACLES", on_message, &logged);
+  for (const auto& part : huge) take(&larger, part, 7);
+  CHECK(logged.messages.size() == 1 && logged.messages[0] == payload(LcmDatagramAssembler::kMaxMessageBytes + 1, 12));
+  CHECK(larger.counters().oversized == 0);
+}
+
+// A logger's subscription: every channel no exact subscription takes, short or fragmented, with
+// its name; an exact subscription keeps its own channel.
+void every_channel_goes_to_the_catch_all_subscription() {
+  LcmDatagramAssembler assembler;
+  Received neighbours;
+  ReceivedWithChannels others;
+  neighbours.messages.reserve(8);
+  others.messages.reserve(8);
+  CHECK(assembler.subscribe("NEIGHBOUR_STATE", on_message, &neighbours));
+  CHECK(assembler.subscribe_every_channel(on_any_channel, &others));
+  CHECK(!assembler.subscribe_every_channel(on_any_channel, &others));  // one only
+  const std::vector<unsigned char> motors = payload(60, 20), truth = payload(11000, 21);
+  take(&assembler, short_datagram("MOTORS_12", motors));
+  take(&assembler, short_datagram("NEIGHBOUR_STATE", payload(200, 22)));
+  for (const auto& part : fragments("GROUND_TRUTH", truth, 60, 1423)) take(&assembler, part, 9);
+  const std::string longest(LcmDatagramAssembler::kMaxChannelBytes, 'C');
+  for (const auto& part : fragments(longest, truth, 61, 1423)) take(&assembler, part, 9);
+  CHECK(neighbours.messages.size() == 1);
+  CHECK(others.channels == (std::vector<std::string>{"MOTORS_12", "GROUND_TRUTH", longest}));
+  CHECK(others.messages.size() == 3 && others.messages[0] == motors && others.messages[1] == truth &&
+        others.messages[2] == truth);
+  CHECK(assembler.counters().messages == 4);
+  CHECK(assembler.counters().unsubscribed == 0);
 }
 
 void taking_datagrams_does_not_allocate() {
@@ -237,6 +286,7 @@ int main() {
   short_messages_reach_their_subscriber();
   malformed_datagrams_are_counted_and_dropped();
   fragmented_messages_are_reassembled();
+  every_channel_goes_to_the_catch_all_subscription();
   taking_datagrams_does_not_allocate();
   return pigeon_test::test_exit_code();
 }

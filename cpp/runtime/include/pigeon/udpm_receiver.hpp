@@ -31,6 +31,9 @@ bool parse_udpm_url(const std::string& url, UdpmAddress* out);
 // data/size: the message's bytes as LCM would hand them to a subscriber; receive_utime: the kernel's
 // receive time of its (last) datagram, microseconds since the Unix epoch.
 using UdpmHandler = void (*)(const unsigned char* data, int size, std::int64_t receive_utime, void* user);
+// The same, with the message's channel: for a subscription to every channel.
+using UdpmChannelHandler = void (*)(const char* channel, const unsigned char* data, int size,
+                                    std::int64_t receive_utime, void* user);
 
 struct UdpmReceiveCounters {
   std::uint64_t datagrams = 0;
@@ -45,13 +48,16 @@ struct UdpmReceiveCounters {
 class LcmDatagramAssembler {
  public:
   static constexpr int kMaxChannels = 8;
-  // A fragmented message larger than this is dropped (counted oversized): the largest a vehicle
-  // takes, OBSTACLES with 64 entries, is about 6.7 kB.
+  // By default a fragmented message larger than this is dropped (counted oversized): the largest a
+  // vehicle takes, OBSTACLES with 64 entries, is about 6.7 kB.
   static constexpr int kMaxMessageBytes = 16384;
+  static constexpr int kMaxChannelBytes = 63;  // LCM_MAX_CHANNEL_NAME_LENGTH
 
-  LcmDatagramAssembler();
+  explicit LcmDatagramAssembler(int max_message_bytes = kMaxMessageBytes);
   // channel must outlive the assembler. False when kMaxChannels are taken.
   bool subscribe(const char* channel, UdpmHandler handler, void* user);
+  // Every channel no subscribe() names goes to handler (a logger's subscription).
+  bool subscribe_every_channel(UdpmChannelHandler handler, void* user);
   // One datagram from sender (any key telling senders apart, e.g. address and port).
   void take(const unsigned char* datagram, int size, std::uint64_t sender, std::int64_t receive_utime) noexcept;
   const UdpmReceiveCounters& counters() const noexcept { return counters_; }
@@ -61,18 +67,24 @@ class LcmDatagramAssembler {
   struct Subscription {
     const char* channel = nullptr;
     UdpmHandler handler = nullptr;
+    UdpmChannelHandler channel_handler = nullptr;  // set in the subscription to every channel
     void* user = nullptr;
   };
   const Subscription* find(const char* channel) const noexcept;
+  void hand_out(const Subscription* subscription, const char* channel, const unsigned char* data, int size,
+                std::int64_t receive_utime) noexcept;
   void take_fragment(const unsigned char* datagram, int size, std::uint64_t sender,
                      std::int64_t receive_utime) noexcept;
 
   Subscription subscriptions_[kMaxChannels];
   int subscription_count_ = 0;
+  Subscription every_channel_;
   UdpmReceiveCounters counters_;
   // The fragmented message being reassembled.
+  int max_message_bytes_;
   std::unique_ptr<unsigned char[]> fragment_data_;
   const Subscription* fragment_subscription_ = nullptr;  // null: none in progress
+  char fragment_channel_[kMaxChannelBytes + 1] = {};
   std::uint64_t fragment_sender_ = 0;
   std::uint32_t fragment_sequence_ = 0;
   std::uint32_t fragment_size_ = 0;
@@ -84,16 +96,23 @@ class UdpmReceiver {
   static constexpr int kBatch = 16;  // datagrams per recvmmsg()
   // A longer datagram is cut by the kernel and counted oversized (the buffers are locked in memory
   // with --realtime, so they stay small).
-  static constexpr int kMaxDatagramBytes = LcmDatagramAssembler::kMaxMessageBytes;
+  // LCM 1.3 on Linux sends a message of up to about 64 kB as one datagram. A receiver's datagram
+  // buffers hold at least this, and a whole message of max_message_bytes up to UDP's limit.
+  static constexpr int kMaxDatagramBytes = 16384;
+  static constexpr int kLargestDatagramBytes = 65536;
 
   // Throws std::runtime_error naming the URL when it is not udpm:// or the socket cannot be set up.
-  explicit UdpmReceiver(const std::string& url);
+  // max_message_bytes: the largest message reassembled from fragments (LcmDatagramAssembler).
+  explicit UdpmReceiver(const std::string& url, int max_message_bytes = LcmDatagramAssembler::kMaxMessageBytes);
   ~UdpmReceiver();
   UdpmReceiver(const UdpmReceiver&) = delete;
   UdpmReceiver& operator=(const UdpmReceiver&) = delete;
 
   bool subscribe(const char* channel, UdpmHandler handler, void* user) {
     return assembler_.subscribe(channel, handler, user);
+  }
+  bool subscribe_every_channel(UdpmChannelHandler handler, void* user) {
+    return assembler_.subscribe_every_channel(handler, user);
   }
   // Reads and handles what has arrived, without blocking: at most max_datagrams, and no further
   // batch once budget_ns have passed (the rest waits in the kernel's buffer for the next call, and
@@ -107,7 +126,8 @@ class UdpmReceiver {
  private:
   int socket_ = -1;
   LcmDatagramAssembler assembler_;
-  std::unique_ptr<unsigned char[]> buffers_;  // kBatch * kMaxDatagramBytes
+  int datagram_bytes_;
+  std::unique_ptr<unsigned char[]> buffers_;  // kBatch * datagram_bytes_
   struct Batch;
   std::unique_ptr<Batch> batch_;
 };
