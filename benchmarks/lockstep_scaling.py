@@ -6,7 +6,8 @@ ten poles, ring topology, full cascade, 1 kHz physics, nothing recorded) for eac
 once range-limited (network range 10 m: each vehicle hears the ~35 within range) and once complete
 (every vehicle hears every other, so the cost per vehicle grows with N), and writes the figures as
 JSON and a PNG with both curves: the CPU time per vehicle-second (all threads; on a busy machine the
-steadier of the two) and the wall-clock real-time factor. Each run is its own process, so its peak memory is its own. The
+steadier of the two) and the wall-clock real-time factor. Each run is its own process, so its peak
+memory is its own; a small swarm is flown several times and its median run reported. The
 load average before and after is printed beside the figures: on a shared machine they mean little
 without it.
 
@@ -19,6 +20,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import pathlib
 import subprocess
@@ -31,10 +33,21 @@ def simulated_seconds(vehicles: int) -> float:
     return max(0.2, min(20.0, VEHICLE_SECONDS_PER_RUN / vehicles))
 
 
+def repetitions(vehicles: int) -> int:
+    """Small swarms fly their 20 s several times, so that every count is timed over about the same
+    number of vehicle-seconds (one 10-vehicle run takes some 40 ms, within the machine's jitter)."""
+    return max(1, math.ceil(VEHICLE_SECONDS_PER_RUN / (vehicles * simulated_seconds(vehicles))))
+
+
 def run_case(executable: pathlib.Path, vehicles: int, range_m: str, threads: int) -> dict:
+    """The run of median wall time among the repetitions, with how many there were."""
     arguments = [str(executable), str(vehicles), range_m, f"{simulated_seconds(vehicles):g}", str(threads)]
-    output = subprocess.run(arguments, check=True, capture_output=True, text=True).stdout
-    return json.loads(output.strip().splitlines()[-1])
+    runs = []
+    for _ in range(repetitions(vehicles)):
+        output = subprocess.run(arguments, check=True, capture_output=True, text=True).stdout
+        runs.append(json.loads(output.strip().splitlines()[-1]))
+    runs.sort(key=lambda run: run["wall_s"])
+    return {**runs[len(runs) // 2], "repetitions": len(runs)}
 
 
 def load_average() -> str:
@@ -106,7 +119,8 @@ def main(argv=None) -> int:
                 print(
                     f"{network:10s} threads {threads}  N {vehicles:6d}: {row['real_time_factor']:8.2f}x real time, "
                     f"{row['ms_per_vehicle_second']:.3f} ms per vehicle-second (CPU {row['cpu_s']:.2f} s over "
-                    f"{row['wall_s']:.2f} s wall), peak {row['peak_rss_mb']:.0f} MB, load {row['load_average']}",
+                    f"{row['wall_s']:.2f} s wall, median of {row['repetitions']}), peak {row['peak_rss_mb']:.0f} MB, "
+                    f"load {row['load_average']}",
                     flush=True,
                 )
     print(f"load average after: {load_average()}")

@@ -48,14 +48,6 @@ void MersenneTwister64::regenerate() noexcept {
   for (; k + 2 < kStateWords; k += 2) twist_two(state_, k, k + kShift - kStateWords);
   for (; k < kStateWords - 1; ++k) state_[k] = twisted(state_[k], state_[k + 1], state_[k + kShift - kStateWords]);
   state_[kStateWords - 1] = twisted(state_[kStateWords - 1], state_[0], state_[kShift - 1]);
-  for (int word = 0; word < kStateWords; word += 2) {
-    Lanes z = load(state_ + word);
-    z ^= (z >> 29) & 0x5555555555555555u;
-    z ^= (z << 17) & 0x71d67fffeda60000u;
-    z ^= (z << 37) & 0xfff7eee000000000u;
-    z ^= z >> 43;
-    store(tempered_ + word, z);
-  }
   next_ = 0;
 }
 
