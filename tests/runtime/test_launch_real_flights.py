@@ -233,19 +233,37 @@ def slot_figures(times, positions, references) -> dict:
     }
 
 
+# What each process says it receives by, on each path (PIGEON_LCM_RECEIVE_THREAD=1: LCM's threads).
+RECEIVE_PATHS = {
+    "own sockets": (
+        {},
+        {"plant": "by the physics loop", "vehicle-0": "by the loop thread", "logger": "logger's thread"},
+    ),
+    "LCM's threads": (
+        {"PIGEON_LCM_RECEIVE_THREAD": "1"},
+        {"plant": "by an LCM thread", "vehicle-0": "by an LCM thread", "logger": "by LCM's threads"},
+    ),
+}
+
+
 @needs_runtime
-def test_launch_and_simulate_agree_on_the_papers_square(namespace, tmp_path):
+@pytest.mark.parametrize("receive_path", sorted(RECEIVE_PATHS))
+def test_launch_and_simulate_agree_on_the_papers_square(namespace, tmp_path, receive_path):
     from pigeonlcm.sim.lockstep import simulate
+
+    environment, said = RECEIVE_PATHS[receive_path]
 
     def fly(attempt):
         out = tmp_path / f"out-{attempt}"
-        run = LauncherRun(namespace, ["--vehicles", "4", *REALTIME, "--out", str(out)])
+        run = LauncherRun(namespace, ["--vehicles", "4", *REALTIME, "--out", str(out)], environment=environment)
         code = run.finish(timeout=240)
         summary = summary_of(out)
         return (out, run, code, summary), summary
 
     (out, run, code, summary), _ = fly_on_an_undisturbed_machine(fly)
     assert code == 0, run.stderr
+    for process, words in said.items():
+        assert words in (out / "processes" / f"{process}.log").read_text(), process
     modes = {vehicle: data["modes"] for vehicle, data in summary["vehicles"].items()}
     assert all(set(flown_modes) <= {"waiting", "formation"} for flown_modes in modes.values()), (
         f"a vehicle left the formation (sensor silence > 100 ms: failsafe): {modes}"
