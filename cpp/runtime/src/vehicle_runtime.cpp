@@ -558,7 +558,7 @@ const OutgoingMessages& VehicleRuntime::law_step(const RuntimeTime& now) noexcep
   return s.law_out;
 }
 
-const OutgoingMessages& VehicleRuntime::attitude_step(const RuntimeTime& now) noexcept {
+const OutgoingMessages& VehicleRuntime::attitude_step(const RuntimeTime&) noexcept {
   Implementation& s = *implementation_;
   s.attitude_out.clear();
   const SensorHandover& sensors = s.latest_sensors();
