@@ -43,7 +43,7 @@ Vector3 AttitudeController::update(const Vector3& roll_pitch_yaw_setpoint, const
     return last_rate_setpoint_;
   }
   Vector3 error = roll_pitch_yaw_setpoint - roll_pitch_yaw;
-  for (int axis = 0; axis < 3; ++axis) error[axis] = std::remainder(error[axis], 2.0 * kPi);
+  for (int axis = 0; axis < 3; ++axis) error[axis] = wrapped_angle(error[axis]);
 
   const Vector3 euler_rates = parameters_.proportional.cwiseProduct(error) + integrator_;
 

@@ -50,7 +50,7 @@ SensorSample SensorModel::sample(const QuadrotorState& truth, double dt) noexcep
     rate_bias_[axis] += bias_step * axis_draws[3];
     sample.body_rates[axis] += rate_bias_[axis] + parameters_.rate_stddev * axis_draws[4];
   }
-  sample.roll_pitch_yaw.z() = std::remainder(sample.roll_pitch_yaw.z(), 2.0 * kPi);
+  sample.roll_pitch_yaw.z() = wrapped_angle(sample.roll_pitch_yaw.z());
   return sample;
 }
 

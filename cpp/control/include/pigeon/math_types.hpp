@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cmath>
 
 namespace pigeon {
 
@@ -19,6 +20,12 @@ struct KinematicState {
   Vector3 position = Vector3::Zero();  // m
   Vector3 velocity = Vector3::Zero();  // m/s
 };
+
+// An angle (rad) into [-pi, pi]: std::remainder(angle, 2 pi), which is the angle itself whenever
+// |angle| <= pi (the quotient is then within 1/2 and rounds to 0), so only those beyond pay for it.
+inline double wrapped_angle(double angle) noexcept {
+  return std::fabs(angle) <= kPi ? angle : std::remainder(angle, 2.0 * kPi);
+}
 
 inline bool is_finite(const KinematicState& state) { return state.position.allFinite() && state.velocity.allFinite(); }
 
