@@ -57,13 +57,13 @@ void write_event(Log* log, const char* channel, const unsigned char* data, int s
   }
 }
 
-void on_any_message(const lcm_recv_buf_t* buffer, const char* channel, void* user) {
-  write_event(static_cast<Log*>(user), channel, static_cast<const unsigned char*>(buffer->data),
-              static_cast<int>(buffer->data_size), buffer->recv_utime);
-}
-
 void on_any_datagram(const char* channel, const unsigned char* data, int size, std::int64_t receive_utime, void* user) {
   write_event(static_cast<Log*>(user), channel, data, size, receive_utime);
+}
+
+void on_any_message(const lcm_recv_buf_t* buffer, const char* channel, void* user) {
+  on_any_datagram(channel, static_cast<const unsigned char*>(buffer->data), static_cast<int>(buffer->data_size),
+                  buffer->recv_utime, user);
 }
 
 // Flushes the log once a second while the receive step returns true and no stop is asked.
@@ -97,10 +97,10 @@ int log_from_sockets(const std::vector<std::string>& urls, Log* log, const std::
     std::fprintf(stderr, "pigeon-logger: reading a socket failed\n");
     return false;
   });
-  for (const auto& receiver : receivers.receivers()) {
-    const pigeon::UdpmReceiveCounters& counters = receiver->counters();
+  for (std::size_t k = 0; k < urls.size(); ++k) {
+    const pigeon::UdpmReceiveCounters& counters = receivers.receivers()[k]->counters();
     if (counters.malformed + counters.oversized > 0) {
-      std::fprintf(stderr, "pigeon-logger: %llu malformed and %llu oversized datagrams dropped on one URL\n",
+      std::fprintf(stderr, "pigeon-logger: %s: %llu malformed and %llu oversized datagrams dropped\n", urls[k].c_str(),
                    static_cast<unsigned long long>(counters.malformed),
                    static_cast<unsigned long long>(counters.oversized));
     }

@@ -7,7 +7,6 @@
 #include <cstdio>
 #include <exception>
 #include <memory>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -31,12 +30,6 @@ struct MotorSubscription {
   int vehicle;
 };
 
-void on_motors(const lcm_recv_buf_t* buffer, const char*, void* user) {
-  const MotorSubscription* subscription = static_cast<const MotorSubscription*>(user);
-  subscription->runtime->receive_motors(subscription->vehicle, buffer->data, static_cast<int>(buffer->data_size),
-                                        static_cast<double>(pigeon::monotonic_now_ns()) * 1e-9);
-}
-
 void on_motors_datagram(const unsigned char* data, int size, std::int64_t, void* user) {
   const MotorSubscription* subscription = static_cast<const MotorSubscription*>(user);
   subscription->runtime->receive_motors(subscription->vehicle, data, size,
@@ -47,6 +40,15 @@ void on_command_datagram(const unsigned char* data, int size, std::int64_t, void
   static_cast<pigeon::PlantRuntime*>(user)->receive_command(data, size, pigeon::realtime_now_utime());
 }
 
+// LCM's receive thread hands over the same bytes.
+void on_motors(const lcm_recv_buf_t* buffer, const char*, void* user) {
+  on_motors_datagram(static_cast<const unsigned char*>(buffer->data), static_cast<int>(buffer->data_size), 0, user);
+}
+
+void on_command(const lcm_recv_buf_t* buffer, const char*, void* user) {
+  on_command_datagram(static_cast<const unsigned char*>(buffer->data), static_cast<int>(buffer->data_size), 0, user);
+}
+
 constexpr int kMaxDatagramsPerSocket = 64;
 constexpr std::int64_t kReceiveBudgetPerSocketNs = 100000;
 
@@ -55,11 +57,6 @@ bool can_receive_directly(const std::string& shared_url, const std::vector<std::
   std::vector<std::string> urls{shared_url};
   urls.insert(urls.end(), vehicle_urls.begin(), vehicle_urls.end());
   return !pigeon::lcm_receive_thread_asked() && pigeon::distinct_udpm_urls(urls);
-}
-
-void on_command(const lcm_recv_buf_t* buffer, const char*, void* user) {
-  static_cast<pigeon::PlantRuntime*>(user)->receive_command(buffer->data, static_cast<int>(buffer->data_size),
-                                                            pigeon::realtime_now_utime());
 }
 
 pigeon::RuntimeTime time_now() {

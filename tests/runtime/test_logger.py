@@ -83,7 +83,7 @@ def test_every_message_is_logged_on_either_receive_path(tmp_path, through_lcm_th
     assert all(started - 1e6 <= stamp <= ended + 1e6 for _, _, stamp in events)
     assert "44 events on 6 channels" in diagnostics
     if not through_lcm_threads:
-        assert "1 malformed and 0 oversized datagrams dropped" in diagnostics
+        assert f"{URLS[0]}: 1 malformed and 0 oversized datagrams dropped" in diagnostics
 
 
 @needs_runtime

@@ -94,10 +94,10 @@ class LcmDatagramAssembler {
 class UdpmReceiver {
  public:
   static constexpr int kBatch = 16;  // datagrams per recvmmsg()
-  // A longer datagram is cut by the kernel and counted oversized (the buffers are locked in memory
-  // with --realtime, so they stay small).
   // LCM 1.3 on Linux sends a message of up to about 64 kB as one datagram. A receiver's datagram
-  // buffers hold at least this, and a whole message of max_message_bytes up to UDP's limit.
+  // buffers hold kMaxDatagramBytes, or a whole message of max_message_bytes up to UDP's limit when
+  // that is more; a longer datagram is cut by the kernel and counted oversized. (With --realtime the
+  // buffers are locked in memory, so the vehicles' stay small.)
   static constexpr int kMaxDatagramBytes = 16384;
   static constexpr int kLargestDatagramBytes = 65536;
 
