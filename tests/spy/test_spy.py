@@ -135,6 +135,24 @@ def test_senders_sharing_a_channel_add_their_rates():
     assert merged.rate_and_bandwidth(events[-1][0] + 0.01)[0] == pytest.approx(9 / 1.04)
 
 
+@needs_messages
+def test_a_starved_receiver_measures_the_senders_rate_from_their_stamps():
+    """A 1 Hz sender heard by a receiver that stalled for 2.5 s: three messages handled at once,
+    then one a second. On the receive times alone the 8 messages span 4.5 s (1.56 Hz); their own
+    stamps span 7 s (1.0 Hz). A message without a stamp (an unknown type) falls back to the receive times."""
+    message = filled_example(pigeon_msgs.loop_timing_t)
+    loop_timing = default_registry().lookup(message.encode())
+    stamped, unstamped = ChannelTraffic("LOOP_TIMING_1", 8.0), ChannelTraffic("LOOP_TIMING_1", 8.0)
+    for index in range(8):
+        receive_time = 2.5 + 0.001 * index if index < 3 else float(index)
+        message.utime = 1_700_000_000_000_000 + index * 1_000_000
+        data = message.encode()
+        stamped.add(receive_time, data, loop_timing, 1)
+        unstamped.add(receive_time, data, None, 1)
+    assert stamped.rate_hz(7.01) == pytest.approx(1.0, rel=1e-3)
+    assert unstamped.rate_hz(7.01) == pytest.approx(7 / 4.5, rel=1e-3)
+
+
 @pytest.mark.parametrize("window", [0.0, -1.0, math.inf, math.nan])
 def test_a_bad_window_is_refused(window):
     with pytest.raises(ValueError, match="window_seconds"):

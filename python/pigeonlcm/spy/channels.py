@@ -5,6 +5,7 @@ the last message. Times are arguments (seconds on a monotonic clock), so tests u
 from __future__ import annotations
 
 import math
+import struct
 from collections import Counter, deque
 from typing import Any, Deque, Dict, Optional, Tuple
 
@@ -29,24 +30,37 @@ def checked_window(window_seconds: float) -> float:
     return float(window_seconds)
 
 
+def sender_stamp_seconds(message_type: Optional[MessageType], data: bytes) -> Optional[float]:
+    """The sender's own time stamp of a message, in seconds: the int64 `utime` every pigeon_msgs
+    type has as its first field, read without decoding the rest; None for other types."""
+    if message_type is None or message_type.field_names[:1] != ("utime",) or len(data) < 16:
+        return None
+    if not isinstance(message_type.template.get("utime"), int):
+        return None
+    return struct.unpack_from(">q", data, 8)[0] * 1e-6
+
+
 class MessageStream:
-    """The receive times and sizes of one sender's messages on one channel: those within the
-    window, plus at most the two newest older ones, so that a stream slower than the window (or
-    one that went silent) still has a rate.
+    """The receive times, sizes and sender stamps of one sender's messages on one channel: those
+    within the window, plus at most the two newest older ones, so that a stream slower than the
+    window (or one that went silent) still has a rate.
 
     Rate: with two or more messages in the window, (messages - 1) / (newest - oldest) over them;
-    with fewer, the same over the two newest messages ever. The span is lengthened by the silence
-    since the newest message beyond one mean interval, so a stream that stops decays towards zero
-    instead of keeping its old rate. Bandwidth: that rate times the mean size of the same messages."""
+    with fewer, the same over the two newest messages ever. The span is measured on the sender's
+    stamps when every message used has one and they increase (a receiver starved for a moment
+    handles the queued messages at once, and their receive times would make the rate look higher),
+    on the receive times otherwise. It is lengthened by the silence since the newest message
+    beyond one mean interval, so a stream that stops decays towards zero instead of keeping its
+    old rate. Bandwidth: that rate times the mean size of the same messages."""
 
     def __init__(self, window_seconds: float) -> None:
         self.window_seconds = window_seconds
         self.last_time = -math.inf
-        self._recent: Deque[Tuple[float, int]] = deque()
+        self._recent: Deque[Tuple[float, int, Optional[float]]] = deque()
 
-    def add(self, receive_time: float, size: int) -> None:
+    def add(self, receive_time: float, size: int, sender_stamp: Optional[float] = None) -> None:
         self.last_time = receive_time
-        self._recent.append((receive_time, size))
+        self._recent.append((receive_time, size, sender_stamp))
         self._expire(receive_time)
 
     def _expire(self, now: float) -> None:
@@ -65,12 +79,16 @@ class MessageStream:
         if len(used) < 2:
             return None
         intervals = len(used) - 1
-        span = used[-1][0] - used[0][0]
+        stamps = [stamp for _, _, stamp in used]
+        if None not in stamps and all(later > earlier for earlier, later in zip(stamps, stamps[1:])):
+            span = stamps[-1] - stamps[0]
+        else:
+            span = used[-1][0] - used[0][0]
         span += max(0.0, (now - used[-1][0]) - span / intervals)
         if not span > 0:
             return None
         rate = intervals / span
-        return rate, rate * sum(size for _, size in used) / len(used)
+        return rate, rate * sum(size for _, size, _ in used) / len(used)
 
 
 class ChannelTraffic:
@@ -113,7 +131,7 @@ class ChannelTraffic:
         stream = self.streams.get(sender)
         if stream is None:
             stream = self.streams[sender] = MessageStream(self.window_seconds)
-        stream.add(receive_time, len(data))
+        stream.add(receive_time, len(data), sender_stamp_seconds(message_type, data))
 
     def _forget_silent(self, now: float) -> None:
         limit = max(FORGET_SENDER_SECONDS, 5 * self.window_seconds)
