@@ -62,12 +62,12 @@ py::dict metrics_to_dict(const RecordMetrics& metrics) {
 
 namespace {
 
-py::dict record_metrics_from_python(const DoubleArray& times, const DoubleArray& positions,
-                                    const DoubleArray& velocities, const DoubleArray& reference_positions,
-                                    const std::optional<DoubleArray>& obstacle_clearances,
-                                    const std::optional<IntArray>& detected_obstacles,
-                                    const std::optional<IntArray>& collision_active, double vehicle_radius,
-                                    double formation_threshold, double hold_time, double final_window) {
+// The arrays' views as RecordMetricsInputs (they must outlive it); ValueError naming a bad shape.
+RecordMetricsInputs inputs_from_python(const DoubleArray& times, const DoubleArray& positions,
+                                       const DoubleArray& velocities, const DoubleArray& reference_positions,
+                                       const std::optional<DoubleArray>& obstacle_clearances,
+                                       const std::optional<IntArray>& detected_obstacles,
+                                       const std::optional<IntArray>& collision_active) {
   RecordMetricsInputs inputs;
   inputs.sample_count = static_cast<std::size_t>(times.size());
   if (times.ndim() != 1) throw py::value_error("times: shape " + shape_of(times) + ": expected (T,)");
@@ -99,10 +99,22 @@ py::dict record_metrics_from_python(const DoubleArray& times, const DoubleArray&
   };
   telemetry(detected_obstacles, "detected_obstacles", &inputs.detected_obstacles, &inputs.detected_obstacles_columns);
   telemetry(collision_active, "collision_active", &inputs.collision_active, &inputs.collision_active_columns);
-  inputs.settings.vehicle_radius = vehicle_radius;
-  inputs.settings.formation_threshold = formation_threshold;
-  inputs.settings.hold_time = hold_time;
-  inputs.settings.final_window = final_window;
+  return inputs;
+}
+
+MetricsSettings settings_of(double vehicle_radius, double formation_threshold, double hold_time, double final_window) {
+  return MetricsSettings{vehicle_radius, formation_threshold, hold_time, final_window};
+}
+
+py::dict record_metrics_from_python(const DoubleArray& times, const DoubleArray& positions,
+                                    const DoubleArray& velocities, const DoubleArray& reference_positions,
+                                    const std::optional<DoubleArray>& obstacle_clearances,
+                                    const std::optional<IntArray>& detected_obstacles,
+                                    const std::optional<IntArray>& collision_active, double vehicle_radius,
+                                    double formation_threshold, double hold_time, double final_window) {
+  RecordMetricsInputs inputs = inputs_from_python(times, positions, velocities, reference_positions,
+                                                  obstacle_clearances, detected_obstacles, collision_active);
+  inputs.settings = settings_of(vehicle_radius, formation_threshold, hold_time, final_window);
   RecordMetrics metrics;
   {
     py::gil_scoped_release release;
@@ -110,6 +122,37 @@ py::dict record_metrics_from_python(const DoubleArray& times, const DoubleArray&
   }
   return metrics_to_dict(metrics);
 }
+
+// A record's metrics fed block by block (a log read in one pass): add() takes arrays shaped as
+// record_metrics' of the vehicle count given at construction.
+class MetricsAccumulatorBinding {
+ public:
+  MetricsAccumulatorBinding(std::size_t vehicle_count, double vehicle_radius, double formation_threshold,
+                            double hold_time, double final_window)
+      : vehicle_count_(vehicle_count),
+        accumulator_(vehicle_count, settings_of(vehicle_radius, formation_threshold, hold_time, final_window)) {}
+
+  void add(const DoubleArray& times, const DoubleArray& positions, const DoubleArray& velocities,
+           const DoubleArray& reference_positions, const std::optional<DoubleArray>& obstacle_clearances,
+           const std::optional<IntArray>& detected_obstacles, const std::optional<IntArray>& collision_active) {
+    const RecordMetricsInputs inputs = inputs_from_python(times, positions, velocities, reference_positions,
+                                                          obstacle_clearances, detected_obstacles, collision_active);
+    if (inputs.sample_count == 0) return;
+    if (inputs.vehicle_count != vehicle_count_) {
+      throw py::value_error("positions: shape " + shape_of(positions) + ": expected (T, " +
+                            std::to_string(vehicle_count_) + ", 3) for this accumulator");
+    }
+    py::gil_scoped_release release;
+    add_record_samples(&accumulator_, inputs);
+  }
+
+  std::size_t sample_count() const { return accumulator_.sample_count(); }
+  py::dict finish() const { return metrics_to_dict(accumulator_.finish()); }
+
+ private:
+  std::size_t vehicle_count_;
+  RecordMetricsAccumulator accumulator_;
+};
 
 }  // namespace
 
@@ -125,6 +168,19 @@ void register_metrics(py::module_& module) {
              "vehicle_vehicle_collisions, vehicle_obstacle_collisions, formation_error_m (T,), "
              "final_formation_error_m, avoided, recovered, recovery_time_s (None if not recovered), max_speed_mps, "
              "success, first_vehicle_contact and first_obstacle_contact ({sample, vehicle, other} or None).");
+  py::class_<MetricsAccumulatorBinding>(module, "MetricsAccumulator",
+                                        "record_metrics() of a record fed block by block, in time order: its "
+                                        "memory is O(N) plus two numbers per sample.")
+      .def(py::init<std::size_t, double, double, double, double>(), py::arg("vehicle_count"),
+           py::arg("vehicle_radius") = 0.25, py::arg("formation_threshold") = 0.2, py::arg("hold_time") = 1.0,
+           py::arg("final_window") = 1.0)
+      .def("add", &MetricsAccumulatorBinding::add, py::arg("times"), py::arg("positions"), py::arg("velocities"),
+           py::arg("reference_positions"), py::arg("obstacle_clearances") = py::none(),
+           py::arg("detected_obstacles") = py::none(), py::arg("collision_active") = py::none(),
+           "Adds a block of samples shaped as record_metrics' arguments (after those added before).")
+      .def_property_readonly("sample_count", &MetricsAccumulatorBinding::sample_count)
+      .def("finish", &MetricsAccumulatorBinding::finish,
+           "record_metrics()'s dict of every sample added; ValueError when none was.");
 }
 
 }  // namespace pigeon::bindings

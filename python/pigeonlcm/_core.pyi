@@ -10,7 +10,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ArtificialPotentialField', 'ArtificialPotentialFieldParameters', 'AttitudeController', 'AttitudeControllerParameters', 'AttitudeSetpoint', 'AuthenticationKeys', 'CASCADE_TRACKING_LAG', 'CascadeParameters', 'FormationAvoidanceLaw', 'FormationDescription', 'FormationReference', 'KinematicState', 'LawOutput', 'LawParameters', 'LockstepSimulator', 'MAX_TRACKED_OBSTACLES', 'MixerOutput', 'ModelPredictiveController', 'ModelPredictiveParameters', 'MotorMixer', 'NeighbourInput', 'NeighbourMessage', 'NetworkCounters', 'NetworkModel', 'NetworkParameters', 'ObstacleDescription', 'ObstacleField', 'ObstacleInput', 'PolicyParameters', 'QuadrotorParameters', 'QuadrotorPlant', 'QuadrotorState', 'RUNTIME_MAX_VEHICLES', 'RateController', 'RateControllerParameters', 'SafetyParameters', 'SensorModel', 'SensorNoiseParameters', 'SensorSample', 'SharedLibraryParameters', 'SimulationConfig', 'StateEstimatorParameters', 'SteppedFlight', 'VehicleCascade', 'VehicleFault', 'WindModel', 'WindParameters', 'attitude_from_acceleration', 'collision_repulsion', 'euler_angles_from_quaternion', 'is_authenticated_channel', 'load_authentication_keys', 'obstacle_in_field_of_view', 'parameter_schema', 'policy_commands', 'policy_observation_bounds', 'quaternion_from_euler_angles', 'record_metrics', 'simulation_config_from_json', 'simulation_config_to_json', 'tag_message', 'validate_runtime_config', 'verify_message', 'write_new_authentication_keys', 'write_vehicle_key_set']
+__all__: list[str] = ['ArtificialPotentialField', 'ArtificialPotentialFieldParameters', 'AttitudeController', 'AttitudeControllerParameters', 'AttitudeSetpoint', 'AuthenticationKeys', 'CASCADE_TRACKING_LAG', 'CascadeParameters', 'FormationAvoidanceLaw', 'FormationDescription', 'FormationReference', 'KinematicState', 'LawOutput', 'LawParameters', 'LockstepSimulator', 'MAX_TRACKED_OBSTACLES', 'MetricsAccumulator', 'MixerOutput', 'ModelPredictiveController', 'ModelPredictiveParameters', 'MotorMixer', 'NeighbourInput', 'NeighbourMessage', 'NetworkCounters', 'NetworkModel', 'NetworkParameters', 'ObstacleDescription', 'ObstacleField', 'ObstacleInput', 'PolicyParameters', 'QuadrotorParameters', 'QuadrotorPlant', 'QuadrotorState', 'RUNTIME_MAX_VEHICLES', 'RateController', 'RateControllerParameters', 'SafetyParameters', 'SensorModel', 'SensorNoiseParameters', 'SensorSample', 'SharedLibraryParameters', 'SimulationConfig', 'StateEstimatorParameters', 'SteppedFlight', 'VehicleCascade', 'VehicleFault', 'WindModel', 'WindParameters', 'attitude_from_acceleration', 'collision_repulsion', 'euler_angles_from_quaternion', 'is_authenticated_channel', 'load_authentication_keys', 'obstacle_in_field_of_view', 'parameter_schema', 'policy_commands', 'policy_observation_bounds', 'quaternion_from_euler_angles', 'record_metrics', 'simulation_config_from_json', 'simulation_config_to_json', 'tag_message', 'validate_runtime_config', 'verify_message', 'write_new_authentication_keys', 'write_vehicle_key_set']
 class SimulationConfig:
     """
     One flight: vehicles, formation, graph, obstacles, every model.
@@ -43,7 +43,7 @@ class SimulationConfig:
     @property
     def controller(self) -> str:
         """
-        in each vehicle's 20 Hz slot: the paper's law, a baseline, a Python class (lockstep only) or a saved policy
+        in each vehicle's 20 Hz slot: the paper's law, a baseline, a Python class (lockstep only), a saved policy or a controller library of your own
         """
     @controller.setter
     def controller(self, arg1: str) -> None:
@@ -1001,6 +1001,136 @@ class ModelPredictiveParameters:
     @velocity_weight.setter
     def velocity_weight(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
+class PolicyParameters:
+    """
+    A policy saved from the learning environment (docs/controllers.md).
+    """
+    __hash__: typing.ClassVar[None] = None
+    def __eq__(self, arg0: PolicyParameters) -> bool:
+        ...
+    def __init__(self, **kwargs) -> None:
+        """
+        Any field by name; the others keep their defaults.
+        """
+    def __repr__(self) -> str:
+        ...
+    def differences(self, other: PolicyParameters) -> list[str]:
+        """
+        The paths of the fields whose bits differ from other's.
+        """
+    def validate(self) -> str:
+        """
+        '' when valid, else 'field: value: expected ...'.
+        """
+    @property
+    def a_max(self) -> float:
+        """
+        U's limit after the action, as the paper's (10) (m/s^2)
+        """
+    @a_max.setter
+    def a_max(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def action(self) -> str:
+        """
+        what the policy's output is: U itself, or a residual on the paper's law's U
+        """
+    @action.setter
+    def action(self, arg1: str) -> None:
+        ...
+    @property
+    def action_axes(self) -> str:
+        """
+        the axes the policy commands (horizontal: z from the paper's law)
+        """
+    @action_axes.setter
+    def action_axes(self, arg1: str) -> None:
+        ...
+    @property
+    def action_bound(self) -> float:
+        """
+        the output's limit per axis (bound * tanh) (m/s^2)
+        """
+    @action_bound.setter
+    def action_bound(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def hidden_units(self) -> int:
+        """
+        tanh units of the hidden layer (0: none)
+        """
+    @hidden_units.setter
+    def hidden_units(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def observed_neighbours(self) -> int:
+        """
+        the nearest neighbours in the observation
+        """
+    @observed_neighbours.setter
+    def observed_neighbours(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def observed_obstacles(self) -> int:
+        """
+        the nearest obstacles in the observation
+        """
+    @observed_obstacles.setter
+    def observed_obstacles(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def sensing_range(self) -> float:
+        """
+        obstacles observed within this distance of their surface (m)
+        """
+    @sensing_range.setter
+    def sensing_range(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def weights(self) -> tuple:
+        """
+        each layer's weights (outputs x inputs, row-major) then biases, layer by layer; none: all zero
+        """
+    @weights.setter
+    def weights(self, arg1: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex]) -> None:
+        ...
+class SharedLibraryParameters:
+    """
+    A controller of your own built as a shared library against pigeon/controller_plugin.h.
+    """
+    __hash__: typing.ClassVar[None] = None
+    def __eq__(self, arg0: SharedLibraryParameters) -> bool:
+        ...
+    def __init__(self, **kwargs) -> None:
+        """
+        Any field by name; the others keep their defaults.
+        """
+    def __repr__(self) -> str:
+        ...
+    def differences(self, other: SharedLibraryParameters) -> list[str]:
+        """
+        The paths of the fields whose bits differ from other's.
+        """
+    def validate(self) -> str:
+        """
+        '' when valid, else 'field: value: expected ...'.
+        """
+    @property
+    def library(self) -> str:
+        """
+        the path of the controller's shared library
+        """
+    @library.setter
+    def library(self, arg0: str) -> None:
+        ...
+    @property
+    def parameters(self) -> str:
+        """
+        its parameters: a mapping in the scenario, handed to the library as a JSON object
+        """
+    @parameters.setter
+    def parameters(self, arg0: str) -> None:
+        ...
 class SafetyParameters:
     """
     The barrier safety filter (docs/safety-filter.md).
@@ -1110,12 +1240,12 @@ class SafetyParameters:
     @tracking_lag.setter
     def tracking_lag(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
-class PolicyParameters:
+class VehicleFault:
     """
-    A policy saved from the learning environment (docs/controllers.md).
+    A vehicle that stops cooperating with the others' safety filters.
     """
     __hash__: typing.ClassVar[None] = None
-    def __eq__(self, arg0: PolicyParameters) -> bool:
+    def __eq__(self, arg0: VehicleFault) -> bool:
         ...
     def __init__(self, **kwargs) -> None:
         """
@@ -1123,7 +1253,7 @@ class PolicyParameters:
         """
     def __repr__(self) -> str:
         ...
-    def differences(self, other: PolicyParameters) -> list[str]:
+    def differences(self, other: VehicleFault) -> list[str]:
         """
         The paths of the fields whose bits differ from other's.
         """
@@ -1132,76 +1262,36 @@ class PolicyParameters:
         '' when valid, else 'field: value: expected ...'.
         """
     @property
-    def a_max(self) -> float:
+    def kind(self) -> str:
         """
-        U's limit after the action, as the paper's (10) (m/s^2)
+        its filter switched off (its controller alone), or frozen where it is, avoiding no one
         """
-    @a_max.setter
-    def a_max(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    @kind.setter
+    def kind(self, arg1: str) -> None:
         ...
     @property
-    def action(self) -> str:
+    def reported(self) -> bool:
         """
-        what the policy's output is: U itself, or a residual on the paper's law's U
+        its messages say so (false: they still claim it filters, as a silent failure would)
         """
-    @action.setter
-    def action(self, arg1: str) -> None:
+    @reported.setter
+    def reported(self, arg0: bool) -> None:
         ...
     @property
-    def action_axes(self) -> str:
+    def start_time(self) -> float:
         """
-        the axes the policy commands (horizontal: z from the paper's law)
+        the fault begins here (s)
         """
-    @action_axes.setter
-    def action_axes(self, arg1: str) -> None:
+    @start_time.setter
+    def start_time(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
-    def action_bound(self) -> float:
+    def vehicle(self) -> int:
         """
-        the output's limit per axis (bound * tanh) (m/s^2)
+        the vehicle's id (at most one fault per vehicle)
         """
-    @action_bound.setter
-    def action_bound(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def hidden_units(self) -> int:
-        """
-        tanh units of the hidden layer (0: none)
-        """
-    @hidden_units.setter
-    def hidden_units(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def observed_neighbours(self) -> int:
-        """
-        the nearest neighbours in the observation
-        """
-    @observed_neighbours.setter
-    def observed_neighbours(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def observed_obstacles(self) -> int:
-        """
-        the nearest obstacles in the observation
-        """
-    @observed_obstacles.setter
-    def observed_obstacles(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def sensing_range(self) -> float:
-        """
-        obstacles observed within this distance of their surface (m)
-        """
-    @sensing_range.setter
-    def sensing_range(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def weights(self) -> tuple:
-        """
-        each layer's weights (outputs x inputs, row-major) then biases, layer by layer; none: all zero
-        """
-    @weights.setter
-    def weights(self, arg1: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex]) -> None:
+    @vehicle.setter
+    def vehicle(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
 class QuadrotorParameters:
     """
@@ -1523,43 +1613,6 @@ class StateEstimatorParameters:
         """
     @velocity_stddev.setter
     def velocity_stddev(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-class SharedLibraryParameters:
-    """
-    A controller of your own built as a shared library against pigeon/controller_plugin.h.
-    """
-    __hash__: typing.ClassVar[None] = None
-    def __eq__(self, arg0: SharedLibraryParameters) -> bool:
-        ...
-    def __init__(self, **kwargs) -> None:
-        """
-        Any field by name; the others keep their defaults.
-        """
-    def __repr__(self) -> str:
-        ...
-    def differences(self, other: SharedLibraryParameters) -> list[str]:
-        """
-        The paths of the fields whose bits differ from other's.
-        """
-    def validate(self) -> str:
-        """
-        '' when valid, else 'field: value: expected ...'.
-        """
-    @property
-    def library(self) -> str:
-        """
-        the path of the controller's shared library
-        """
-    @library.setter
-    def library(self, arg0: str) -> None:
-        ...
-    @property
-    def parameters(self) -> str:
-        """
-        its parameters: a mapping in the scenario, handed to the library as a JSON object
-        """
-    @parameters.setter
-    def parameters(self, arg0: str) -> None:
         ...
 class SensorNoiseParameters:
     """
@@ -2251,143 +2304,6 @@ class WindModel:
         """
         Advances by dt; wind velocity (m/s).
         """
-class SteppedFlight:
-    """
-    The lockstep simulator driven from one law tick to the next by a controller outside the core (controller kind python): open_law_tick(), law_inputs(), set_commands(U), advance(); finish() returns run()'s record.
-    """
-    def __init__(self, config: SimulationConfig, record: bool = True) -> None:
-        ...
-    def advance(self) -> None:
-        """
-        To the next law tick (or the end), the GIL released.
-        """
-    def finish(self) -> dict:
-        """
-        The record, as LockstepSimulator.run() returns it.
-        """
-    def ground_truth(self) -> dict:
-        """
-        The plant's positions (m) and velocities (m/s), each vehicle's distance to its nearest other (m), the obstacle clearances (m) and the filter's last corrections (m/s^2) and commands (m/s^2).
-        """
-    def law_inputs(self) -> dict:
-        """
-        The open tick's LawInputs of every vehicle as arrays (m, m/s, m/s^2, s; docs/controllers.md).
-        """
-    def law_proposals(self) -> numpy.typing.NDArray[numpy.float64]:
-        """
-        The paper's law's U of every vehicle for the open tick's inputs, (N, 3) m/s^2
-        """
-    def open_law_tick(self) -> bool:
-        """
-        At a law tick: the sensors read, the neighbour states exchanged, every vehicle's law inputs prepared; False once the flight's duration is reached.
-        """
-    def policy_observations(self, parameters: PolicyParameters) -> numpy.typing.NDArray[numpy.float64]:
-        """
-        Every vehicle's observation of the open tick (N, observation_size), as a policy in the law's slot sees it
-        """
-    def set_commands(self, accelerations: typing.Any) -> None:
-        """
-        U of the open tick for every vehicle, (N, 3) m/s^2; a non-finite row is rejected (the last U held)
-        """
-    def slot_positions(self) -> numpy.typing.NDArray[numpy.float64]:
-        """
-        c_i of every vehicle at the open tick, (N, 3) m
-        """
-    @property
-    def done(self) -> bool:
-        """
-        the flight's duration is reached
-        """
-    @property
-    def time(self) -> float:
-        """
-        simulated time, s
-        """
-    @property
-    def vehicle_count(self) -> int:
-        """
-        vehicles flying
-        """
-class AuthenticationKeys:
-    """
-    Keys loaded from a key directory; the bytes stay inside (no repr shows them).
-    """
-    def __repr__(self) -> str:
-        ...
-    @property
-    def has_station_secret_key(self) -> bool:
-        """
-        True when the station's signing key was loaded (the launcher's keys, not a vehicle's)
-        """
-def attitude_from_acceleration(acceleration: typing.Any, yaw: typing.SupportsFloat | typing.SupportsIndex, mass: typing.SupportsFloat | typing.SupportsIndex, max_tilt: typing.SupportsFloat | typing.SupportsIndex) -> AttitudeSetpoint:
-    """
-    Eq. (11): attitude and thrust for the acceleration command U, yaw held, tilt limited.
-    """
-def collision_repulsion(own: KinematicState, other: KinematicState, parameters: LawParameters = ...) -> numpy.typing.NDArray[numpy.float64]:
-    """
-    u_c_ij of eq. (5), before the -k2d weight of (10).
-    """
-def euler_angles_from_quaternion(attitude: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
-    """
-    Roll, pitch, yaw (ZYX, as R in eq. (2)) of a quaternion [w, x, y, z].
-    """
-def is_authenticated_channel(channel: str) -> bool:
-    """
-    True for the channels whose messages carry an authentication tag (docs/security.md).
-    """
-def load_authentication_keys(directory: str, with_station_secret: bool) -> AuthenticationKeys:
-    """
-    swarm.key and station.pub (and station.key) of directory; ValueError naming the file when missing, of the wrong size or readable by group or others.
-    """
-def obstacle_in_field_of_view(own_xy: typing.Any, flight_direction: typing.Any, obstacle_xy: typing.Any, obstacle_radius: typing.SupportsFloat | typing.SupportsIndex = 0.0, parameters: LawParameters = ...) -> bool:
-    """
-    Detection condition (6).
-    """
-def parameter_schema() -> dict:
-    """
-    The declaration of SimulationConfig and of every struct in it, as data: per field its name, kind, unit, bounds, description, default, scenario path and choices; groups with their fields.
-    """
-def policy_commands(parameters: PolicyParameters, actions: typing.Any, law_accelerations: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
-    """
-    U (N, 3) m/s^2 from a policy's actions (N, 2 or 3) and the paper's law's U (N, 3), as the core's policy controller makes it (residual or acceleration, the axes, a_max)
-    """
-def policy_observation_bounds(parameters: PolicyParameters) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
-    """
-    (low, high) of each entry of a policy's observation (docs/controllers.md)
-    """
-def quaternion_from_euler_angles(roll_pitch_yaw: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
-    """
-    Quaternion [w, x, y, z] of ZYX Euler angles.
-    """
-def simulation_config_from_json(text: str) -> SimulationConfig:
-    """
-    config.json text to a SimulationConfig (ValueError naming the field).
-    """
-def simulation_config_to_json(config: SimulationConfig) -> str:
-    """
-    The runtime's config.json text of config: every field, by its C++ name.
-    """
-def tag_message(keys: AuthenticationKeys, channel: str, data: bytes) -> bytes:
-    """
-    The encoded message with its tag written: swarm tag, or the station's signature on COMMAND.
-    """
-def validate_runtime_config(config: SimulationConfig) -> str:
-    """
-    validate(config) plus the runtime's limits; '' when valid.
-    """
-def verify_message(keys: AuthenticationKeys, channel: str, data: bytes) -> str:
-    """
-    'authentic', 'unauthenticated' or 'bad tag' (no freshness check).
-    """
-def write_new_authentication_keys(directory: str) -> None:
-    """
-    A fresh swarm key and station key pair into directory (0600); ValueError if keys are there.
-    """
-def write_vehicle_key_set(keys: AuthenticationKeys, directory: str) -> None:
-    """
-    swarm.key and station.pub only, into directory (0700, files 0600).
-    """
-CASCADE_TRACKING_LAG: float = 0.13
 class VehicleCascade:
     """
     Eq. (11), attitude loop (50 Hz), rate loop and mixer (250 Hz).
@@ -2704,6 +2620,63 @@ class LockstepSimulator:
         """
         simulated time, s
         """
+class SteppedFlight:
+    """
+    The lockstep simulator driven from one law tick to the next by a controller outside the core (controller kind python): open_law_tick(), law_inputs(), set_commands(U), advance(); finish() returns run()'s record.
+    """
+    def __init__(self, config: SimulationConfig, record: bool = True) -> None:
+        ...
+    def advance(self) -> None:
+        """
+        To the next law tick (or the end), the GIL released.
+        """
+    def finish(self) -> dict:
+        """
+        The record, as LockstepSimulator.run() returns it.
+        """
+    def ground_truth(self) -> dict:
+        """
+        The plant's positions (m) and velocities (m/s), each vehicle's distance to its nearest other (m), the obstacle clearances (m) and the filter's last corrections (m/s^2) and commands (m/s^2).
+        """
+    def law_inputs(self) -> dict:
+        """
+        The open tick's LawInputs of every vehicle as arrays (m, m/s, m/s^2, s; docs/controllers.md).
+        """
+    def law_proposals(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        The paper's law's U of every vehicle for the open tick's inputs, (N, 3) m/s^2
+        """
+    def open_law_tick(self) -> bool:
+        """
+        At a law tick: the sensors read, the neighbour states exchanged, every vehicle's law inputs prepared; False once the flight's duration is reached.
+        """
+    def policy_observations(self, parameters: PolicyParameters) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Every vehicle's observation of the open tick (N, observation_size), as a policy in the law's slot sees it
+        """
+    def set_commands(self, accelerations: typing.Any) -> None:
+        """
+        U of the open tick for every vehicle, (N, 3) m/s^2; a non-finite row is rejected (the last U held)
+        """
+    def slot_positions(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        c_i of every vehicle at the open tick, (N, 3) m
+        """
+    @property
+    def done(self) -> bool:
+        """
+        the flight's duration is reached
+        """
+    @property
+    def time(self) -> float:
+        """
+        simulated time, s
+        """
+    @property
+    def vehicle_count(self) -> int:
+        """
+        vehicles flying
+        """
 class AuthenticationKeys:
     """
     Keys loaded from a key directory; the bytes stay inside (no repr shows them).
@@ -2715,6 +2688,23 @@ class AuthenticationKeys:
         """
         True when the station's signing key was loaded (the launcher's keys, not a vehicle's)
         """
+class MetricsAccumulator:
+    """
+    record_metrics() of a record fed block by block, in time order: its memory is O(N) plus two numbers per sample.
+    """
+    def __init__(self, vehicle_count: typing.SupportsInt | typing.SupportsIndex, vehicle_radius: typing.SupportsFloat | typing.SupportsIndex = 0.25, formation_threshold: typing.SupportsFloat | typing.SupportsIndex = 0.2, hold_time: typing.SupportsFloat | typing.SupportsIndex = 1.0, final_window: typing.SupportsFloat | typing.SupportsIndex = 1.0) -> None:
+        ...
+    def add(self, times: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], positions: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], velocities: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], reference_positions: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], obstacle_clearances: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None, detected_obstacles: typing.Annotated[numpy.typing.ArrayLike, numpy.int32] | None = None, collision_active: typing.Annotated[numpy.typing.ArrayLike, numpy.int32] | None = None) -> None:
+        """
+        Adds a block of samples shaped as record_metrics' arguments (after those added before).
+        """
+    def finish(self) -> dict:
+        """
+        record_metrics()'s dict of every sample added; ValueError when none was.
+        """
+    @property
+    def sample_count(self) -> int:
+        ...
 def attitude_from_acceleration(acceleration: typing.Any, yaw: typing.SupportsFloat | typing.SupportsIndex, mass: typing.SupportsFloat | typing.SupportsIndex, max_tilt: typing.SupportsFloat | typing.SupportsIndex) -> AttitudeSetpoint:
     """
     Eq. (11): attitude and thrust for the acceleration command U, yaw held, tilt limited.
@@ -2790,56 +2780,3 @@ def write_vehicle_key_set(keys: AuthenticationKeys, directory: str) -> None:
 CASCADE_TRACKING_LAG: float = 0.13
 MAX_TRACKED_OBSTACLES: int = 256
 RUNTIME_MAX_VEHICLES: int = 1024
-class VehicleFault:
-    """
-    A vehicle that stops cooperating with the others' safety filters.
-    """
-    __hash__: typing.ClassVar[None] = None
-    def __eq__(self, arg0: VehicleFault) -> bool:
-        ...
-    def __init__(self, **kwargs) -> None:
-        """
-        Any field by name; the others keep their defaults.
-        """
-    def __repr__(self) -> str:
-        ...
-    def differences(self, other: VehicleFault) -> list[str]:
-        """
-        The paths of the fields whose bits differ from other's.
-        """
-    def validate(self) -> str:
-        """
-        '' when valid, else 'field: value: expected ...'.
-        """
-    @property
-    def kind(self) -> str:
-        """
-        its filter switched off (its controller alone), or frozen where it is, avoiding no one
-        """
-    @kind.setter
-    def kind(self, arg1: str) -> None:
-        ...
-    @property
-    def reported(self) -> bool:
-        """
-        its messages say so (false: they still claim it filters, as a silent failure would)
-        """
-    @reported.setter
-    def reported(self, arg0: bool) -> None:
-        ...
-    @property
-    def start_time(self) -> float:
-        """
-        the fault begins here (s)
-        """
-    @start_time.setter
-    def start_time(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def vehicle(self) -> int:
-        """
-        the vehicle's id (at most one fault per vehicle)
-        """
-    @vehicle.setter
-    def vehicle(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...

@@ -164,7 +164,13 @@ def test_the_streamed_summary_gives_the_figures_of_every_message_kept(launched):
         assert track.heard == heard and dict(track.modes) == modes and track.failsafe_times == failsafe
         entry = summary["vehicles"][str(vehicle)]
         figures = telemetry_statistics(track, vehicle)
-        assert _json_ready(figures["neighbour_age_ms"]) == _json_ready(percentiles(ages, 1000.0))
+        # from a histogram of 0.1 % bins (runtime/quantile_histogram.py): within half a bin
+        exact, binned = percentiles(ages, 1000.0), figures["neighbour_age_ms"]
+        assert (binned["max"], binned["samples"]) == (exact["max"], exact["samples"])
+        assert (binned["p50"], binned["p99"]) == (
+            pytest.approx(exact["p50"], rel=5e-4),
+            pytest.approx(exact["p99"], rel=5e-4),
+        )
         assert {key: _json_ready(figures[key]) for key in figures} == {key: entry[key] for key in figures}
         for array, value in (
             (result.detected_obstacles, lambda m: m.detected_obstacle_count),

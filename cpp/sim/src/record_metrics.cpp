@@ -244,10 +244,7 @@ RecordMetrics RecordMetricsAccumulator::finish() const {
   return metrics;
 }
 
-RecordMetrics record_metrics(const RecordMetricsInputs& inputs) {
-  if (inputs.sample_count == 0) throw std::invalid_argument("times: empty: expected at least one sample");
-  RecordMetricsAccumulator accumulator(inputs.vehicle_count, inputs.settings);
-  accumulator.reserve(inputs.sample_count);
+void add_record_samples(RecordMetricsAccumulator* accumulator, const RecordMetricsInputs& inputs) {
   const std::size_t rows = 3 * inputs.vehicle_count;
   for (std::size_t t = 0; t < inputs.sample_count; ++t) {
     MetricsSample sample;
@@ -265,8 +262,15 @@ RecordMetrics record_metrics(const RecordMetricsInputs& inputs) {
       sample.collision_active = inputs.collision_active + inputs.collision_active_columns * t;
       sample.collision_active_count = inputs.collision_active_columns;
     }
-    accumulator.add(sample);
+    accumulator->add(sample);
   }
+}
+
+RecordMetrics record_metrics(const RecordMetricsInputs& inputs) {
+  if (inputs.sample_count == 0) throw std::invalid_argument("times: empty: expected at least one sample");
+  RecordMetricsAccumulator accumulator(inputs.vehicle_count, inputs.settings);
+  accumulator.reserve(inputs.sample_count);
+  add_record_samples(&accumulator, inputs);
   return accumulator.finish();
 }
 

@@ -2,8 +2,10 @@
 fingerprint (messages/types.py) and counted per channel and sender, a malformed or foreign message
 counted, never fatal, a log cut short read up to its last complete event (messages/event_log.py);
 and the plant's GROUND_TRUTH turned into the SimulationResult that `simulate` would give. One pass,
-each message reduced as it is read (flight_tracks.py): no decoded message is kept but the last of
-each stream, so the memory grows with the flight only by a few numbers per sample. This
+each message reduced as it is read (flight_tracks.py, flight_record.py): no decoded message is kept
+but the last of each stream, the metrics are accumulated sample by sample, and the stored record
+stays within the scenario's record_budget_mb, so the memory does not grow with the flight but by
+two numbers per ground-truth sample. This
 module, flight_summary.py and launcher.py are the places of the Python runtime side that know the
 messages' fields."""
 
@@ -11,7 +13,6 @@ from __future__ import annotations
 
 import math
 import re
-from array import array
 from collections import defaultdict
 from dataclasses import dataclass
 from typing import Any, Dict, List, Optional, Tuple
@@ -21,9 +22,11 @@ import numpy as np
 from pigeonlcm.messages.event_log import read_log
 from pigeonlcm.messages.sender import sender_id
 from pigeonlcm.runtime.channel_counts import ChannelCounter
+from pigeonlcm.runtime.flight_record import FlightRecord
 from pigeonlcm.runtime.flight_tracks import FAILSAFE_MODES as FAILSAFE_MODES  # the launcher's and bus.py's too
 from pigeonlcm.runtime.flight_tracks import FLIGHT_WAITING as FLIGHT_WAITING
-from pigeonlcm.runtime.flight_tracks import GroundTruthTrack, ObstacleTrack, TelemetryTrack
+from pigeonlcm.runtime.flight_tracks import HELD_TELEMETRY, GroundTruthTrack, ObstacleTrack, TelemetryTrack
+from pigeonlcm.runtime.quantile_histogram import QuantileHistogram
 from pigeonlcm.scenario import Scenario
 
 SUMMARY_FILE_NAME = "summary.json"
@@ -145,7 +148,8 @@ def _finite(message: Any) -> bool:
 
 @dataclass
 class FlightLog:
-    """What one log holds; the arrays are over the ground-truth samples of the flight."""
+    """What one log holds; the arrays are over the stored ground-truth samples of the flight (every
+    stored_sample_stride-th of them and the last, within the record budget)."""
 
     times: np.ndarray  # (T,) s, the plant's flight clock (the scenario's t)
     positions: np.ndarray  # (T, N, 3) m
@@ -153,13 +157,17 @@ class FlightLog:
     roll_pitch_yaw: np.ndarray  # (T, N, 3) rad
     reference_positions: np.ndarray  # (T, N, 3) m, c_i(t) as the plant evaluates it
     obstacle_clearances: np.ndarray  # (T, N) m (FCL, by the plant); +inf without obstacles
-    obstacle_times: np.ndarray  # (S,) s
-    obstacle_centres: np.ndarray  # (S, K, 3) m
+    obstacle_centres: np.ndarray  # (T, K, 3) m, the OBSTACLES lists held at the times; NaN before the first
+    held_telemetry: Dict[str, np.ndarray]  # HELD_TELEMETRY column -> (T, N), each vehicle's telemetry held
+    ground_truth_samples: int  # samples of the flight, stored or not
+    stored_sample_stride: int
+    metrics: Dict[str, Optional[Dict[str, Any]]]  # metric group -> the core's metrics of every sample
+    metric_vehicles: Dict[str, List[int]]  # metric group -> its vehicle ids
     last_truth: Optional[Any]  # the last ground_truth_t (its cumulative motor counters)
     telemetry: Dict[int, TelemetryTrack]  # vehicle -> what its controller_telemetry_t gave
     loop_timing: Dict[int, Any]  # sender id (-1 the plant) -> its last loop_timing_t
     channels: Dict[str, ChannelCounter]
-    neighbour_latencies: np.ndarray  # s, NEIGHBOUR_STATE's arrival at the logger minus its utime
+    neighbour_latencies: QuantileHistogram  # s, NEIGHBOUR_STATE's arrival at the logger minus its utime
     # vehicle -> every controller_telemetry_t in log order; only with read_flight_log(keep_telemetry=True)
     telemetry_messages: Dict[int, List[Any]]
     commands: List[Tuple[int, int, str]]  # (log timestamp us, sender id, command)
@@ -177,21 +185,33 @@ def read_flight_log(
     keys: Any = None,
     binding: Any = None,
     keep_telemetry: bool = False,
+    scenario: Optional[Scenario] = None,
+    metric_groups: Optional[Dict[str, List[int]]] = None,
 ) -> FlightLog:
     """Reads an LCM event log of a run. vehicle_count: how many vehicles to take from the ground
     truth (default: as many as the plant published), also the roster of NEIGHBOUR_STATE's senders.
     keys (the core's AuthenticationKeys): on the authenticated channels only authentic messages
     count (obstacles, commands, sequence numbers); without keys only senders of the roster do.
     binding (flight_binding.FlightBinding, with keys): of those only this flight's own count.
-    keep_telemetry: also keep every decoded telemetry message (memory by the flight's length)."""
+    keep_telemetry: also keep every decoded telemetry message (memory by the flight's length).
+    scenario: the flown one (its record_budget_mb, vehicle radius and obstacles); metric_groups:
+    name -> vehicle ids whose metrics to accumulate over every sample (with a scenario; `all` for
+    the whole swarm is always there)."""
     decoder = Decoder()
     channels: Dict[str, ChannelCounter] = defaultdict(ChannelCounter)
-    truth = GroundTruthTrack(vehicle_count)
     obstacles = ObstacleTrack()
     telemetry: Dict[int, TelemetryTrack] = {}
+    records: List[FlightRecord] = []
+
+    def on_sample(row: np.ndarray) -> None:
+        if not records:
+            records.append(_flight_record(truth.vehicle_count or 0, telemetry, obstacles, scenario, metric_groups))
+        records[0](row)
+
+    truth = GroundTruthTrack(vehicle_count, on_sample)
     telemetry_messages: Dict[int, List[Any]] = defaultdict(list)
     loop_timing: Dict[int, Any] = {}
-    latencies = array("d")
+    latencies = QuantileHistogram()
     commands: List[Tuple[int, int, str]] = []
     heartbeats: Dict[Tuple[str, int], int] = defaultdict(int)
     realtime: Dict[int, Dict[str, Any]] = {}
@@ -236,7 +256,7 @@ def read_flight_log(
             # utime is when the sender's sensor sample arrived; the logger stamps the arrival here.
             latency = (event.timestamp - int(message.utime)) * 1e-6
             if 0.0 <= latency < 10.0:  # both CLOCK_REALTIME on one host; else another host's clock
-                latencies.append(latency)
+                latencies.add(latency)
         elif kind == "command_t":
             commands.append(
                 (
@@ -249,21 +269,61 @@ def read_flight_log(
             heartbeats[(str(message.process_name), int(message.sender_id))] += 1
             realtime[int(message.sender_id)] = realtime_settings(message)
 
-    obstacle_times, obstacle_centres = obstacles.arrays()
+    truth.finish()
+    count = truth.vehicle_count or 0
+    recorded = records[0].finish() if records else {"columns": None, "metrics": {}, "stride": 1}
+    columns = recorded["columns"] or _empty_columns(count, obstacles.count or 0)
     return FlightLog(
-        *truth.arrays(),
-        obstacle_times=obstacle_times,
-        obstacle_centres=obstacle_centres,
+        times=columns["times"],
+        positions=columns["positions"],
+        velocities=columns["velocities"],
+        roll_pitch_yaw=columns["roll_pitch_yaw"],
+        reference_positions=columns["reference_positions"],
+        obstacle_clearances=columns["obstacle_clearances"],
+        obstacle_centres=columns["obstacle_centres"],
+        held_telemetry={name: columns[name] for name in HELD_TELEMETRY},
+        ground_truth_samples=records[0].samples if records else 0,
+        stored_sample_stride=int(recorded["stride"]),
+        metrics=recorded["metrics"],
+        metric_vehicles=records[0].groups if records else {},
         last_truth=truth.last,
         telemetry=telemetry,
         loop_timing=loop_timing,
         channels=dict(channels),
-        neighbour_latencies=np.frombuffer(latencies, dtype=float).copy() if latencies else np.zeros(0),
+        neighbour_latencies=latencies,
         telemetry_messages=dict(telemetry_messages),
         commands=commands,
         heartbeats=dict(heartbeats),
         realtime=realtime,
     )
+
+
+def _flight_record(
+    vehicle_count: int,
+    telemetry: Dict[int, TelemetryTrack],
+    obstacles: ObstacleTrack,
+    scenario: Optional[Scenario],
+    metric_groups: Optional[Dict[str, List[int]]],
+) -> FlightRecord:
+    from pigeonlcm.scenario.parameters import default
+
+    if scenario is None:
+        return FlightRecord(vehicle_count, telemetry, obstacles, default("record_budget_mb"))
+    groups = {"all": list(range(vehicle_count)), **(metric_groups or {})}
+    groups = {
+        name: [vehicle for vehicle in vehicles if 0 <= vehicle < vehicle_count] for name, vehicles in groups.items()
+    }
+    settings = {"vehicle_radius": scenario.vehicle_radius(), "obstacles": bool(scenario.obstacles)}
+    return FlightRecord(vehicle_count, telemetry, obstacles, scenario.record_budget_mb, groups, settings)
+
+
+def _empty_columns(vehicle_count: int, obstacle_count: int) -> Dict[str, np.ndarray]:
+    empty = {"times": np.zeros(0), "obstacle_centres": np.zeros((0, obstacle_count, 3))}
+    for name in ("positions", "velocities", "roll_pitch_yaw", "reference_positions"):
+        empty[name] = np.zeros((0, vehicle_count, 3))
+    for name in ("obstacle_clearances", *HELD_TELEMETRY):
+        empty[name] = np.zeros((0, vehicle_count))
+    return empty
 
 
 def _checked_channel(channel: str, keys: Any) -> bool:
@@ -310,76 +370,39 @@ def realtime_settings(heartbeat: Any) -> Dict[str, Any]:
     }
 
 
-# SimulationResult's safety arrays and the telemetry columns (flight_tracks.py) they hold.
-SAFETY_TELEMETRY = {
-    "safety_acted": "safety_acted",
-    "safety_active_constraints": "safety_active_constraints",
-    "safety_corrections": "safety_correction",
-    "safety_relaxed": "safety_relaxed",
-}
-
-
-def _hold(sample_times: np.ndarray, times: np.ndarray, values: np.ndarray, before: float) -> np.ndarray:
-    """values (S, ...) at sample_times, held (zero-order) at times (T,); `before` where none came yet."""
-    values = np.asarray(values, dtype=float)
-    if len(values) == 0:
-        return np.full((len(times),) + values.shape[1:], before)
-    indices = np.searchsorted(sample_times, times, side="right") - 1
-    held = values[np.clip(indices, 0, len(values) - 1)].copy()
-    held[indices < 0] = before
-    return held
-
-
 # -------------------------------------------------------------------------------------------------
 # Metrics and plots, as simulate's
 
 
-def flight_result(
-    flight: FlightLog, scenario: Scenario, seed: Optional[int] = None, vehicles: Optional[List[int]] = None
-):
-    """A SimulationResult of the flown run, so that analysis/metrics.py and analysis/plots.py apply unchanged.
-    vehicles: only these (ids, ascending). The law's avoidance telemetry (detected obstacles,
-    neighbours within R_c) comes from TELEMETRY_<I>, held between its 20 Hz samples."""
+def flight_result(flight: FlightLog, scenario: Scenario, seed: Optional[int] = None, group: str = "all"):
+    """A SimulationResult of the flown run, so that analysis/metrics.py and analysis/plots.py apply
+    unchanged; its metrics those the log's reading accumulated over every sample for the metric
+    group (read_flight_log(scenario=..., metric_groups=...)), else computed from the stored arrays.
+    group: "all", or a group of read_flight_log's metric_groups (only those vehicles). The law's
+    avoidance telemetry (detected obstacles, neighbours within R_c) comes from TELEMETRY_<I>, held
+    between its 20 Hz samples."""
     from pigeonlcm.analysis.simulation_result import SimulationResult
 
     times = flight.times
-    count = flight.vehicle_count
     obstacle_count = len(scenario.obstacles)
     static_centres = np.array(
         [tuple(spec.center) + (0.0,) * (3 - len(spec.center)) for spec in scenario.obstacles], dtype=float
     ).reshape(obstacle_count, 3)
     if flight.obstacle_centres.ndim == 3 and flight.obstacle_centres.shape[1] == obstacle_count and obstacle_count:
-        centres = _hold(flight.obstacle_times, times, flight.obstacle_centres, np.nan)
-        centres = np.where(np.isnan(centres), static_centres[None], centres)
+        centres = np.where(np.isnan(flight.obstacle_centres), static_centres[None], flight.obstacle_centres)
     else:
         centres = np.repeat(static_centres[None], len(times), axis=0)
-
-    detected = np.zeros((len(times), count), dtype=np.int64)
-    collision = np.zeros((len(times), count), dtype=np.int64)
-    accelerations = np.zeros((len(times), count, 3))
-    safety = {name: np.zeros((len(times), count)) for name in SAFETY_TELEMETRY}
+    held = flight.held_telemetry
     totals = {"steps": 0, "acted_steps": 0, "relaxed_steps": 0, "relaxed_episodes": 0, "correction_sum": 0.0}
     for vehicle, track in flight.telemetry.items():
-        if not 0 <= vehicle < count or not track.samples:
-            continue
-        ordered = track.ordered()
-        sample_times = ordered["flight_time"]
-        detected[:, vehicle] = _hold(sample_times, times, ordered["detected"], 0.0)
-        collision[:, vehicle] = _hold(sample_times, times, ordered["collision"], 0.0)
-        commanded = np.stack([ordered["commanded_x"], ordered["commanded_y"], ordered["commanded_z"]], axis=1)
-        accelerations[:, vehicle] = _hold(sample_times, times, commanded, 0.0)
-        for name, column in SAFETY_TELEMETRY.items():
-            safety[name][:, vehicle] = _hold(sample_times, times, ordered[column], 0.0)
-        filtered = ordered["filtered"] != 0.0
-        totals["steps"] += int(filtered.sum())
-        totals["acted_steps"] += int((ordered["safety_acted"][filtered] != 0.0).sum())
-        totals["relaxed_steps"] += int((ordered["safety_relaxed"][filtered] != 0.0).sum())
-        episodes = ordered["safety_relaxed_episodes"][filtered]
-        totals["relaxed_episodes"] += int(episodes[-1]) if len(episodes) else 0
-        totals["correction_sum"] += float(sum(ordered["safety_correction"][filtered].tolist()))
+        if 0 <= vehicle < flight.vehicle_count and track.samples:
+            for name, value in track.filter_totals.items():
+                totals[name] += value
+            totals["relaxed_episodes"] += track.relaxed_episodes
+    accelerations = np.stack([held["commanded_x"], held["commanded_y"], held["commanded_z"]], axis=2)
 
     # Every vehicle: the arrays themselves (a list index would copy each of them).
-    selected = slice(None) if vehicles is None else list(vehicles)
+    selected: Any = slice(None) if group == "all" else list(flight.metric_vehicles[group])
     result = SimulationResult(
         scenario=scenario,
         seed=scenario.seed if seed is None else seed,
@@ -390,14 +413,16 @@ def flight_result(
         reference_positions=flight.reference_positions[:, selected],
         obstacle_centres=centres,
         obstacle_clearances=flight.obstacle_clearances[:, selected],
-        detected_obstacles=detected[:, selected],
-        collision_active=collision[:, selected],
+        detected_obstacles=held["detected"][:, selected].astype(np.int64),
+        collision_active=held["collision"][:, selected].astype(np.int64),
         commanded_accelerations=accelerations[:, selected],
-        safety_acted=safety["safety_acted"][:, selected].astype(np.int64),
-        safety_active_constraints=safety["safety_active_constraints"][:, selected].astype(np.int64),
-        safety_corrections=safety["safety_corrections"][:, selected],
-        safety_relaxed=safety["safety_relaxed"][:, selected].astype(np.int64),
+        safety_acted=held["safety_acted"][:, selected].astype(np.int64),
+        safety_active_constraints=held["safety_active_constraints"][:, selected].astype(np.int64),
+        safety_corrections=held["safety_correction"][:, selected],
+        safety_relaxed=held["safety_relaxed"][:, selected].astype(np.int64),
         safety_totals=totals,
+        run_metrics=flight.metrics.get(group),
+        stored_sample_stride=flight.stored_sample_stride,
     )
     result.metrics = result.compute_metrics()
     return result

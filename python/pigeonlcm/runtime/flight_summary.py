@@ -84,16 +84,13 @@ def telemetry_statistics(track: Optional[TelemetryTrack], vehicle: int) -> Dict[
     sensor health)."""
     names = mode_names()
     last = track.last if track is not None else None
-    ages = (
-        np.frombuffer(track.neighbour_ages, dtype=float) if track is not None and track.neighbour_ages else np.zeros(0)
-    )
     failsafe_times = track.failsafe_times if track is not None else []
     modes: Dict[str, int] = defaultdict(int)
     for mode, ticks in track.modes.items() if track is not None else ():
         modes[names.get(mode, str(mode))] += ticks
     return {
         "telemetry_samples": track.samples if track is not None else 0,
-        "neighbour_age_ms": percentiles(ages, 1000.0),
+        "neighbour_age_ms": track.neighbour_ages.percentiles(1000.0) if track is not None else percentiles(np.zeros(0)),
         # the roster's other vehicles whose state it never accepted (by every telemetry's ages)
         "never_heard": [
             other for other in range(int(last.vehicle_count)) if other != vehicle and other not in track.heard
@@ -142,7 +139,6 @@ def summarise_flight(
     from pigeonlcm.analysis.plots import save_plots
     from pigeonlcm.scenario.conversion import law_parameter
 
-    flight = read_flight_log(log_path, scenario.vehicle_count, keys, binding)
     processes = list(processes or [])
     failed = sorted(
         {
@@ -150,6 +146,10 @@ def summarise_flight(
             for process in processes
             if process.get("vehicle") is not None and process.get("died_during_flight")
         }
+    )
+    surviving = [vehicle for vehicle in range(scenario.vehicle_count) if vehicle not in failed]
+    flight = read_flight_log(
+        log_path, scenario.vehicle_count, keys, binding, scenario=scenario, metric_groups={"surviving": surviving}
     )
     # Vehicles the launcher found alive but silent (no heartbeat): vehicle -> flight time it noticed.
     silent = {
@@ -168,7 +168,8 @@ def summarise_flight(
         "authentication": authentication,
         "flight_binding": binding.describe() if binding is not None and keys is not None else None,
         "flown_seconds": float(flight.times[-1]) if len(flight.times) else 0.0,
-        "ground_truth_samples": int(len(flight.times)),
+        "ground_truth_samples": int(flight.ground_truth_samples),
+        "stored_sample_stride": int(flight.stored_sample_stride),
         "metrics": None,
         "failed_vehicles": failed,
         "surviving_metrics": None,
@@ -181,7 +182,7 @@ def summarise_flight(
         "missing_channels": sorted(
             set(expected_channels(scenario.vehicle_count, vehicle_urls_logged)) - set(flight.channels)
         ),
-        "neighbour_state_latency_ms": percentiles(flight.neighbour_latencies, 1000.0),
+        "neighbour_state_latency_ms": flight.neighbour_latencies.percentiles(1000.0),
         "commands": [
             {"log_utime": utime, "sender_id": sender, "command": name} for utime, sender, name in flight.commands
         ],
@@ -214,9 +215,8 @@ def summarise_flight(
         if not summary["success_conditions"]["every_vehicle_nominal"]:
             result.metrics["success"] = False  # metrics.json too: a grounded swarm is no success
         summary["metrics"] = result.metrics
-        surviving = [vehicle for vehicle in range(flight.vehicle_count) if vehicle not in failed]
         if failed and surviving:
-            summary["surviving_metrics"] = flight_result(flight, scenario, seed, surviving).metrics
+            summary["surviving_metrics"] = flight_result(flight, scenario, seed, "surviving").metrics
         write_json(os.path.join(directory, "metrics.json"), result.metrics)
         np.savez_compressed(os.path.join(directory, "trajectories.npz"), **result.arrays())
         if plots:

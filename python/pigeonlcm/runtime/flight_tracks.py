@@ -1,49 +1,73 @@
-"""What the flight summary keeps of a log's streams, reduced as each message is read (flight_log.py):
-the ground truth, the obstacle lists and each vehicle's telemetry become rows of numbers in chunks
-of float64 (no Python object per message or value), the telemetry's aggregates (modes, failsafe
-entries, neighbours heard) running figures, and of each stream the last message. So the summary's
-memory is one decoded message plus about 8 (2 + 13 N) bytes per ground-truth sample of N vehicles
-and 8 (12 + N) bytes per telemetry message, not the decoded messages (about 100 kB each at 64
-fixed slots) that it used to hold for the whole flight."""
+"""What the flight summary keeps of a log's streams, reduced as each message is read (flight_log.py).
+The ground truth is put in flight-time order through a short reordering window (REORDER_SAMPLES)
+and each sample handed on at once (flight_record.py) with what the telemetry and the obstacle
+lists held at its time; of the telemetry the aggregates (modes, failsafe entries, neighbours heard,
+the filter's totals, a histogram of neighbour ages) are running figures; of each stream the last
+message is kept. So none of this grows with the flight's length: a few kB per vehicle, the window
+and one decoded message."""
 
 from __future__ import annotations
 
+import bisect
+import heapq
 import math
-from array import array
 from collections import defaultdict
-from typing import Any, Dict, List, Optional, Sequence
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
+
+from pigeonlcm.runtime.quantile_histogram import QuantileHistogram
 
 FLIGHT_WAITING = 0  # sensor_sample_t.FLIGHT_WAITING: the plant's physics frozen before COMMAND start
 NO_OBSTACLE_CLEARANCE = 1e8  # ground_truth_t.obstacle_clearance is 1e9 when there are no obstacles
 # controller_telemetry_t.MODE_*: the failsafe's two modes.
 FAILSAFE_MODES = (2, 3)
 CHUNK_ROWS = 4096
+CHUNK_BYTES = 1 << 20
+# Ground-truth samples held back to be put in flight-time order (5 s at 50 Hz): a sample logged
+# later than this many after one of a later flight time is dropped, as a repeated time is.
+REORDER_SAMPLES = 256
 
 
 class Rows:
-    """Rows of `width` float64 values, appended one at a time into chunks of CHUNK_ROWS."""
+    """Rows of `width` float64 values, appended one at a time into chunks of CHUNK_ROWS rows or of
+    about CHUNK_BYTES, whichever is fewer."""
 
     def __init__(self, width: int) -> None:
         self.width = width
+        self.chunk_rows = max(16, min(CHUNK_ROWS, CHUNK_BYTES // (8 * max(1, width))))
         self._chunks: List[np.ndarray] = []
-        self._current = np.empty((CHUNK_ROWS, width))
+        self._current = np.empty((self.chunk_rows, width))
         self._used = 0
+        self._rows_before = 0  # in self._chunks
 
     def append(self, values: Any) -> None:
-        if self._used == CHUNK_ROWS:
+        if self._used == self.chunk_rows:
             self._chunks.append(self._current)
-            self._current = np.empty((CHUNK_ROWS, self.width))
+            self._rows_before += self._used
+            self._current = np.empty((self.chunk_rows, self.width))
             self._used = 0
         self._current[self._used] = values
         self._used += 1
 
     def __len__(self) -> int:
-        return len(self._chunks) * CHUNK_ROWS + self._used
+        return self._rows_before + self._used
+
+    @property
+    def nbytes(self) -> int:
+        """The bytes of the rows held (not of the chunk being filled beyond them)."""
+        return 8 * self.width * len(self)
+
+    def thin(self) -> None:
+        """Keeps every other row (the first, the third, ...)."""
+        kept = self.array()[::2].copy()
+        self._chunks = [kept]
+        self._rows_before = len(kept)
+        self._current = np.empty((self.chunk_rows, self.width))
+        self._used = 0
 
     def chunks(self) -> List[np.ndarray]:
-        """The rows in order, as (rows, width) arrays of CHUNK_ROWS rows at most (views, no copy)."""
+        """The rows in order, as (rows, width) arrays (views, no copy)."""
         return self._chunks + [self._current[: self._used]]
 
     def array(self) -> np.ndarray:
@@ -70,15 +94,19 @@ GROUND_TRUTH_ROWS = ("position", "velocity", "roll_pitch_yaw", "reference_positi
 
 
 class GroundTruthTrack:
-    """The plant's GROUND_TRUTH: per sample its flight time and, for the first `vehicle_count`
-    vehicles, position, velocity, attitude, reference and obstacle clearance. Of the waiting phase
-    before COMMAND start (physics frozen) only the last sample is kept; `arrays()` orders the
-    flight's samples by flight time, one per time, the waiting one first as t = 0."""
+    """The plant's GROUND_TRUTH handed to on_sample(row) in flight-time order, one sample per time:
+    row = flight time, then for the first `vehicle_count` vehicles position, velocity, attitude,
+    reference (3 N each) and obstacle clearance (N). Of the waiting phase before COMMAND start
+    (physics frozen) only the last sample before the flight's first is handed on, first."""
 
-    def __init__(self, vehicle_count: Optional[int]) -> None:
+    def __init__(self, vehicle_count: Optional[int], on_sample: Callable[[np.ndarray], None]) -> None:
         self.vehicle_count = vehicle_count
-        self._flying: Optional[Rows] = None
+        self.on_sample = on_sample
         self._waiting: Optional[np.ndarray] = None
+        self._held: List[Tuple[float, int, np.ndarray]] = []
+        self._arrivals = 0
+        self._last_time: Optional[float] = None
+        self.dropped = 0  # samples of a time already handed on (repeated, or later than the window)
         self.last: Optional[Any] = None  # the last ground_truth_t in log order (its cumulative counters)
 
     def _row(self, message: Any) -> np.ndarray:
@@ -93,71 +121,80 @@ class GroundTruthTrack:
         if self.vehicle_count is None:
             self.vehicle_count = int(message.vehicle_count)
         if int(message.flight_state) == FLIGHT_WAITING:
-            self._waiting = self._row(message)
+            if self._last_time is None:
+                self._waiting = self._row(message)
         elif math.isfinite(message.flight_time):
-            if self._flying is None:
-                self._flying = Rows(1 + 13 * self.vehicle_count)
-            self._flying.append(self._row(message))
+            heapq.heappush(self._held, (float(message.flight_time), self._arrivals, self._row(message)))
+            self._arrivals += 1
+            if len(self._held) > REORDER_SAMPLES:
+                self._hand_on(heapq.heappop(self._held)[2])
 
-    def arrays(self):
-        """(times (T,), positions, velocities, roll_pitch_yaw, reference_positions (T, N, 3) and
-        obstacle clearances (T, N), +inf without obstacles). Each output array is filled from the
-        chunks block by block, so that no more than one copy of the samples is made at a time."""
-        count = self.vehicle_count or 0
-        parts = [] if self._waiting is None else [self._waiting[None]]
-        parts += self._flying.chunks() if self._flying is not None else []
-        times = np.concatenate([part[:, 0] for part in parts]) if parts else np.zeros(0)
-        waiting = 1 if self._waiting is not None else 0
-        # The waiting sample first, then the flight's samples in flight-time order, one per time.
-        order = np.concatenate([np.arange(waiting), waiting + np.argsort(times[waiting:], kind="stable")])
-        kept = []
-        for index, time_s in zip(order.tolist(), times[order].tolist()):
-            if not kept or time_s > times[kept[-1]]:
-                kept.append(index)
-        kept = np.asarray(kept, dtype=np.int64)
-        starts = np.cumsum([0] + [len(part) for part in parts])
+    def _hand_on(self, row: np.ndarray) -> None:
+        if self._last_time is None and self._waiting is not None:
+            self._last_time = float(self._waiting[0])
+            self.on_sample(self._waiting)
+        if self._last_time is not None and not row[0] > self._last_time:
+            self.dropped += 1
+            return
+        self._last_time = float(row[0])
+        self.on_sample(row)
 
-        def gathered(first: int, width: int) -> np.ndarray:
-            out = np.empty((len(kept), width))
-            for part, start, end in zip(parts, starts[:-1], starts[1:]):
-                inside = (kept >= start) & (kept < end)
-                out[inside] = part[kept[inside] - start, first : first + width]
-            return out
+    def finish(self) -> None:
+        """Hands on the samples still held (at the end of the log)."""
+        while self._held:
+            self._hand_on(heapq.heappop(self._held)[2])
+        if self._last_time is None and self._waiting is not None:
+            self._last_time = float(self._waiting[0])
+            self.on_sample(self._waiting)
 
-        blocks = [gathered(1 + 3 * count * k, 3 * count).reshape(-1, count, 3) for k in range(4)]
-        clearances = gathered(1 + 12 * count, count)
-        clearances[clearances >= NO_OBSTACLE_CLEARANCE] = np.inf
-        return (times[kept], *blocks, clearances)
+
+class HeldValue:
+    """A stream's value held (zero-order) at given times: values arrive in any order with their
+    time, and at(t) gives the last of those of time <= t (of equal times the one that came last),
+    `before` until there is one. Times asked must not decrease; a value that comes for a time
+    already asked about is used from the next asked time on."""
+
+    def __init__(self, before: np.ndarray) -> None:
+        self.current = before
+        self._pending: List[Tuple[float, int, np.ndarray]] = []
+        self._arrivals = 0
+
+    def add(self, time_s: float, value: np.ndarray) -> None:
+        bisect.insort(self._pending, (time_s, self._arrivals, value), key=lambda entry: entry[:2])
+        self._arrivals += 1
+
+    def at(self, time_s: float) -> np.ndarray:
+        taken = 0
+        while taken < len(self._pending) and self._pending[taken][0] <= time_s:
+            taken += 1
+        if taken:
+            self.current = self._pending[taken - 1][2]
+            del self._pending[:taken]
+        return self.current
 
 
 class ObstacleTrack:
-    """The OBSTACLES lists with a finite flight time: their times and obstacle centres."""
+    """The OBSTACLES lists with a finite flight time: the centres (K, 3) of the first list's K
+    obstacles held at the ground truth's times (NaN before the first; lists of another count are
+    left out)."""
 
     def __init__(self) -> None:
-        self._times: List[float] = []
-        self._centres: List[np.ndarray] = []
+        self.count: Optional[int] = None
+        self.held: Optional[HeldValue] = None
 
     def add(self, message: Any) -> None:
-        if math.isfinite(message.flight_time):
-            count = int(message.obstacle_count)
-            self._times.append(float(message.flight_time))
-            self._centres.append(_padded(message.centre, count, 3))
-
-    def arrays(self):
-        """(times (S,), centres (S, K, 3)) in flight-time order, K the earliest list's count."""
-        if not self._times:
-            return np.zeros(0), np.zeros((0, 0, 3))
-        order = sorted(range(len(self._times)), key=self._times.__getitem__)
-        count = len(self._centres[order[0]])
-        return (
-            np.array([self._times[index] for index in order], dtype=float),
-            np.stack([self._centres[index][:count].reshape(count, 3) for index in order]),
-        )
+        if not math.isfinite(message.flight_time):
+            return
+        count = int(message.obstacle_count)
+        if self.count is None:
+            self.count = count
+            self.held = HeldValue(np.full((count, 3), np.nan))
+        if count == self.count:
+            self.held.add(float(message.flight_time), _padded(message.centre, count, 3))
 
 
-# The telemetry row: what flight_result holds between the law's 20 Hz ticks.
-TELEMETRY_COLUMNS = (
-    "flight_time",
+# Per vehicle, what the telemetry holds between the law's 20 Hz ticks at a ground-truth time.
+HELD_TELEMETRY = (
     "detected",
     "collision",
     "commanded_x",
@@ -167,8 +204,6 @@ TELEMETRY_COLUMNS = (
     "safety_active_constraints",
     "safety_correction",
     "safety_relaxed",
-    "filtered",
-    "safety_relaxed_episodes",
 )
 
 
@@ -178,20 +213,26 @@ def filtered(message: Any) -> bool:
 
 
 class TelemetryTrack:
-    """One vehicle's TELEMETRY_<I>: per message the row of TELEMETRY_COLUMNS; the ages (s) of the
-    neighbours' states it reports (not its own, not those never heard), the neighbours it ever
-    heard, its modes (ticks per mode value), its entries into the failsafe; and its last message."""
+    """One vehicle's TELEMETRY_<I>: the row of HELD_TELEMETRY held for the ground truth's times;
+    the ages (s) of the neighbours' states it reports (not its own, not those never heard) as a
+    histogram, the neighbours it ever heard, its modes (ticks per mode value), its entries into the
+    failsafe, the filter's totals over the ticks it ran; and its last message."""
 
     def __init__(self, vehicle: int) -> None:
         self.vehicle = vehicle
-        self.rows = Rows(len(TELEMETRY_COLUMNS))
-        self.neighbour_ages = array("d")
+        self.held = HeldValue(np.zeros(len(HELD_TELEMETRY)))
+        self.neighbour_ages = QuantileHistogram()
         self.heard: set = set()
         self.modes: Dict[int, int] = defaultdict(int)
         self.failsafe_times: List[float] = []
         self._in_failsafe = False
         self.last: Optional[Any] = None
         self.samples = 0
+        self.filter_totals = {"steps": 0, "acted_steps": 0, "relaxed_steps": 0, "correction_sum": 0.0}
+        self._last_episodes: Tuple[float, int] = (
+            -math.inf,
+            0,
+        )  # (flight time, relaxed episodes) of the latest filtered tick
 
     def add(self, message: Any) -> None:
         self.samples += 1
@@ -200,20 +241,20 @@ class TelemetryTrack:
         age = np.asarray(message.neighbour_age, dtype=float)[:count]
         self.heard.update(int(other) for other in np.flatnonzero(age >= 0.0))
         age = np.delete(age, self.vehicle) if 0 <= self.vehicle < count else age
-        self.neighbour_ages.extend(age[age >= 0.0].tolist())
+        self.neighbour_ages.add(age[age >= 0.0])
         mode = int(message.mode)
         self.modes[mode] += 1
+        time_s = float(message.flight_time)
         if mode in FAILSAFE_MODES and not self._in_failsafe:
-            self.failsafe_times.append(float(message.flight_time))
+            self.failsafe_times.append(time_s)
         self._in_failsafe = mode in FAILSAFE_MODES
         is_filtered = filtered(message)
         # What the cascade was given: the filter's u when it ran (version 2 telemetry), else U.
         commanded: Sequence[float] = (
             getattr(message, "safe_acceleration", message.acceleration) if is_filtered else message.acceleration
         )
-        self.rows.append(
+        held = np.array(
             (
-                float(message.flight_time),
                 float(message.detected_obstacle_count),
                 float(message.collision_active_count),
                 *(float(value) for value in commanded),
@@ -221,13 +262,20 @@ class TelemetryTrack:
                 float(getattr(message, "safety_active_constraints", 0)),
                 float(getattr(message, "safety_correction", 0)),
                 float(getattr(message, "safety_relaxed", 0)),
-                float(is_filtered),
-                float(getattr(message, "safety_relaxed_episodes", 0)),
             )
         )
+        if not math.isnan(time_s):
+            self.held.add(time_s, held)
+        if is_filtered:
+            totals = self.filter_totals
+            totals["steps"] += 1
+            totals["acted_steps"] += int(held[5] != 0.0)
+            totals["relaxed_steps"] += int(held[8] != 0.0)
+            totals["correction_sum"] += float(held[7])
+            if time_s >= self._last_episodes[0]:
+                self._last_episodes = (time_s, int(getattr(message, "safety_relaxed_episodes", 0)))
 
-    def ordered(self) -> Dict[str, np.ndarray]:
-        """The rows in flight-time order (stable), by column name."""
-        rows = self.rows.array()
-        rows = rows[np.argsort(rows[:, 0], kind="stable")]
-        return {name: rows[:, index] for index, name in enumerate(TELEMETRY_COLUMNS)}
+    @property
+    def relaxed_episodes(self) -> int:
+        """The relaxed episodes the filter counted by its latest tick (0 if it never ran)."""
+        return self._last_episodes[1]

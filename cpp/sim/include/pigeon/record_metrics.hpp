@@ -122,6 +122,9 @@ struct RecordMetricsInputs {
 
 // The accumulator fed every sample of the record. Throws std::invalid_argument for an empty record.
 RecordMetrics record_metrics(const RecordMetricsInputs& inputs);
+// Feeds every sample of inputs to an accumulator of inputs.vehicle_count vehicles (a record read
+// block by block; inputs.settings are the accumulator's own).
+void add_record_samples(RecordMetricsAccumulator* accumulator, const RecordMetricsInputs& inputs);
 
 // numpy's pairwise sum (its add.reduce over a contiguous row), for the same bits as the reference.
 double numpy_pairwise_sum(const double* values, std::size_t count) noexcept;
