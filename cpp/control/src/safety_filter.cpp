@@ -107,8 +107,7 @@ bool obstacle_row(const SafetyParameters& p, double look_ahead, double margin, c
   const Vector3 predicted_nearest = obstacle.nearest_point + obstacle.velocity * look_ahead;
   row->distance = row->normal.dot(own_position - predicted_nearest) - p.clearance - margin;
   const double rate = row->normal.dot(own_velocity - obstacle.velocity);
-  const Barrier barrier =
-      braking_barrier(row->distance, rate, p.braking_share * p.max_acceleration, p.gamma, p.law_period);
+  const Barrier barrier = braking_barrier(row->distance, rate, own_braking_deceleration(p), p.gamma, p.law_period);
   row->bound = barrier.bound;
   if (h != nullptr) *h = barrier.h;
   return true;
@@ -283,7 +282,7 @@ SafetyOutput SafetyFilter::filter(const SafetyInputs& inputs) noexcept {
   // Pairs: each vehicle takes half of the relative bound, the braking of both counted, unless the
   // neighbour does not filter (or no longer says so): then the whole bound, on its own braking.
   NearestRows neighbour_rows(solver.barrier, kMaxSafetyNeighbours);
-  const double own_braking = p.braking_share * p.max_acceleration;
+  const double own_braking = own_braking_deceleration(p);
   const double own_speed = own_velocity.head<2>().norm();
   const double freshest_margin = neighbour_margin(0.0);
   for (int k = 0; k < inputs.neighbour_count; ++k) {

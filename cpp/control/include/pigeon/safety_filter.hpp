@@ -48,6 +48,13 @@ struct SafetyParameters {
 // Empty when valid; otherwise "field: value: what was expected".
 std::string validate(const SafetyParameters& parameters);
 
+// m/s^2: the deceleration a vehicle counts on braking at, braking_share * a_max: the barrier's a_b
+// on its own (an obstacle, a neighbour that does not do its half) and where a failsafe hold holds
+// (braking_stop_point).
+inline double own_braking_deceleration(const SafetyParameters& parameters) noexcept {
+  return parameters.braking_share * parameters.max_acceleration;
+}
+
 template <>
 struct ParameterDeclaration<SafetyParameters> {
   static constexpr const char* type_name = "SafetyParameters";
