@@ -2814,7 +2814,7 @@ class VehicleFault:
     @property
     def kind(self) -> str:
         """
-        its filter switched off (its controller alone), or frozen where it is, avoiding no one
+        its filter switched off (its controller alone), or frozen where braking stops it, avoiding no one
         """
     @kind.setter
     def kind(self, arg1: str) -> None:

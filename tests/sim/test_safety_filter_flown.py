@@ -2,8 +2,9 @@
 pairs head-on and crossing at v_max with the law's repulsion off (k2d = 0) keep the separation, a
 formation whose reference runs through a wall of poles stops short of it with the law's obstacle
 steering off (k3d = 0), sixteen vehicles swapping through one point keep the separation, a vehicle
-frozen in a failsafe or flying with its filter off is avoided with the separation, a contact flight
-of the fault matrix keeps its poles, and random forests and the fault matrix fly without contact.
+frozen in a failsafe (among poles or mid-crowd) or flying with its filter off is avoided with the
+separation, a contact flight of the fault matrix keeps its poles, and random forests and the fault
+matrix fly without contact.
 Each flight is also flown without the filter, which must collide, so the filter is what passes."""
 
 import math
@@ -13,6 +14,7 @@ import pytest
 
 from antipodal_swap import antipodal_swap_scenario, swap_starts
 from pigeonlcm import simulate
+from pigeonlcm._core import SafetyParameters
 from pigeonlcm.experiments.forest import FOREST_FORMATIONS, forest_specs, run_forests, summarise_forests
 
 SEPARATION = 0.8  # m, the filter's default, centre to centre
@@ -163,11 +165,29 @@ def closest_to(result, vehicle):
     return float(np.delete(distances, vehicle, axis=1).min())
 
 
+def assert_held_still_where_braking_stopped_it(result, vehicle, at_s, settled_s=4.0):
+    """A failsafe holds where braking from its start stops the vehicle: from settled_s after at_s on
+    it is still, within its braking distance (at the filter's own braking deceleration, from its speed
+    at at_s, ground truth) of where it froze, and it never went farther than that point: it did not
+    overshoot a hold point and fly back to it."""
+    safety = SafetyParameters()
+    braking = safety.braking_share * safety.max_acceleration
+    start = int(np.searchsorted(result.times, at_s))
+    frozen_at = result.positions[start, vehicle, :2]
+    speed = float(np.linalg.norm(result.velocities[start, vehicle, :2]))
+    held = result.positions[result.times >= at_s + settled_s, vehicle, :2]
+    assert np.ptp(held, axis=0).max() < 0.1  # still
+    held_from_freeze = float(np.linalg.norm(held.mean(axis=0) - frozen_at))
+    assert held_from_freeze <= speed**2 / (2.0 * braking) + 0.1, (held_from_freeze, speed)
+    farthest = float(np.linalg.norm(result.positions[start:, vehicle, :2] - frozen_at, axis=-1).max())
+    assert farthest <= held_from_freeze + 0.2, (farthest, held_from_freeze)
+
+
 def test_a_vehicle_frozen_in_a_failsafe_is_avoided_with_the_separation():
     """Fig. 11's triangle (tuned gains, the law's repulsion off) with vehicle 2 frozen in a failsafe
-    among the poles at t = 30 s: it holds where it is and avoids no one, and says so. The others,
-    flying the formation on, run into it without the filter; with it, they keep the separation from
-    it, and the poles keep their clearance."""
+    among the poles at t = 30 s: it holds still where braking stops it, avoids no one, and says so.
+    The others, flying the formation on, run into it without the filter; with it, they keep the
+    separation from it, and the poles keep their clearance."""
     from conftest import SCENARIOS
     from pigeonlcm import Scenario
 
@@ -180,8 +200,23 @@ def test_a_vehicle_frozen_in_a_failsafe_is_avoided_with_the_separation():
     assert closest_to(filtered, 2) >= SEPARATION - TOLERANCE
     assert filtered.metrics["collisions"] == {"vehicle_vehicle": 0, "vehicle_obstacle": 0}
     assert filtered.metrics["min_obstacle_clearance_m"] >= CLEARANCE - TOLERANCE
-    frozen = filtered.positions[filtered.times >= 31.0, 2, :2]
-    assert np.ptp(frozen, axis=0).max() < 0.3  # it did hold where it froze
+    assert_held_still_where_braking_stopped_it(filtered, 2, 30.0)
+
+
+@pytest.mark.parametrize("reported", [True, False], ids=["reported", "unreported"])
+def test_a_vehicle_frozen_mid_crowd_is_avoided_with_the_separation(reported):
+    """The swap with vehicle 0 frozen in a failsafe at t = 6 s, at 2.4-2.7 m/s among the others,
+    saying so or not: it holds where braking stops it, so it does not fly back against the crowd,
+    and the others keep the separation from it. When it held the point where the failsafe began, it
+    overshot that point by up to 1.2 m and flew back to it, and the nearest other came to 0.640,
+    0.712 and 0.717 m on these seeds (0.717, 0.648 and 0.646 m unreported)."""
+    for seed in (1, 4, 7):
+        fault = {"vehicle": 0, "kind": "failsafe_hold", "at_s": 6.0, "reported": reported}
+        result = simulate(
+            {**antipodal_swap_scenario(), "seed": seed, "safety": {"filter": "barrier", "vehicle_faults": [fault]}}
+        )
+        assert closest_to(result, 0) >= SEPARATION - TOLERANCE, (seed, closest_to(result, 0))
+        assert_held_still_where_braking_stopped_it(result, 0, 6.0)
 
 
 def test_a_vehicle_whose_filter_is_switched_off_is_avoided_with_the_separation():

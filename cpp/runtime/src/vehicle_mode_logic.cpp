@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "pigeon/braking_stop_point.hpp"
 #include "pigeon/parameter_checks.hpp"
 
 namespace pigeon {
@@ -28,7 +29,12 @@ bool is_airborne_mode(VehicleMode mode) noexcept {
          mode == VehicleMode::Landing;
 }
 
-VehicleModeLogic::VehicleModeLogic(const VehicleModeParameters& parameters, double rate_loop_hz) {
+VehicleModeLogic::VehicleModeLogic(const VehicleModeParameters& parameters, double rate_loop_hz,
+                                   double braking_deceleration) {
+  const std::string problem = first_parameter_problem(
+      {{"braking_deceleration", braking_deceleration, braking_deceleration > 0.0, "> 0 m/s^2"}});
+  if (!problem.empty()) throw std::invalid_argument(problem);
+  braking_deceleration_ = braking_deceleration;
   set_parameters(parameters, rate_loop_hz);
 }
 
@@ -86,9 +92,11 @@ void VehicleModeLogic::begin_descent(const Vector3& from, double time, VehicleMo
   mode_ = descent_mode;
 }
 
-void VehicleModeLogic::begin_hold(const Vector3& at, double time, bool station_silent) noexcept {
-  hold_position_ = at;
-  hold_start_time_ = time;
+// Where braking from here stops, as PX4's Hold does: holding the hold's first position instead, a
+// vehicle at speed overshoots it and flies back against whoever follows it.
+void VehicleModeLogic::begin_hold(const VehicleModeInputs& inputs, bool station_silent) noexcept {
+  hold_position_ = braking_stop_point(inputs.sensor_position, inputs.sensor_velocity, braking_deceleration_);
+  hold_start_time_ = inputs.time;
   hold_for_station_ = station_silent;
   if (station_silent) ++station_silence_episodes_;
   mode_ = VehicleMode::FailsafeHold;
@@ -141,11 +149,11 @@ VehicleModeOutput VehicleModeLogic::update(const VehicleModeInputs& inputs) noex
       break;
     case VehicleMode::Formation:
       if (!fresh) {
-        begin_hold(inputs.sensor_position, now, false);
+        begin_hold(inputs, false);
       } else if (inputs.land_commanded) {
         begin_descent(inputs.sensor_position, now, VehicleMode::Landing);
       } else if (station_silent(inputs)) {
-        begin_hold(inputs.sensor_position, now, true);
+        begin_hold(inputs, true);
       }
       break;
     case VehicleMode::FailsafeHold:

@@ -132,7 +132,8 @@ struct VehicleRuntime::Implementation {
         yaw_hold(config.initial_yaws.empty() ? 0.0 : config.initial_yaws[static_cast<std::size_t>(id)]),
         neighbour_clocks(static_cast<std::size_t>(config.vehicle_count)),
         neighbour_clock_ahead_us(new std::atomic<std::int64_t>[static_cast<std::size_t>(config.vehicle_count)]),
-        mode_logic(with_blind_descent(safety, config.vehicle), kRateLoopHz),  // validates the safety parameters
+        // validates the safety parameters; a hold holds where braking at the filter's a_b stops it
+        mode_logic(with_blind_descent(safety, config.vehicle), kRateLoopHz, own_braking_deceleration(config.safety)),
         heard(static_cast<std::size_t>(config.vehicle_count)),
         neighbour_ages(static_cast<std::size_t>(config.vehicle_count), -1.0),
         obstacle_inputs(static_cast<std::size_t>(kRuntimeMaxObstacles)),

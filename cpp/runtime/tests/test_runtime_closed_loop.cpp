@@ -1,7 +1,8 @@
 // The plant and vehicle runtimes flown together in one process on a simulated clock, through
 // their encoded messages: the formation forms and crosses the parked quadrotors as in the lockstep
 // simulator; sensor silence starts the failsafe (hold, then descend), which the sensors' return ends
-// during the hold but not once descending; a dead vehicle's motors go
+// during the hold but not once descending; a vehicle at speed holds where braking stops it; a dead
+// vehicle's motors go
 // stale at the plant (hold, then safe descent) while the others fly on; COMMAND land lands; the
 // plant ends the flight with COMMAND stop; bad neighbour messages change nothing but counters.
 #include <cmath>
@@ -399,12 +400,73 @@ void bad_neighbour_messages_change_nothing_but_counters() {
   CHECK(dirty_counters.accepted == clean_counters.accepted);
 }
 
+// The link-loss failsafe of a vehicle at speed: the square flies along +x at 1.5 m/s, and vehicle
+// 2 (its rear, no one behind it) heard the station once, at t = 1 s. Silent for 5 s, it holds
+// where braking at the filter's a_b (2.5 m/s^2) stops it, 1.5^2 / 5 = 0.45 m on, closed loop:
+// it comes to rest there without going past it and back, and after its 3 s of hold descends
+// from there.
+void a_vehicle_at_speed_holds_where_braking_stops_it() {
+  SimulationConfig config = pigeon_test::four_square_config(16.0);
+  config.obstacles.clear();
+  config.formation.centre_velocity = Vector3(1.5, 0.0, 0.0);
+  config.formation.centre_start_time = 1.0;
+  InProcessSwarm swarm(config);
+  swarm.run_until(1.0);
+  pigeon_msgs::command_t alive{};
+  alive.sender_id = -1;
+  alive.command = pigeon_msgs::command_t::ALIVE;
+  alive.target_id = -1;
+  alive.version = 3;
+  alive.utime = pigeon_test::at(1.0).utime;
+  const std::vector<unsigned char> bytes = pigeon_test::encoded(alive);
+  swarm.vehicle(2).receive_command(bytes.data(), static_cast<int>(bytes.size()), pigeon_test::at(1.0).utime);
+  double hold_start = -1.0;
+  Vector3 start_position = Vector3::Zero(), start_velocity = Vector3::Zero();
+  swarm.run_until(7.0, [&] {
+    if (hold_start < 0.0 && swarm.vehicle(2).mode() == VehicleMode::FailsafeHold) {
+      hold_start = swarm.time();
+      start_position = swarm.plant().vehicle_state(2).position;
+      start_velocity = swarm.plant().vehicle_state(2).velocity;
+    }
+  });
+  CHECK(hold_start > 6.0 && hold_start < 6.1);
+  CHECK(swarm.vehicle(2).station_silence_episodes() == 1);
+  const double speed = start_velocity.head<2>().norm();
+  const Vector2 stop = start_position.head<2>() + start_velocity.head<2>() * speed / (2.0 * 2.5);
+  double farthest = 0.0;
+  swarm.run_until(hold_start + 2.9, [&] {
+    farthest =
+        std::fmax(farthest, (swarm.plant().vehicle_state(2).position.head<2>() - start_position.head<2>()).norm());
+  });
+  CHECK(swarm.vehicle(2).mode() == VehicleMode::FailsafeHold);
+  const QuadrotorState held = swarm.plant().vehicle_state(2);
+  const double off_stop = (held.position.head<2>() - stop).norm();
+  const double travelled = (held.position.head<2>() - start_position.head<2>()).norm();
+  std::printf(
+      "failsafe at %.2f m/s: held %.3f m from the braking point (%.2f m on), %.3f m/s, went at most %.3f m past\n",
+      speed, off_stop, (stop - start_position.head<2>()).norm(), held.velocity.head<2>().norm(), farthest - travelled);
+  CHECK(speed > 1.3);
+  // Measured 0.039 m off the braking point, 0.13 m past it at most (the cascade's lag); holding
+  // where the hold began, it went 0.34 m past that point and came back, 0.44 m off the braking point.
+  CHECK(off_stop < 0.15);
+  CHECK(held.velocity.head<2>().norm() < 0.1);
+  CHECK(farthest - travelled < 0.2);
+  swarm.run_until(hold_start + 5.0);
+  CHECK(swarm.vehicle(2).mode() == VehicleMode::FailsafeDescend);
+  const Vector3 descending = swarm.plant().vehicle_state(2).position;
+  std::printf("failsafe at speed: descending %.3f m from the braking point, at %.2f m\n",
+              (descending.head<2>() - stop).norm(), descending.z());
+  CHECK((descending.head<2>() - stop).norm() < 0.15);  // measured 0.045 m
+  CHECK(descending.z() < held.position.z() - 0.5);
+}
+
 }  // namespace
 
 int main() {
   formation_matches_lockstep();
   sensor_silence_recovers_during_hold();
   sensor_silence_latches_once_descending();
+  a_vehicle_at_speed_holds_where_braking_stops_it();
   dead_vehicle_goes_to_safe_descent_and_the_others_fly_on();
   a_restarted_vehicle_is_heard_again_and_rejoins();
   a_machine_that_stops_altogether_is_no_sensor_silence();

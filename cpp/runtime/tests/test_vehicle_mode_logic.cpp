@@ -1,5 +1,6 @@
 // Every edge of the vehicle's mode state machine, driven tick by tick with plain values: waiting to
-// formation, the failsafe hold on sensor silence (counted in ticks) and its end after fresh samples,
+// formation, the failsafe hold on sensor silence (counted in ticks) at the point where braking
+// stops the vehicle, and its end after fresh samples,
 // the latched descent, landing on command in each mode, landing completion, the set-point of each
 // mode, rejection of non-finite input and of bad parameters, and an update() that never allocates;
 // the link-loss failsafe (the ground station silent: hold, then land; heard again: formation) and
@@ -20,10 +21,11 @@ namespace {
 constexpr double kRateLoopHz = 250.0;
 constexpr int kSilenceTicks = 25;            // the default timeout, 0.1 s, at 250 Hz
 constexpr double kTick = 1.0 / kRateLoopHz;  // s
+constexpr double kBraking = 2.5;             // m/s^2, the filter's defaults: braking_share 0.5 of a_max 5
 
 // Feeds one VehicleModeLogic tick by tick; a tick either brings a new sample or repeats the last.
 struct ModeDriver {
-  VehicleModeLogic logic{VehicleModeParameters(), kRateLoopHz};
+  VehicleModeLogic logic{VehicleModeParameters(), kRateLoopHz, kBraking};
   VehicleModeInputs inputs;
   VehicleModeOutput last;
   std::int64_t next_sequence = 0;
@@ -113,13 +115,17 @@ void formation_to_failsafe_hold_on_silence() {
   driver.ticks(kSilenceTicks - 1, false);
   CHECK(driver.logic.mode() == VehicleMode::Formation);
   driver.inputs.sensor_position = Vector3(1.5, -2.5, 2.25);  // the last sample's, as the runtime passes it
+  driver.inputs.sensor_velocity = Vector3(1.0, -2.0, 0.5);
   const VehicleModeOutput output = driver.ticks(1, false);
   CHECK(output.mode == VehicleMode::FailsafeHold && !output.sensors_fresh);
   CHECK(output.motors == VehicleMotorDemand::BlindHover && !driver.logic.flies_closed_loop());
   CHECK(driver.logic.sensor_silence_episodes() == 1);
   const VehicleModeSetpoint setpoint = driver.logic.law_setpoint(KinematicState(), Vector3(1.0, 1.0, 1.0), 11.0);
   CHECK(!setpoint.follows_formation);
-  CHECK((setpoint.reference.position - Vector3(1.5, -2.5, 2.25)).norm() < 1e-12);
+  // Where braking at 2.5 m/s^2 from the last sample's horizontal velocity stops it, v |v| / (2 a),
+  // at its height: sqrt(5) m/s, 1 m ahead along it.
+  const Vector3 stop = Vector3(1.5, -2.5, 2.25) + Vector3(1.0, -2.0, 0.0) * std::sqrt(5.0) / (2.0 * kBraking);
+  CHECK((setpoint.reference.position - stop).norm() < 1e-12);
   CHECK(setpoint.reference.velocity.norm() == 0.0 && setpoint.reference_acceleration.norm() == 0.0);
 }
 
@@ -337,7 +343,7 @@ void non_finite_input_changes_nothing() {
 void parameters_are_validated_once() {
   const auto rejected = [](const VehicleModeParameters& parameters, double rate_loop_hz) {
     try {
-      VehicleModeLogic logic(parameters, rate_loop_hz);
+      VehicleModeLogic logic(parameters, rate_loop_hz, kBraking);
     } catch (const std::invalid_argument&) {
       return true;
     }
@@ -377,14 +383,23 @@ void parameters_are_validated_once() {
   parameters.landed_time = -0.01;
   CHECK(rejected(parameters, kRateLoopHz));
   // The timeout in ticks: rounded up, at least one.
-  CHECK(VehicleModeLogic(VehicleModeParameters(), kRateLoopHz).sensor_silence_ticks() == kSilenceTicks);
+  CHECK(VehicleModeLogic(VehicleModeParameters(), kRateLoopHz, kBraking).sensor_silence_ticks() == kSilenceTicks);
   parameters = VehicleModeParameters();
   parameters.sensor_timeout = 0.001;
-  CHECK(VehicleModeLogic(parameters, kRateLoopHz).sensor_silence_ticks() == 1);
+  CHECK(VehicleModeLogic(parameters, kRateLoopHz, kBraking).sensor_silence_ticks() == 1);
   parameters.sensor_timeout = 0.0041;
-  CHECK(VehicleModeLogic(parameters, kRateLoopHz).sensor_silence_ticks() == 2);
+  CHECK(VehicleModeLogic(parameters, kRateLoopHz, kBraking).sensor_silence_ticks() == 2);
+  // The braking deceleration a hold is placed by: positive and finite.
+  for (const double braking : {0.0, -1.0, nan}) {
+    try {
+      VehicleModeLogic logic(VehicleModeParameters(), kRateLoopHz, braking);
+      CHECK(false);
+    } catch (const std::invalid_argument& error) {
+      CHECK(std::string(error.what()).find("braking_deceleration") != std::string::npos);
+    }
+  }
   // A rejected set leaves the last good one in place.
-  VehicleModeLogic logic(VehicleModeParameters(), kRateLoopHz);
+  VehicleModeLogic logic(VehicleModeParameters(), kRateLoopHz, kBraking);
   parameters = VehicleModeParameters();
   parameters.sensor_timeout = 0.012;
   logic.set_parameters(parameters, kRateLoopHz);
@@ -419,7 +434,7 @@ void mode_names() {
 
 // Through every mode, a recovery included, with update() and law_setpoint() counted.
 void update_does_not_allocate() {
-  VehicleModeLogic logic(VehicleModeParameters(), kRateLoopHz);
+  VehicleModeLogic logic(VehicleModeParameters(), kRateLoopHz, kBraking);
   VehicleModeInputs inputs;
   inputs.sensor_position = Vector3(0.0, 0.0, 2.0);
   inputs.collective_thrust_fraction = 0.8;  // low: on the ground once low enough for long enough
@@ -483,6 +498,36 @@ void station_silence_holds_then_lands() {
   CHECK(quiet.ticks(10, true).mode == VehicleMode::Formation);
 }
 
+// A vehicle at speed holds where braking stops it, not where the hold began (it would overshoot that
+// point and fly back against whoever follows it): 2 m/s along x at 2.5 m/s^2 stops 0.8 m on. It
+// holds that point still (no velocity in the set-point) and descends from it after its hold time.
+void a_hold_at_speed_holds_where_braking_stops_it() {
+  ModeDriver driver = in_formation();
+  driver.inputs.sensor_velocity = Vector3(2.0, 0.0, -0.2);
+  driver.inputs.station_silence = 6.0;
+  const VehicleModeOutput output = driver.ticks(1, true);
+  const double hold_start = driver.inputs.time;
+  CHECK(output.mode == VehicleMode::FailsafeHold && output.motors == VehicleMotorDemand::ClosedLoop);
+  driver.inputs.sensor_position = Vector3(1.7, -2.0, 2.0);  // braking: the hold point stays
+  driver.inputs.sensor_velocity = Vector3(0.5, 0.0, 0.0);
+  driver.tick(true, hold_start + 1.0);
+  VehicleModeSetpoint setpoint = driver.logic.law_setpoint(KinematicState(), Vector3::Zero(), hold_start + 1.0);
+  CHECK((setpoint.reference.position - Vector3(1.8, -2.0, 2.0)).norm() < 1e-12);
+  CHECK(setpoint.reference.velocity.norm() == 0.0 && setpoint.reference_acceleration.norm() == 0.0);
+  CHECK(driver.tick(true, hold_start + 3.0).mode == VehicleMode::FailsafeDescend);
+  setpoint = driver.logic.law_setpoint(KinematicState(), Vector3::Zero(), hold_start + 4.0);
+  CHECK((setpoint.reference.position - Vector3(1.8, -2.0, 1.5)).norm() < 1e-12);
+  // At rest, or with a velocity that is not finite, the hold is where it began.
+  for (const double speed : {0.0, std::numeric_limits<double>::quiet_NaN()}) {
+    ModeDriver still = in_formation();
+    still.inputs.sensor_velocity = Vector3(speed, 0.0, 0.0);
+    still.ticks(kSilenceTicks, false);
+    CHECK(still.logic.mode() == VehicleMode::FailsafeHold);
+    const VehicleModeSetpoint hold = still.logic.law_setpoint(KinematicState(), Vector3::Zero(), 11.0);
+    CHECK((hold.reference.position - Vector3(1.0, -2.0, 2.0)).norm() < 1e-12);
+  }
+}
+
 // A station hold whose sensors then go silent becomes the sensors' failsafe (blind, timed by its own hold).
 void station_hold_with_silent_sensors_is_the_sensor_failsafe() {
   ModeDriver driver = in_formation();
@@ -544,6 +589,7 @@ int main() {
   mode_names();
   update_does_not_allocate();
   station_silence_holds_then_lands();
+  a_hold_at_speed_holds_where_braking_stops_it();
   station_hold_with_silent_sensors_is_the_sensor_failsafe();
   blind_descent_disarms_after_its_time_bound();
   return pigeon_test::test_exit_code();

@@ -8,6 +8,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "pigeon/braking_stop_point.hpp"
 #include "pigeon/range_index.hpp"
 #include "pigeon/seed_streams.hpp"
 #include "pigeon/step_thread_pool.hpp"
@@ -84,7 +85,7 @@ struct LockstepSimulator::Vehicle {
   std::vector<HeardNeighbour> heard;         // sorted by sender
   std::size_t hear_cursor = 0;               // just after where the last hear() looked
   std::vector<int> consensus_senders;        // sorted: the j with w_ij = 1
-  // Its fault (SimulationConfig::vehicle_faults), if any, and where a failsafe froze it.
+  // Its fault (SimulationConfig::vehicle_faults), if any, and where a failsafe holds it.
   const VehicleFault* fault = nullptr;
   bool faulted(double now) const { return fault != nullptr && now >= fault->start_time; }
   bool holds_in_failsafe(double now) const { return faulted(now) && fault->kind == VehicleFaultKind::FailsafeHold; }
@@ -189,8 +190,13 @@ VehicleStackInputs LockstepSimulator::law_tick_inputs(int index) noexcept {
   inputs.obstacle_count = static_cast<int>(obstacle_inputs_.size());
   inputs.surfaces = &obstacles_;
   if (vehicle.holds_in_failsafe(inputs.now)) {
-    // Frozen: the law holds where the failsafe began, with no one to follow or avoid.
-    if (!vehicle.failsafe_entered) vehicle.failsafe_hold = vehicle.stack.state_estimate().position;
+    // Frozen: the law holds where braking from the failsafe's start stops it (as the vehicle's mode
+    // logic does), with no one to follow or avoid.
+    if (!vehicle.failsafe_entered) {
+      const KinematicState& estimate = vehicle.stack.state_estimate();
+      vehicle.failsafe_hold =
+          braking_stop_point(estimate.position, estimate.velocity, own_braking_deceleration(config_.safety));
+    }
     vehicle.failsafe_entered = true;
     inputs.own_reference = KinematicState{vehicle.failsafe_hold, Vector3::Zero()};
     inputs.reference_acceleration = Vector3::Zero();

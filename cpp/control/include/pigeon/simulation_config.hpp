@@ -40,9 +40,10 @@ enum class FormationController { PaperLaw, ArtificialPotentialField, ModelPredic
 enum class VehicleModel { Quadrotor, PointMass };
 
 // A vehicle that stops cooperating with the others' safety filters from a time on: its own filter
-// switched off (it flies its controller alone), or frozen in a failsafe (it holds where it is and
-// avoids no one). Reported: its neighbour messages say so; otherwise they still claim it filters.
-// The lockstep simulator flies it; launch refuses it.
+// switched off (it flies its controller alone), or frozen in a failsafe (it holds where braking
+// stops it, as the vehicle's failsafe hold does, and avoids no one). Reported: its neighbour
+// messages say so; otherwise they still claim it filters. The lockstep simulator flies it; launch
+// refuses it.
 enum class VehicleFaultKind { FilterOff, FailsafeHold };
 struct VehicleFault {
   int vehicle = 0;
@@ -65,7 +66,7 @@ struct ParameterDeclaration<VehicleFault> {
               .with(kRequiredInScenario));
     visit(field("start_time", &P::start_time, "s", at_least(0.0), "the fault begins here").in_scenario("at_s"));
     visit(choice("kind", &P::kind, {"filter_off", "failsafe_hold"},
-                 "its filter switched off (its controller alone), or frozen where it is, avoiding no one"));
+                 "its filter switched off (its controller alone), or frozen where braking stops it, avoiding no one"));
     visit(field("reported", &P::reported, "", any_number(),
                 "its messages say so (false: they still claim it filters, as a silent failure would)"));
   }

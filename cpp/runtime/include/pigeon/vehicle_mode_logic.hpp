@@ -16,7 +16,7 @@ namespace pigeon {
 enum class VehicleMode : std::int8_t {
   Waiting = 0,          // no flight yet: motors at hover thrust, controllers held in reset
   Formation = 1,        // the law flies the formation
-  FailsafeHold = 2,     // sensors were silent too long: hold the last position
+  FailsafeHold = 2,     // sensors (or the station) silent too long: hold where braking stops it
   FailsafeDescend = 3,  // then descend
   Landing = 4,          // COMMAND land: descend where it is
   Landed = 5,           // on the ground after a descent: motors off
@@ -100,8 +100,11 @@ struct VehicleModeSetpoint {
 class VehicleModeLogic {
  public:
   // rate_loop_hz: how often update() is called; the sensor timeout becomes a count of its ticks.
+  // braking_deceleration (m/s^2, the vehicle's own_braking_deceleration): a hold holds the point
+  // where braking at it from the hold's start stops the vehicle (braking_stop_point), not the
+  // point where the hold began.
   // Both throw std::invalid_argument on values out of range.
-  VehicleModeLogic(const VehicleModeParameters& parameters, double rate_loop_hz);
+  VehicleModeLogic(const VehicleModeParameters& parameters, double rate_loop_hz, double braking_deceleration);
   void set_parameters(const VehicleModeParameters& parameters, double rate_loop_hz);
   const VehicleModeParameters& parameters() const noexcept { return parameters_; }
   int sensor_silence_ticks() const noexcept { return sensor_silence_ticks_; }  // the timeout, at least 1
@@ -128,7 +131,7 @@ class VehicleModeLogic {
  private:
   void count_tick(std::int64_t sensor_sequence) noexcept;
   void begin_descent(const Vector3& from, double time, VehicleMode descent_mode) noexcept;
-  void begin_hold(const Vector3& at, double time, bool station_silent) noexcept;
+  void begin_hold(const VehicleModeInputs& inputs, bool station_silent) noexcept;
   bool station_silent(const VehicleModeInputs& inputs) const noexcept;
   double blind_disarm_time() const noexcept;
   bool on_the_ground(const VehicleModeInputs& inputs, bool fresh) noexcept;
@@ -136,6 +139,7 @@ class VehicleModeLogic {
 
   VehicleModeParameters parameters_;
   int sensor_silence_ticks_ = 1;
+  double braking_deceleration_ = 0.0;  // m/s^2
   VehicleMode mode_ = VehicleMode::Waiting;
   std::int64_t last_sample_sequence_ = -1;  // of the sample the last tick saw
   int ticks_without_new_sample_ = 0;
