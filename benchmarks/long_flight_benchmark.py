@@ -30,6 +30,7 @@ import tempfile
 import textwrap
 import time
 from collections import defaultdict
+from typing import Optional
 
 import numpy as np
 
@@ -44,21 +45,25 @@ BEFORE_TYPES = {
     "pigeon_msgs.loop_timing_t": "loop_timing_v2_t",  # 3 loops of 1001 bins each, whatever was in use
 }
 SUMMARISE = textwrap.dedent("""
-    import json, resource, sys
+    import dataclasses, json, resource, sys
     from pigeonlcm import _core
     from pigeonlcm.runtime.flight_binding import FlightBinding
     from pigeonlcm.runtime.flight_summary import summarise_flight
     from pigeonlcm.scenario import Scenario
-    log, run_directory, keys_directory, out = sys.argv[1:5]
+    log, run_directory, keys_directory, out, budget = sys.argv[1:6]
     summary = json.load(open(run_directory + "/summary.json"))
     described = summary["flight_binding"]
     offsets = {name: int(round(value * 1000.0)) for name, value in described["clock_offsets_ms"].items()}
     binding = FlightBinding(int(described["launch_utime"]), offsets, int(round(described["margin_ms"] * 1000.0)))
     keys = _core.load_authentication_keys(keys_directory, True)
     scenario = Scenario.from_file(run_directory + "/scenario.yaml")
+    if budget != "scenario":
+        scenario = dataclasses.replace(scenario, record_budget_mb=float(budget))
     again = summarise_flight(log, scenario, out, keys=keys, binding=binding, authentication=summary["authentication"])
     print(json.dumps({"peak_kb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss,
                       "ground_truth_samples": again["ground_truth_samples"],
+                      "stored_sample_stride": again["stored_sample_stride"],
+                      "record_budget_mb": scenario.record_budget_mb,
                       "metrics": again["metrics"]}))
 """)
 
@@ -131,10 +136,11 @@ def prefix(log: str, seconds: float, path: str) -> None:
             writer.write_event(event, keep_event_number=True)
 
 
-def summarise(log: str, run: str, keys: str) -> dict:
+def summarise(log: str, run: str, keys: str, budget_mb: Optional[float]) -> dict:
+    budget = "scenario" if budget_mb is None else repr(budget_mb)
     with tempfile.TemporaryDirectory() as out:
         completed = subprocess.run(
-            [sys.executable, "-c", SUMMARISE, log, run, keys, out], capture_output=True, text=True, check=False
+            [sys.executable, "-c", SUMMARISE, log, run, keys, out, budget], capture_output=True, text=True, check=False
         )
     if completed.returncode != 0:
         sys.exit(f"summary failed:\n{completed.stderr[-4000:]}")
@@ -147,6 +153,12 @@ def main() -> int:
     parser.add_argument("--duration", type=float, default=600.0)
     parser.add_argument("--summarise-only", metavar="DIR", help="a directory this benchmark flew before")
     parser.add_argument("--no-extrapolation", action="store_true", help="no summaries of parts of the log")
+    parser.add_argument(
+        "--record-budget-mb",
+        type=float,
+        default=None,
+        help="the summaries' record budget (default: the scenario's record_budget_mb)",
+    )
     arguments = parser.parse_args()
     reason = namespace_unavailable_reason()
     if reason and not arguments.summarise_only:
@@ -188,21 +200,29 @@ def main() -> int:
 
     if arguments.no_extrapolation:
         return 0
-    peaks = []
+    peaks, strides = [], []
     for fraction in (0.25, 0.5, 1.0):
         path = log if fraction == 1.0 else os.path.join(directory, f"prefix-{fraction}.lcmlog")
         if fraction < 1.0:
             prefix(log, fraction * flight_s, path)
-        measured = summarise(path, run, keys)
+        measured = summarise(path, run, keys, arguments.record_budget_mb)
         peaks.append((measured["ground_truth_samples"] / 50.0, measured["peak_kb"] / 1024.0))
-        print(f"summary of the first {fraction:.0%}: {peaks[-1][0]:.0f} s of flight, peak {peaks[-1][1]:.0f} MB")
+        strides.append(measured["stored_sample_stride"])
+        print(
+            f"summary of the first {fraction:.0%}: {peaks[-1][0]:.0f} s of flight, peak {peaks[-1][1]:.0f} MB "
+            f"(record budget {measured['record_budget_mb']:g} MB, every {strides[-1]}. sample stored)"
+        )
         if fraction < 1.0:
             os.remove(path)
     seconds, megabytes = np.array(peaks).T
     slope, intercept = np.polyfit(seconds, megabytes, 1)
-    print(
-        f"summary peak: {intercept:.0f} MB + {slope * 60:.1f} MB per minute of flight; 1 hour: {intercept + slope * 3600:.0f} MB"
-    )
+    if max(strides) == 1:
+        print(
+            f"summary peak below the record budget: {intercept:.0f} MB + {slope * 60:.1f} MB per minute of flight "
+            "(beyond the budget the record stops growing)"
+        )
+    else:
+        print(f"summary peak with the record at its budget: {megabytes.min():.0f}-{megabytes.max():.0f} MB")
     return 0
 
 
