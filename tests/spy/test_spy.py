@@ -27,7 +27,7 @@ from pigeonlcm import cli
 from pigeonlcm.cli import spy as spy_cli
 from pigeonlcm.messages.sized import sized_message
 from pigeonlcm.messages.types import default_registry, filled_example, message_to_dict
-from pigeonlcm.spy.channels import ChannelTraffic, MessageStream
+from pigeonlcm.spy.channels import SENDER_DECODE_MAX_BYTES, ChannelTraffic, MessageStream
 from pigeonlcm.spy.listener import LcmListener, ListenError
 from pigeonlcm.spy.model import Traffic
 from pigeonlcm.spy.view import SpyView, channel_table
@@ -151,6 +151,27 @@ def test_a_starved_receiver_measures_the_senders_rate_from_their_stamps():
         unstamped.add(receive_time, data, None, 1)
     assert stamped.rate_hz(7.01) == pytest.approx(1.0, rel=1e-3)
     assert unstamped.rate_hz(7.01) == pytest.approx(7 / 4.5, rel=1e-3)
+
+
+@needs_messages
+def test_a_sender_whose_messages_grow_past_the_decoded_size_stays_one_stream():
+    """Vehicle 2's LOOP_TIMING at 1 Hz: 900 bytes, then 4.5 kB once a late wake-up widened its
+    histograms (a loaded test run). Its id is read from the encoding, so it is one sender at 1 Hz;
+    split into a decoded and an undecoded stream it read 1.3-1.7 Hz."""
+    traffic = Traffic(registry(), 9.0)
+    message = filled_example(pigeon_msgs.loop_timing_t)
+    message.sender_id = 2
+    for index in range(8):
+        if index == 3:  # the histograms widen
+            for statistics in message.loops:
+                statistics.wake_latency_bin_count = 500
+                statistics.wake_latency_bins = [1] * 500
+        message.utime = 1_700_000_000_000_000 + index * 1_000_000
+        data = message.encode()
+        assert (len(data) > SENDER_DECODE_MAX_BYTES) == (index >= 3)
+        traffic.observe("LOOP_TIMING_2", data, float(index))
+    entry = traffic.channels["LOOP_TIMING_2"].as_dict(7.01)
+    assert entry["senders"] == [2] and entry["rate_hz"] == pytest.approx(1.0, rel=1e-3)
 
 
 @pytest.mark.parametrize("window", [0.0, -1.0, math.inf, math.nan])

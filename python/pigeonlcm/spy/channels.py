@@ -16,8 +16,9 @@ DEFAULT_WINDOW_SECONDS = 2.0
 STALE_SECONDS = 1.0
 # How many batches of waiting messages one poll handles at most before it lets the caller redraw.
 MAX_MESSAGES_PER_POLL = 5000
-# Messages up to this size are decoded on arrival for their sender id (a few microseconds); the
-# larger ones (ground truth, obstacles, loop timing: 6-24 kB) come from one sender per channel.
+# Messages up to this size are decoded on arrival for their sender id (a few microseconds); of the
+# larger ones (ground truth, obstacles, loop timing: 1-24 kB) it is read from its place in the
+# encoding when the type has a fixed one (messages/sender_location.py).
 SENDER_DECODE_MAX_BYTES = 2048
 MAX_SENDERS_PER_CHANNEL = 256
 # A sender silent this long (or five windows, if longer) no longer counts in its channel's rate.

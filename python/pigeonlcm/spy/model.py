@@ -6,14 +6,16 @@ the clock.
 
 Messages are recognised and decoded by the registry of messages/types.py (the fingerprints of
 pigeon_msgs). Those up to 2 kB (all but ground truth, obstacles and loop timing) are decoded on
-arrival for their sender id, a few microseconds each; of the larger ones only a channel's newest
-payload is kept, as bytes, and decoded when the view or a snapshot asks for it."""
+arrival for their sender id, a few microseconds each; of the larger ones the sender id is read
+from its place in the encoding (messages/sender_location.py) and only a channel's newest payload is
+kept, as bytes, and decoded when the view or a snapshot asks for it."""
 
 from __future__ import annotations
 
 from typing import Any, Dict, List
 
 from pigeonlcm.messages.sender import sender_id
+from pigeonlcm.messages.sender_location import peek_sender_id
 from pigeonlcm.messages.types import MessageDecodeError, TypeRegistry, is_lcm_self_test, json_compatible
 from pigeonlcm.spy.channels import DEFAULT_WINDOW_SECONDS, SENDER_DECODE_MAX_BYTES, ChannelTraffic, checked_window
 from pigeonlcm.spy.swarm import SwarmModel
@@ -50,6 +52,10 @@ class Traffic:
                 traffic.undecodable += 1
             else:
                 sender = sender_id(decoded)
+        elif message_type is not None:
+            # Read where the type keeps it, so that a sender whose messages grow past the size
+            # decoded on arrival (loop timing's histograms widen as a flight goes) stays one stream.
+            sender = peek_sender_id(message_type, data)
         traffic.add(receive_time, data, message_type, sender)
         if self.keys is not None:
             from pigeonlcm import _core
