@@ -56,9 +56,7 @@ def positions_at(t):
 def write_long_log(path, seconds):
     ground_truth_t, telemetry_t = pigeon_msgs.ground_truth_t, pigeon_msgs.controller_telemetry_t
     truth = sized_message(ground_truth_t, vehicle_count=VEHICLES)
-    telemetry = [
-        sized_message(telemetry_t, vehicle_count=VEHICLES, visible_obstacle_count=0) for _ in range(VEHICLES)
-    ]
+    telemetry = [sized_message(telemetry_t, vehicle_count=VEHICLES, visible_obstacle_count=0) for _ in range(VEHICLES)]
     with LogWriter(str(path)) as writer:
         for index in range(int(seconds * 50) + 1):
             t = index / 50
@@ -122,9 +120,9 @@ def test_a_small_budget_keeps_every_stride_th_sample_and_the_metrics_of_every_sa
                 assert metrics[name] == value, name
     assert batch["avoided"] and 0.0 < batch["min_inter_vehicle_distance_m"] < SPACING_M
     # What the stored samples alone give differs (the closest approaches fall between them).
-    assert core_record_metrics(
-        small.times, small.positions, small.velocities, small.reference_positions
-    )["min_inter_vehicle_distance_m"] != pytest.approx(batch["min_inter_vehicle_distance_m"], abs=1e-6)
+    assert core_record_metrics(small.times, small.positions, small.velocities, small.reference_positions)[
+        "min_inter_vehicle_distance_m"
+    ] != pytest.approx(batch["min_inter_vehicle_distance_m"], abs=1e-6)
     result = flight_result(small, scenario(0.12))
     assert result.metrics["min_inter_vehicle_distance_m"] == batch["min_inter_vehicle_distance_m"]
     assert result.stored_sample_stride == stride
