@@ -178,7 +178,7 @@ void register_metrics(py::module_& module) {
            py::arg("reference_positions"), py::arg("obstacle_clearances") = py::none(),
            py::arg("detected_obstacles") = py::none(), py::arg("collision_active") = py::none(),
            "Adds a block of samples shaped as record_metrics' arguments (after those added before).")
-      .def_property_readonly("sample_count", &MetricsAccumulatorBinding::sample_count)
+      .def_property_readonly("sample_count", &MetricsAccumulatorBinding::sample_count, "The samples added so far.")
       .def("finish", &MetricsAccumulatorBinding::finish,
            "record_metrics()'s dict of every sample added; ValueError when none was.");
 }

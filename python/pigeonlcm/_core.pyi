@@ -1264,7 +1264,7 @@ class VehicleFault:
     @property
     def kind(self) -> str:
         """
-        its filter switched off (its controller alone), or frozen where it is, avoiding no one
+        its filter switched off (its controller alone), or frozen where braking stops it, avoiding no one
         """
     @kind.setter
     def kind(self, arg1: str) -> None:
@@ -2704,7 +2704,9 @@ class MetricsAccumulator:
         """
     @property
     def sample_count(self) -> int:
-        ...
+        """
+        The samples added so far.
+        """
 def attitude_from_acceleration(acceleration: typing.Any, yaw: typing.SupportsFloat | typing.SupportsIndex, mass: typing.SupportsFloat | typing.SupportsIndex, max_tilt: typing.SupportsFloat | typing.SupportsIndex) -> AttitudeSetpoint:
     """
     Eq. (11): attitude and thrust for the acceleration command U, yaw held, tilt limited.
