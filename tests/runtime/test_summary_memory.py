@@ -152,3 +152,17 @@ def test_reading_a_log_twice_as_long_takes_no_more_memory_within_the_budget(logs
     short_whole, _ = peak_reading(logs[30], 1000.0)
     long_whole, _ = peak_reading(logs[60], 1000.0)
     assert long_whole - short_whole > 2e6, (short_whole, long_whole)
+
+
+def test_a_held_stream_stays_bounded_without_times_asked():
+    """Telemetry of a flight whose ground truth stopped: the values waiting for a time to be asked
+    stay at HELD_PENDING_LIMIT, the oldest becoming the held value; asked later, the newest of
+    those up to the time is given."""
+    from pigeonlcm.runtime.flight_tracks import HELD_PENDING_LIMIT, HeldValue
+
+    held = HeldValue(np.zeros(1))
+    for index in range(3 * HELD_PENDING_LIMIT):
+        held.add(index * 0.05, np.array([float(index)]))
+    assert held.waiting == HELD_PENDING_LIMIT
+    assert held.at(-1.0)[0] == 2 * HELD_PENDING_LIMIT - 1  # the newest dropped from the wait
+    assert held.at(0.05 * (3 * HELD_PENDING_LIMIT - 1))[0] == 3 * HELD_PENDING_LIMIT - 1

@@ -27,6 +27,8 @@ CHUNK_BYTES = 1 << 20
 # Ground-truth samples held back to be put in flight-time order (5 s at 50 Hz): a sample logged
 # later than this many after one of a later flight time is dropped, as a repeated time is.
 REORDER_SAMPLES = 256
+# Values a HeldValue keeps for times not asked yet, at most (a log whose ground truth stopped).
+HELD_PENDING_LIMIT = 4096
 
 
 class Rows:
@@ -162,6 +164,13 @@ class HeldValue:
     def add(self, time_s: float, value: np.ndarray) -> None:
         bisect.insort(self._pending, (time_s, self._arrivals, value), key=lambda entry: entry[:2])
         self._arrivals += 1
+        if len(self._pending) > HELD_PENDING_LIMIT:  # no time asked for long (no ground truth): stay bounded
+            self.current = self._pending.pop(0)[2]
+
+    @property
+    def waiting(self) -> int:
+        """Values come for times not asked yet."""
+        return len(self._pending)
 
     def at(self, time_s: float) -> np.ndarray:
         taken = 0
