@@ -313,8 +313,10 @@ def _flight_record(
     groups = {
         name: [vehicle for vehicle in vehicles if 0 <= vehicle < vehicle_count] for name, vehicles in groups.items()
     }
-    settings = {"vehicle_radius": scenario.vehicle_radius(), "obstacles": bool(scenario.obstacles)}
-    return FlightRecord(vehicle_count, telemetry, obstacles, scenario.record_budget_mb, groups, settings)
+    settings = {"vehicle_radius": scenario.vehicle_radius()}
+    return FlightRecord(
+        vehicle_count, telemetry, obstacles, scenario.record_budget_mb, groups, settings, bool(scenario.obstacles)
+    )
 
 
 def _empty_columns(vehicle_count: int, obstacle_count: int) -> Dict[str, np.ndarray]:

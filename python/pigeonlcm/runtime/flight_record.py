@@ -23,8 +23,8 @@ class FlightRecord:
     """on_sample(row) for GroundTruthTrack: row (1 + 13 N) of N vehicles, extended by the held
     telemetry (len(HELD_TELEMETRY) N: each column for every vehicle) and obstacle centres (3 K).
     metric_groups: name -> the vehicle ids whose metrics to accumulate (ascending; all vehicles for
-    the whole swarm); metric_settings: MetricsAccumulator's keywords but vehicle_count, with
-    `obstacles` saying whether the clearances count (a scenario with obstacles)."""
+    the whole swarm); metric_settings: MetricsAccumulator's keywords but vehicle_count;
+    with_clearances: whether the clearances count in the metrics (a scenario with obstacles)."""
 
     def __init__(
         self,
@@ -34,6 +34,7 @@ class FlightRecord:
         budget_mb: float,
         metric_groups: Optional[Dict[str, Sequence[int]]] = None,
         metric_settings: Optional[Dict[str, Any]] = None,
+        with_clearances: bool = True,
     ) -> None:
         self.vehicle_count = vehicle_count
         self.telemetry = telemetry
@@ -45,7 +46,7 @@ class FlightRecord:
         self._last: Optional[np.ndarray] = None
         self._obstacle_count = 0
         settings = dict(metric_settings or {})
-        self._with_clearances = bool(settings.pop("obstacles", True))
+        self._with_clearances = with_clearances
         self.groups = {name: list(vehicles) for name, vehicles in (metric_groups or {}).items()}
         self._accumulators: Dict[str, Any] = {}
         if self.groups:

@@ -131,10 +131,14 @@ class GroundTruthTrack:
             if len(self._held) > REORDER_SAMPLES:
                 self._hand_on(heapq.heappop(self._held)[2])
 
-    def _hand_on(self, row: np.ndarray) -> None:
+    def _hand_on_waiting(self) -> None:
+        """The waiting sample first, once, if there was one and nothing was handed on yet."""
         if self._last_time is None and self._waiting is not None:
             self._last_time = float(self._waiting[0])
             self.on_sample(self._waiting)
+
+    def _hand_on(self, row: np.ndarray) -> None:
+        self._hand_on_waiting()
         if self._last_time is not None and not row[0] > self._last_time:
             self.dropped += 1
             return
@@ -145,9 +149,7 @@ class GroundTruthTrack:
         """Hands on the samples still held (at the end of the log)."""
         while self._held:
             self._hand_on(heapq.heappop(self._held)[2])
-        if self._last_time is None and self._waiting is not None:
-            self._last_time = float(self._waiting[0])
-            self.on_sample(self._waiting)
+        self._hand_on_waiting()
 
 
 class HeldValue:
@@ -278,9 +280,10 @@ class TelemetryTrack:
         if is_filtered:
             totals = self.filter_totals
             totals["steps"] += 1
-            totals["acted_steps"] += int(held[5] != 0.0)
-            totals["relaxed_steps"] += int(held[8] != 0.0)
-            totals["correction_sum"] += float(held[7])
+            column = dict(zip(HELD_TELEMETRY, held))
+            totals["acted_steps"] += int(column["safety_acted"] != 0.0)
+            totals["relaxed_steps"] += int(column["safety_relaxed"] != 0.0)
+            totals["correction_sum"] += float(column["safety_correction"])
             if time_s >= self._last_episodes[0]:
                 self._last_episodes = (time_s, int(getattr(message, "safety_relaxed_episodes", 0)))
 
