@@ -239,22 +239,40 @@ double ObstacleField::clearance(int index, const Vector3& point) const noexcept 
 }
 
 double ObstacleField::minimum_clearance(const Vector3& point, int* closest_index) const noexcept {
-  double smallest = std::numeric_limits<double>::infinity();
-  int closest = -1;
-  for (int k = 0; k < count(); ++k) {
-    // Every shape lies inside the vertical cylinder of its horizontal radius about its centre, so
-    // the distance to that cylinder bounds its clearance from below. An obstacle whose bound is
-    // positive (the point is outside it) and beyond the smallest clearance so far by more than
-    // FCL's rounding cannot be the closest: FCL is not asked (the result is the same).
+  // Every shape lies inside the vertical cylinder of its horizontal radius about its centre, so the
+  // distance to that cylinder bounds its clearance from below. An obstacle whose bound is positive
+  // (the point is outside it) and beyond the smallest clearance so far by more than FCL's rounding
+  // cannot be the closest: FCL is not asked. The obstacle of the least bound is asked first (most
+  // often it is the closest, and the rest are then cut), and of equal clearances the lowest index
+  // is kept, so the result is that of asking every obstacle in order.
+  const auto lower_bound = [this, &point](int k) {
     const Obstacle& obstacle = implementation_->obstacles[static_cast<std::size_t>(k)];
     const double dx = point.x() - obstacle.centre.x(), dy = point.y() - obstacle.centre.y();
-    const double lower_bound = std::sqrt(dx * dx + dy * dy) - obstacle.horizontal_radius;
-    if (lower_bound > 0.0 && lower_bound - kClearanceBoundMargin > smallest) continue;
-    const double distance = clearance(k, point);
-    if (distance < smallest) {
+    return std::sqrt(dx * dx + dy * dy) - obstacle.horizontal_radius;
+  };
+  int first = 0;
+  double least_bound = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < count(); ++k) {
+    const double bound = lower_bound(k);
+    if (bound < least_bound) {
+      least_bound = bound;
+      first = k;
+    }
+  }
+  double smallest = std::numeric_limits<double>::infinity();
+  int closest = -1;
+  const auto consider = [&](int k, double distance) {
+    if (distance < smallest || (distance == smallest && k < closest)) {
       smallest = distance;
       closest = k;
     }
+  };
+  if (count() > 0) consider(first, clearance(first, point));
+  for (int k = 0; k < count(); ++k) {
+    if (k == first) continue;
+    const double bound = lower_bound(k);
+    if (bound > 0.0 && bound - kClearanceBoundMargin > smallest) continue;
+    consider(k, clearance(k, point));
   }
   if (!point.allFinite() && count() > 0) smallest = kNotANumber;
   if (closest_index != nullptr) *closest_index = closest;

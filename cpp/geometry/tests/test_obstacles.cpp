@@ -189,6 +189,20 @@ void test_minimum_clearance_same_as_every_obstacle() {
   CHECK(mismatched == 0);
 }
 
+// Of equal clearances the lowest index is the closest, as in asking every obstacle in order, also
+// when the obstacle of the least bound (asked first) has the higher index: the point is 1 m from a
+// cylinder (index 0, its bound 1 m) and 1 m from a sphere above its level (index 1, bound 0.5 m).
+void test_minimum_clearance_tie_keeps_lowest_index() {
+  const ObstacleField field({cylinder(Vector3(2.75, 0, 0), 0.25, 8.0), sphere(Vector3(0.75, 0, 3.0), 0.25)});
+  const Vector3 point(1.5, 0, 2.0);
+  const double from_cylinder = field.clearance(0, point), from_sphere = field.clearance(1, point);
+  std::printf("tie: cylinder %.17g m, sphere %.17g m\n", from_cylinder, from_sphere);
+  CHECK(from_cylinder == 1.0 && from_sphere == 1.0);
+  int closest = -1;
+  CHECK(field.minimum_clearance(point, &closest) == 1.0);
+  CHECK(closest == 0);
+}
+
 void test_constant_velocity() {
   ObstacleDescription moving = sphere(Vector3(1, 2, 3), 0.5);
   moving.motion = ObstacleMotionKind::ConstantVelocity;
@@ -345,6 +359,7 @@ int main() {
   test_agrees_with_fcl_distance();
   test_minimum_clearance();
   test_minimum_clearance_same_as_every_obstacle();
+  test_minimum_clearance_tie_keeps_lowest_index();
   test_constant_velocity();
   test_waypoints();
   test_cylinder_on_waypoints_stays_on_the_ground();
