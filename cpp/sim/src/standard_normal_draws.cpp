@@ -40,11 +40,11 @@ void StandardNormalDraws::fill(double* draws, int count) noexcept {
     // depends on a draw.
     int accepted = 0;
     while (accepted < pairs) {
-      const double x = 2.0 * canonical_from_word(generator_()) - 1.0;
-      const double y = 2.0 * canonical_from_word(generator_()) - 1.0;
-      const double square = x * x + y * y;
-      xs[accepted] = x;
-      ys[accepted] = y;
+      const DoublePair xy = 2.0 * canonical_from_words(generator_.next_two()) - 1.0;
+      const DoublePair squares_of_xy = xy * xy;
+      const double square = squares_of_xy[0] + squares_of_xy[1];
+      xs[accepted] = xy[0];
+      ys[accepted] = xy[1];
       squares[accepted] = square;
       accepted += static_cast<int>(!(square > 1.0) & (square != 0.0));
     }

@@ -1,6 +1,6 @@
 // Tests of StandardNormalDraws: with libstdc++, the same bits as std::normal_distribution on
-// std::mt19937_64 for any way of splitting the draws into calls; the uniform conversion against
-// std::generate_canonical on the words where rounding matters; the moments of the draws.
+// std::mt19937_64 for any way of splitting the draws into calls; the uniform conversion (one word
+// or two at a time) against std::generate_canonical on the words where rounding matters; the moments of the draws.
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -54,6 +54,14 @@ void test_uniform_conversion_rounds_as_the_standard_library() {
     CHECK(actual >= 0.0 && actual < 1.0);
   }
   CHECK(differing == 0);
+  // Two words at a time, in either lane: the same bits.
+  int differing_in_pairs = 0;
+  for (std::size_t index = 0; index + 1 < words.size(); ++index) {
+    const DoublePair pair = canonical_from_words(WordPair{words[index], words[index + 1]});
+    differing_in_pairs += !same_bits(pair[0], canonical_from_word(words[index]));
+    differing_in_pairs += !same_bits(pair[1], canonical_from_word(words[index + 1]));
+  }
+  CHECK(differing_in_pairs == 0);
 }
 
 #ifdef __GLIBCXX__

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <cstring>
 
 #include "pigeon/mersenne_twister_64.hpp"
 
@@ -17,6 +18,20 @@ inline double canonical_from_word(std::uint64_t word) noexcept {
   const double low = static_cast<double>(static_cast<std::int64_t>(word & 0xffffffffu));
   const double value = (high + low) * 0x1p-64;
   return value >= 1.0 ? 0x1.fffffffffffffp-1 : value;  // the largest double below 1
+}
+
+typedef double DoublePair __attribute__((vector_size(16)));
+
+// canonical_from_word of each lane. A 32-bit half becomes a double exactly as the bits of 2^52 + half
+// less 2^52, so the two halves and their one rounded sum are canonical_from_word's.
+inline DoublePair canonical_from_words(WordPair words) noexcept {
+  const std::uint64_t two_to_52_bits = 0x4330000000000000u;
+  const WordPair high_bits = (words >> 32) | two_to_52_bits, low_bits = (words & 0xffffffffu) | two_to_52_bits;
+  DoublePair high, low;
+  std::memcpy(&high, &high_bits, sizeof high);
+  std::memcpy(&low, &low_bits, sizeof low);
+  const DoublePair value = ((high - 0x1p52) * 4294967296.0 + (low - 0x1p52)) * 0x1p-64;
+  return value >= 1.0 ? DoublePair{0x1.fffffffffffffp-1, 0x1.fffffffffffffp-1} : value;
 }
 
 class StandardNormalDraws {
