@@ -2,6 +2,7 @@
 #include "pigeon/state_estimator.hpp"
 
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 #include "pigeon/parameter_validation.hpp"
@@ -30,6 +31,7 @@ StateEstimator::StateEstimator(const StateEstimatorParameters& parameters, const
 void StateEstimator::reset() noexcept {
   initialised_ = false;
   covariance_.setZero();
+  settled_dt_ = kNotSettled;
   estimate_ = KinematicState();
 }
 
@@ -68,26 +70,34 @@ const KinematicState& StateEstimator::update(const SensorSample& sample, double 
   const Vector3 acceleration = produced_acceleration(sample, estimate_.velocity, total_thrust);
   estimate_.position += estimate_.velocity * dt + 0.5 * dt * dt * acceleration;
   estimate_.velocity += acceleration * dt;
-  Eigen::Matrix2d transition;
-  transition << 1.0, dt, 0.0, 1.0;
-  const double q = parameters_.acceleration_stddev * parameters_.acceleration_stddev;
-  Eigen::Matrix2d process_noise;
-  process_noise << 0.25 * dt * dt * dt * dt, 0.5 * dt * dt * dt, 0.5 * dt * dt * dt, dt * dt;
-  covariance_ = transition * covariance_ * transition.transpose() + q * process_noise;
-  // Correct with [position, velocity] (H = I): K = P (P + R)^-1, P = (I - K) P.
-  Eigen::Matrix2d innovation_covariance = covariance_;
-  innovation_covariance(0, 0) += position_variance;
-  innovation_covariance(1, 1) += velocity_variance;
-  const Eigen::Matrix2d gain = covariance_ * innovation_covariance.inverse();
+  // The covariance and the gain depend on dt alone, not on the measurements. After some seconds at
+  // one rate the covariance comes back to the bit it started the step with; from then on, at that
+  // dt, every step computes the same gain and covariance again, so they are kept instead.
+  if (settled_dt_ != dt) {
+    const Eigen::Matrix2d previous_covariance = covariance_;
+    Eigen::Matrix2d transition;
+    transition << 1.0, dt, 0.0, 1.0;
+    const double q = parameters_.acceleration_stddev * parameters_.acceleration_stddev;
+    Eigen::Matrix2d process_noise;
+    process_noise << 0.25 * dt * dt * dt * dt, 0.5 * dt * dt * dt, 0.5 * dt * dt * dt, dt * dt;
+    covariance_ = transition * covariance_ * transition.transpose() + q * process_noise;
+    // Correct with [position, velocity] (H = I): K = P (P + R)^-1, P = (I - K) P.
+    Eigen::Matrix2d innovation_covariance = covariance_;
+    innovation_covariance(0, 0) += position_variance;
+    innovation_covariance(1, 1) += velocity_variance;
+    gain_ = covariance_ * innovation_covariance.inverse();
+    covariance_ = (Eigen::Matrix2d::Identity() - gain_) * covariance_;
+    covariance_ = 0.5 * (covariance_ + covariance_.transpose());
+    const bool unchanged = std::memcmp(covariance_.data(), previous_covariance.data(), sizeof(double) * 4) == 0;
+    settled_dt_ = unchanged ? dt : kNotSettled;
+  }
   for (int axis = 0; axis < 3; ++axis) {
     const Eigen::Vector2d innovation(sample.kinematics.position[axis] - estimate_.position[axis],
                                      sample.kinematics.velocity[axis] - estimate_.velocity[axis]);
-    const Eigen::Vector2d correction = gain * innovation;
+    const Eigen::Vector2d correction = gain_ * innovation;
     estimate_.position[axis] += correction.x();
     estimate_.velocity[axis] += correction.y();
   }
-  covariance_ = (Eigen::Matrix2d::Identity() - gain) * covariance_;
-  covariance_ = 0.5 * (covariance_ + covariance_.transpose());
   return estimate_;
 }
 

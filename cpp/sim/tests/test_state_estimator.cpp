@@ -1,6 +1,7 @@
 // The onboard state estimator on the plant: its error against the plant's ground truth, beside the
 // raw measurement's, in hover, in a 1 m/s cruise and through a 3 m/s^2 manoeuvre, with the cascade
-// flying on the estimate; non-finite samples rejected; no allocation per update.
+// flying on the estimate; the covariance kept once it settles; non-finite samples rejected; no
+// allocation per update.
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -161,6 +162,48 @@ void test_non_finite_samples_are_rejected() {
   CHECK(is_finite(estimator.estimate()) && (estimator.estimate().position - sample.kinematics.position).norm() < 1e-3);
 }
 
+// The covariance depends on dt alone: once it stops changing it is kept, and a step at another dt
+// computes it again (and a return to the first dt too). Compared bit for bit at every step with the
+// recursion P = (I - K) (F P F' + Q), K = P (P + R)^-1 computed every time.
+void test_settled_covariance_is_the_recursion() {
+  const StateEstimatorParameters parameters;
+  StateEstimator estimator(parameters, QuadrotorParameters());
+  SensorSample sample;
+  sample.kinematics.position = Vector3(1.0, 2.0, 3.0);
+  const double hover_thrust = QuadrotorParameters().mass * kGravity;
+  const double r_position = parameters.position_stddev * parameters.position_stddev;
+  const double r_velocity = parameters.velocity_stddev * parameters.velocity_stddev;
+  const double q = parameters.acceleration_stddev * parameters.acceleration_stddev;
+  Eigen::Matrix2d expected;
+  expected << r_position, 0.0, 0.0, r_velocity;
+  estimator.update(sample, hover_thrust, 0.004);
+  int differing = 0, settled_steps = 0;
+  bool settled_at_the_end_of_each_part[3] = {false, false, false};
+  for (int step = 1; step < 6000; ++step) {
+    const double dt = (step >= 3000 && step < 3040) ? 0.001 : 0.004;
+    Eigen::Matrix2d transition, process_noise;
+    transition << 1.0, dt, 0.0, 1.0;
+    process_noise << 0.25 * dt * dt * dt * dt, 0.5 * dt * dt * dt, 0.5 * dt * dt * dt, dt * dt;
+    const Eigen::Matrix2d predicted = transition * expected * transition.transpose() + q * process_noise;
+    Eigen::Matrix2d innovation = predicted;
+    innovation(0, 0) += r_position;
+    innovation(1, 1) += r_velocity;
+    expected = (Eigen::Matrix2d::Identity() - predicted * innovation.inverse()) * predicted;
+    expected = 0.5 * (expected + expected.transpose());
+    estimator.update(sample, hover_thrust, dt);
+    differing += estimator.position_variance() != expected(0, 0) || estimator.velocity_variance() != expected(1, 1);
+    settled_steps += estimator.covariance_settled() ? 1 : 0;
+    if (step == 2999 || step == 3039 || step == 5999) {
+      settled_at_the_end_of_each_part[step == 2999 ? 0 : (step == 3039 ? 1 : 2)] = estimator.covariance_settled();
+    }
+  }
+  std::printf("covariance: %d of 5999 steps settled, %d differ from the recursion\n", settled_steps, differing);
+  CHECK(differing == 0);
+  CHECK(settled_at_the_end_of_each_part[0] && !settled_at_the_end_of_each_part[1] &&
+        settled_at_the_end_of_each_part[2]);
+  CHECK(settled_steps > 2000);
+}
+
 void test_invalid_parameters_are_named() {
   StateEstimatorParameters parameters;
   parameters.velocity_stddev = -1.0;
@@ -200,6 +243,7 @@ int main() {
   test_error_against_ground_truth();
   test_kind_none_is_the_measurement();
   test_non_finite_samples_are_rejected();
+  test_settled_covariance_is_the_recursion();
   test_invalid_parameters_are_named();
   test_no_allocation();
   return pigeon_test::test_exit_code();

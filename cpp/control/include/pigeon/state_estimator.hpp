@@ -65,6 +65,9 @@ class StateEstimator {
   // Position variance of the estimate on each axis (m^2): the filter's own error bound.
   double position_variance() const { return covariance_(0, 0); }
   double velocity_variance() const { return covariance_(1, 1); }
+  // The covariance came back to the same bits at the last step, at the dt it had: until dt
+  // changes, the covariance and the gain are kept, not computed again.
+  bool covariance_settled() const { return settled_dt_ != kNotSettled; }
   std::uint64_t rejected_sample_count() const { return rejected_sample_count_; }
 
  private:
@@ -77,6 +80,11 @@ class StateEstimator {
   // The three axes share the model, the rates and the noise, so they share one 2x2 covariance of
   // [position, velocity].
   Eigen::Matrix2d covariance_ = Eigen::Matrix2d::Zero();
+  // The gain of the last step that computed one, and the dt at which the covariance no longer
+  // changes (kNotSettled until it stops changing).
+  static constexpr double kNotSettled = -1.0;
+  Eigen::Matrix2d gain_ = Eigen::Matrix2d::Zero();
+  double settled_dt_ = kNotSettled;
   bool initialised_ = false;
   std::uint64_t rejected_sample_count_ = 0;
 };
