@@ -115,8 +115,8 @@ NetworkModel::NetworkModel(const NetworkParameters& parameters, int vehicle_coun
   serial_part_.merge_scratch.resize(initial_capacity);
   decisions_.resize(vehicles);
   for (Decision& decision : decisions_) decision.accepted.reserve(std::min(vehicles - 1, kInitialSendersPerReceiver));
-  link_in_flight_.assign(vehicles * vehicles, 0);
-  link_is_bad_.assign(vehicles * vehicles, 0);
+  link_in_flight_ = ZeroedArray<std::uint16_t>(vehicles * vehicles);
+  link_is_bad_ = ZeroedArray<unsigned char>(vehicles * vehicles);
   broadcast_count_.assign(vehicles, 0);
   // A body is shared by every link that carries it; twice the per-link bound per sender leaves room
   // for the spread of jittered delays across receivers.

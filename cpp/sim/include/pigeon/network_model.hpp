@@ -1,7 +1,8 @@
 // In-memory model of the vehicles' WLAN for the lockstep simulator: per-link latency, jitter,
 // i.i.d. and burst (Gilbert-Elliott) loss, and a range limit. Seeded and deterministic; storage is
 // preallocated at construction, so broadcast() and deliver() do not allocate, except when a
-// receiver holds more messages in flight than its queue has ever held (see the constructor).
+// receiver holds more messages in flight than its queue has ever held (see the constructor). The
+// per-link tables' pages are mapped by the kernel when first written, so they cost the links used.
 #pragma once
 
 #include <algorithm>
@@ -16,6 +17,7 @@
 #include "pigeon/math_types.hpp"
 #include "pigeon/network_parameters.hpp"
 #include "pigeon/range_index.hpp"
+#include "pigeon/zeroed_array.hpp"
 
 namespace pigeon {
 
@@ -180,11 +182,12 @@ class NetworkModel {
   int max_in_flight_per_link_;
   std::size_t largest_queue_capacity_;  // per receiver: (vehicle_count - 1) * per-link bound
   std::vector<Queue> queues_;
-  std::vector<Decision> decisions_;             // per sender
-  DeliveryPart serial_part_;                    // deliver()'s
-  RangeIndex range_index_;                      // used only when the range is finite
-  std::vector<std::uint16_t> link_in_flight_;   // [sender * vehicle_count + receiver]
-  std::vector<unsigned char> link_is_bad_;      // Gilbert-Elliott state, same indexing
+  std::vector<Decision> decisions_;  // per sender
+  DeliveryPart serial_part_;         // deliver()'s
+  RangeIndex range_index_;           // used only when the range is finite
+  // Dense per ordered pair, but only the links in range are ever written (docs/lockstep-scaling.md).
+  ZeroedArray<std::uint16_t> link_in_flight_;   // [sender * vehicle_count + receiver]
+  ZeroedArray<unsigned char> link_is_bad_;      // Gilbert-Elliott state, same indexing
   std::vector<std::uint64_t> broadcast_count_;  // per sender
   std::unique_ptr<Body[]> bodies_;
   std::vector<std::uint32_t> free_bodies_;
