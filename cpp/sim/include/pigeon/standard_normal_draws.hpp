@@ -31,7 +31,15 @@ inline DoublePair canonical_from_words(WordPair words) noexcept {
   std::memcpy(&high, &high_bits, sizeof high);
   std::memcpy(&low, &low_bits, sizeof low);
   const DoublePair value = ((high - 0x1p52) * 4294967296.0 + (low - 0x1p52)) * 0x1p-64;
-  return value >= 1.0 ? DoublePair{0x1.fffffffffffffp-1, 0x1.fffffffffffffp-1} : value;
+  // A value is at most 1; one that rounded to 1 becomes the largest double below it, the integer
+  // just below 1's bits (a lane's comparison is -1 where true).
+  const std::uint64_t one_bits = 0x3ff0000000000000u;
+  WordPair value_bits;
+  std::memcpy(&value_bits, &value, sizeof value_bits);
+  value_bits += (WordPair)(value_bits == one_bits);
+  DoublePair clamped;
+  std::memcpy(&clamped, &value_bits, sizeof clamped);
+  return clamped;
 }
 
 class StandardNormalDraws {
