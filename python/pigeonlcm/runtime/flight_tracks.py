@@ -216,6 +216,9 @@ HELD_TELEMETRY = (
     "safety_correction",
     "safety_relaxed",
 )
+_ACTED, _CORRECTION, _RELAXED = (
+    HELD_TELEMETRY.index(name) for name in ("safety_acted", "safety_correction", "safety_relaxed")
+)
 
 
 def filtered(message: Any) -> bool:
@@ -280,10 +283,9 @@ class TelemetryTrack:
         if is_filtered:
             totals = self.filter_totals
             totals["steps"] += 1
-            column = dict(zip(HELD_TELEMETRY, held))
-            totals["acted_steps"] += int(column["safety_acted"] != 0.0)
-            totals["relaxed_steps"] += int(column["safety_relaxed"] != 0.0)
-            totals["correction_sum"] += float(column["safety_correction"])
+            totals["acted_steps"] += int(held[_ACTED] != 0.0)
+            totals["relaxed_steps"] += int(held[_RELAXED] != 0.0)
+            totals["correction_sum"] += float(held[_CORRECTION])
             if time_s >= self._last_episodes[0]:
                 self._last_episodes = (time_s, int(getattr(message, "safety_relaxed_episodes", 0)))
 
