@@ -1,6 +1,7 @@
 // Tests of StandardNormalDraws: with libstdc++, the same bits as std::normal_distribution on
-// std::mt19937_64 for any way of splitting the draws into calls; the uniform conversion (one word
-// or two at a time) against std::generate_canonical on the words where rounding matters; the moments of the draws.
+// std::mt19937_64 for any way of splitting the draws into calls; the uniform conversion (two words
+// at a time, each in either lane) against std::generate_canonical on the words where rounding
+// matters; the moments of the draws.
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -45,23 +46,18 @@ void test_uniform_conversion_rounds_as_the_standard_library() {
     words.push_back(word);
     words.push_back((word & ~std::uint64_t{0x7ff}) | 0x400);  // ties at every exponent
   }
+  // Each word in either lane (beside the next word, and beside the previous one).
   int differing = 0;
-  for (const std::uint64_t word : words) {
-    FixedWord engine{word};
-    const double expected = std::generate_canonical<double, std::numeric_limits<double>::digits>(engine);
-    const double actual = canonical_from_word(word);
-    differing += !same_bits(actual, expected);
-    CHECK(actual >= 0.0 && actual < 1.0);
-  }
-  CHECK(differing == 0);
-  // Two words at a time, in either lane: the same bits.
-  int differing_in_pairs = 0;
   for (std::size_t index = 0; index + 1 < words.size(); ++index) {
     const DoublePair pair = canonical_from_words(WordPair{words[index], words[index + 1]});
-    differing_in_pairs += !same_bits(pair[0], canonical_from_word(words[index]));
-    differing_in_pairs += !same_bits(pair[1], canonical_from_word(words[index + 1]));
+    for (int lane = 0; lane < 2; ++lane) {
+      FixedWord engine{words[index + static_cast<std::size_t>(lane)]};
+      const double expected = std::generate_canonical<double, std::numeric_limits<double>::digits>(engine);
+      differing += !same_bits(pair[lane], expected);
+      CHECK(pair[lane] >= 0.0 && pair[lane] < 1.0);
+    }
   }
-  CHECK(differing_in_pairs == 0);
+  CHECK(differing == 0);
 }
 
 #ifdef __GLIBCXX__

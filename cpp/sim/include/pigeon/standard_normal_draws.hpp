@@ -10,20 +10,12 @@
 
 namespace pigeon {
 
-// A uniform draw in [0, 1) from one 64-bit word, as std::generate_canonical<double, 53> makes it.
-// The compiler converts an unsigned 64-bit word to double with a branch on its top bit, which a
-// random word mispredicts half the time; the two exact 32-bit halves added once round the same.
-inline double canonical_from_word(std::uint64_t word) noexcept {
-  const double high = static_cast<double>(static_cast<std::int64_t>(word >> 32)) * 4294967296.0;
-  const double low = static_cast<double>(static_cast<std::int64_t>(word & 0xffffffffu));
-  const double value = (high + low) * 0x1p-64;
-  return value >= 1.0 ? 0x1.fffffffffffffp-1 : value;  // the largest double below 1
-}
-
 typedef double DoublePair __attribute__((vector_size(16)));
 
-// canonical_from_word of each lane. A 32-bit half becomes a double exactly as the bits of 2^52 + half
-// less 2^52, so the two halves and their one rounded sum are canonical_from_word's.
+// Two uniform draws in [0, 1), one from each lane's 64-bit word, as std::generate_canonical<double,
+// 53> makes them. The compiler converts an unsigned 64-bit word to double with a branch on its top
+// bit, which a random word mispredicts half the time; the word's two 32-bit halves, each exact as
+// the bits of 2^52 + half less 2^52, added once, round the same.
 inline DoublePair canonical_from_words(WordPair words) noexcept {
   const std::uint64_t two_to_52_bits = 0x4330000000000000u;
   const WordPair high_bits = (words >> 32) | two_to_52_bits, low_bits = (words & 0xffffffffu) | two_to_52_bits;
